@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.22)
+project(swarmbuild VERSION 0.1.0 DESCRIPTION "Decentralized robotic construction simulator"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWARMBUILD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWARMBUILD_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(SWARMBUILD_WERROR "Treat compiler warnings as errors" OFF)
+
+# --- The five packages swarmbuild stands on (DESIGN.md section 4 says what each is for) ---
+# Eigen: lattice and geometry maths.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Box2D: the physical 2-D transport model (agitated modules, sinks at promoted sites).
+find_package(box2d CONFIG REQUIRED)
+# OMPL: robot motion plans over the climbable surface. No imported target in 1.5.2.
+find_package(ompl REQUIRED)
+# MRPT: poses, 3-D scenes and rendered pictures. Per module, not the meta-package.
+find_package(mrpt-poses REQUIRED)
+find_package(mrpt-opengl REQUIRED)
+# LCM: the message bus and event logs. No CMake package in 1.3.1: pkg-config, plus lcm-gen.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+find_program(LCM_GEN_EXECUTABLE lcm-gen REQUIRED)
+
+# --- Well-kept helpers from Debian ---
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math distributions
+find_package(Threads REQUIRED)
+
+message(STATUS "swarmbuild stands on: Eigen ${Eigen3_VERSION}, Box2D ${box2d_VERSION}, "
+               "OMPL ${OMPL_VERSION}, MRPT ${mrpt-poses_VERSION}, LCM ${LCM_VERSION}")
+
+if(SWARMBUILD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for our own targets (never for third-party code).
+function(swarmbuild_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(SWARMBUILD_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+add_subdirectory(maps)
+add_subdirectory(planner)
+add_subdirectory(world)
+add_subdirectory(apps)
+
+if(SWARMBUILD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,7 @@
+# The swarmbuild command-line program: wires maps, planner and world together.
+add_executable(swarmbuild main.cpp commands.cpp progress_bar.cpp)
+target_link_libraries(swarmbuild PRIVATE swarmbuild::world swarmbuild::planner swarmbuild::maps
+                                         CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_include_directories(swarmbuild PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(swarmbuild PRIVATE SWARMBUILD_VERSION="${PROJECT_VERSION}")
+swarmbuild_warnings(swarmbuild)

@@ -1,0 +1,13 @@
+# swarmbuild::planner — the assembly rules and the on-line sampling planner of Tolley & Lipson
+# (Algorithms 1 and 2, site heuristics, time estimates). Knows nothing of how cubes arrive.
+add_library(swarmbuild_planner
+  assembly_state.cpp
+  attachment_rates.cpp
+  lattice_grid.cpp
+  rules.cpp
+  sampling_planner.cpp
+  sequence_generator.cpp
+  time_estimate.cpp)
+add_library(swarmbuild::planner ALIAS swarmbuild_planner)
+target_link_libraries(swarmbuild_planner PUBLIC swarmbuild::maps PRIVATE fmt::fmt Boost::headers)
+swarmbuild_warnings(swarmbuild_planner)

@@ -1,0 +1,144 @@
+#include "planner/assembly_state.hpp"
+
+#include "maps/error.hpp"
+#include "planner/rules.hpp"
+
+#include <fmt/format.h>
+
+#include <utility>
+
+namespace swarmbuild {
+namespace {
+
+// Occupied in the physical world: an assembled cube or the ground.
+constexpr bool isPhysicallyOccupied(CellState s) {
+  return s == CellState::kFixed || s == CellState::kGround;
+}
+
+}  // namespace
+
+std::string_view describe(PlacementVerdict verdict) {
+  switch (verdict) {
+    case PlacementVerdict::kLegal:
+      return "legal";
+    case PlacementVerdict::kOutsideTarget:
+      return "not a cell of the target";
+    case PlacementVerdict::kOccupied:
+      return "already holds a cube";
+    case PlacementVerdict::kNotInsertable:
+      return "not insertable: both neighbours along an axis are occupied";
+    case PlacementVerdict::kUnsupported:
+      return "touches neither the ground nor a cube";
+    case PlacementVerdict::kUnreachable:
+      return "unreachable: no free path from outside the structure";
+  }
+  return "unknown verdict";
+}
+
+AssemblyState::AssemblyState(ShapeMap target) : target_(std::move(target)) { rebuildGrid(); }
+
+AssemblyState::AssemblyState(ShapeMap target, const std::vector<Cell>& assembled)
+    : target_(std::move(target)) {
+  rebuildGrid();
+  for (const Cell& c : assembled) {
+    if (!target_.contains(c)) {
+      throw Error(fmt::format("assembled cube {} is not part of the target {}", toString(c),
+                              target_.source()));
+    }
+    CellState& s = states_[layout_.index(c)];
+    if (s == CellState::kFixed) {
+      throw Error(fmt::format("assembled cube {} is listed twice", toString(c)));
+    }
+    s = CellState::kFixed;
+    assembled_.push_back(c);
+  }
+  // Every assembled cube must hang on the ground through assembled cubes.
+  std::vector<uint8_t> grounded(layout_.size(), 0);
+  std::vector<int32_t> queue;
+  for (const Cell& c : assembled_) {
+    if (c.z == 0) {
+      grounded[layout_.index(c)] = 1;
+      queue.push_back(layout_.index(c));
+    }
+  }
+  for (std::size_t h = 0; h < queue.size(); ++h) {
+    for (int32_t d : layout_.faceStrides()) {
+      const int32_t n = queue[h] + d;
+      if (!grounded[n] && states_[n] == CellState::kFixed) {
+        grounded[n] = 1;
+        queue.push_back(n);
+      }
+    }
+  }
+  for (const Cell& c : assembled_) {
+    if (!grounded[layout_.index(c)]) {
+      throw Error(fmt::format("assembled cube {} is not connected to the ground through "
+                              "assembled cubes",
+                              toString(c)));
+    }
+  }
+}
+
+void AssemblyState::rebuildGrid() {
+  layout_ = GridLayout(target_.bounds());
+  states_.assign(layout_.size(), CellState::kEmpty);
+  for (int32_t i = 0; i < layout_.size(); ++i) {
+    if (layout_.cell(i).z < 0) states_[i] = CellState::kGround;
+  }
+  for (const Cell& c : target_.cells()) states_[layout_.index(c)] = CellState::kRemaining;
+  for (const Cell& c : assembled_) states_[layout_.index(c)] = CellState::kFixed;
+}
+
+bool AssemblyState::isAssembled(Cell c) const {
+  return layout_.inBox(c) && states_[layout_.index(c)] == CellState::kFixed;
+}
+
+PlacementVerdict AssemblyState::checkPlacement(Cell c) const {
+  if (!layout_.inBox(c) || !target_.contains(c)) return PlacementVerdict::kOutsideTarget;
+  const int32_t i = layout_.index(c);
+  if (states_[i] == CellState::kFixed) return PlacementVerdict::kOccupied;
+  // Physically only the assembled cubes and the ground are there; the rest of the target is
+  // free space.
+  int support = 0;
+  for (int32_t d : layout_.faceStrides()) support += isPhysicallyOccupied(states_[i + d]) ? 1 : 0;
+  if (support == 0) return PlacementVerdict::kUnsupported;
+  for (int a = 0; a < 3; ++a) {
+    if (isPhysicallyOccupied(states_[i + layout_.faceStride(2 * a)]) &&
+        isPhysicallyOccupied(states_[i + layout_.faceStride(2 * a + 1)])) {
+      return PlacementVerdict::kNotInsertable;
+    }
+  }
+  if (!isReachableFromOutside(layout_, states_.data(), i, /*remainingIsEmpty=*/true)) {
+    return PlacementVerdict::kUnreachable;
+  }
+  return PlacementVerdict::kLegal;
+}
+
+int AssemblyState::configuration(Cell c) const {
+  SWARMBUILD_DEMAND(layout_.inBox(c), "configuration of a cell outside the target's box");
+  const int32_t i = layout_.index(c);
+  int k = 0;
+  for (int32_t d : layout_.faceStrides()) k += isPhysicallyOccupied(states_[i + d]) ? 1 : 0;
+  return k;
+}
+
+void AssemblyState::place(Cell c) {
+  const PlacementVerdict verdict = checkPlacement(c);
+  SWARMBUILD_DEMAND(verdict == PlacementVerdict::kLegal,
+                    fmt::format("placement at {}: {}", toString(c), describe(verdict)));
+  states_[layout_.index(c)] = CellState::kFixed;
+  assembled_.push_back(c);
+}
+
+void AssemblyState::setTarget(ShapeMap target) {
+  for (const Cell& c : assembled_) {
+    if (!target.contains(c)) {
+      throw Error(fmt::format("new target {}: the built cube {} is not part of it",
+                              target.source(), toString(c)));
+    }
+  }
+  target_ = std::move(target);
+  rebuildGrid();
+}
+
+}  // namespace swarmbuild

@@ -1,0 +1,69 @@
+#pragma once
+
+#include "maps/shape_map.hpp"
+#include "planner/lattice_grid.hpp"
+
+#include <cstddef>
+#include <string_view>
+#include <vector>
+
+namespace swarmbuild {
+
+/// Why a placement is or is not legal (DESIGN.md section 1).
+enum class PlacementVerdict {
+  kLegal,
+  kOutsideTarget,  ///< The cell is not part of the target.
+  kOccupied,       ///< A cube is already there.
+  kNotInsertable,  ///< Both neighbours along some axis are occupied.
+  kUnsupported,    ///< Touches neither the ground nor a cube.
+  kUnreachable,    ///< No free path from outside the structure to the cell.
+};
+
+/// A short phrase for a verdict ("legal", "not insertable: ...").
+std::string_view describe(PlacementVerdict verdict);
+
+/// What is built so far of a target: the planner's input at every stage. Holds the target, the
+/// assembled cubes in placement order, and the grid of cell states (kFixed for assembled,
+/// kRemaining for the rest of the target). Not thread safe; copyable.
+class AssemblyState {
+ public:
+  /// Nothing assembled yet. `target` must be admissible (validateAdmissible).
+  explicit AssemblyState(ShapeMap target);
+
+  /// With `assembled` already built (any order). Throws Error if a cube is outside the target,
+  /// listed twice, or not connected to the ground through assembled cubes.
+  AssemblyState(ShapeMap target, const std::vector<Cell>& assembled);
+
+  const ShapeMap& target() const { return target_; }
+  const GridLayout& layout() const { return layout_; }
+  /// Cell states over layout(); size layout().size().
+  const std::vector<CellState>& states() const { return states_; }
+  /// The assembled cubes in the order they were placed.
+  const std::vector<Cell>& assembled() const { return assembled_; }
+  std::size_t remainingCount() const { return target_.size() - assembled_.size(); }
+  bool complete() const { return remainingCount() == 0; }
+  bool isAssembled(Cell c) const;
+
+  /// Whether placing a cube at c now is legal, and if not, why.
+  PlacementVerdict checkPlacement(Cell c) const;
+  /// The configuration k (occupied face neighbours, ground included) c would have now.
+  int configuration(Cell c) const;
+  /// Places a cube at c. Aborts (an invariant) unless checkPlacement(c) is kLegal: callers
+  /// check first.
+  void place(Cell c);
+
+  /// Replaces the target, keeping what is built. Throws Error naming a built cube that is not
+  /// in `target`. Whether the new target can still be completed is the planner's question
+  /// (findCompletion).
+  void setTarget(ShapeMap target);
+
+ private:
+  void rebuildGrid();
+
+  ShapeMap target_;
+  GridLayout layout_;
+  std::vector<CellState> states_;
+  std::vector<Cell> assembled_;
+};
+
+}  // namespace swarmbuild

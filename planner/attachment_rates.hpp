@@ -1,0 +1,33 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace swarmbuild {
+
+/// Expected attachment times E[k] (seconds) of a site by its configuration k = 1, 2, 3 (the
+/// number of occupied face neighbours). A site of configuration k receives modules at rate
+/// 1 / E[k] (the paper's section 5).
+struct AttachmentRates {
+  std::string name;                   ///< "experimental", "case1".."case3" or "custom".
+  std::array<double, 3> expected{};   ///< E[1], E[2], E[3] in seconds, each > 0 and finite.
+
+  /// E[k] in seconds, k in {1, 2, 3}.
+  double expectedTime(int k) const { return expected[static_cast<std::size_t>(k - 1)]; }
+  /// 1 / E[k] in 1/s.
+  double rate(int k) const { return 1.0 / expectedTime(k); }
+
+  /// Parses a --rates value: "experimental", "case1", "case2", "case3" or "E1,E2,E3" (three
+  /// positive numbers of seconds). Throws Error naming the value and what is accepted.
+  static AttachmentRates parse(std::string_view text);
+
+  /// The paper's Fig. 8(d) experiment: three similar times of a few seconds. PLACEHOLDERS: the
+  /// paper's measured numbers are not in our copy; these only keep their character (similar,
+  /// a few seconds, more outlets attract a little faster).
+  static AttachmentRates experimental();
+  /// Test case n in {1, 2, 3}: configuration n takes 100 s, the other two 1 s (section 6.1).
+  static AttachmentRates testCase(int n);
+};
+
+}  // namespace swarmbuild

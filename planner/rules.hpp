@@ -1,0 +1,61 @@
+#pragma once
+
+#include "planner/lattice_grid.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace swarmbuild {
+
+/// The lattice rules of DESIGN.md section 1 over a grid of cell states. All functions take the
+/// cell by flat index `i` of a cell inside the layout's box; they read `s` (size layout.size()).
+/// Allocation-free and thread compatible (no shared state).
+
+/// Number of occupied face neighbours (cubes or ground): a site's configuration k.
+int occupiedFaces(const GridLayout& layout, const CellState* s, int32_t i);
+
+/// Insertable: for no axis are both opposite face neighbours occupied (a cube cannot be pushed
+/// between two others, nor between a cube and the ground).
+bool isInsertable(const GridLayout& layout, const CellState* s, int32_t i);
+
+/// Local sufficient test that removing the cube at i cannot disconnect anything: its occupied
+/// face neighbours are connected to each other through occupied cells of its 3x3x3
+/// neighbourhood, without i. False means "unknown", not "disconnects".
+bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i);
+
+/// Exact test whether removing the cube at i keeps every other cube connected to the ground.
+/// Tries removalIsLocallySafe first, then searches from all occupied neighbours at once, in
+/// lock step, stopping as soon as they are known connected or one part is exhausted. Owns its
+/// scratch buffers: one checker per thread.
+class ConnectivityChecker {
+ public:
+  explicit ConnectivityChecker(const GridLayout& layout);
+
+  /// True if the cube at i can be removed without disconnecting any cube from the ground.
+  /// Precondition: every cube in `s` is connected to the ground.
+  bool removalKeepsConnected(const CellState* s, int32_t i);
+
+  /// Cells expanded by global searches so far (a cost counter for benchmarks).
+  uint64_t searchedCells() const { return searched_; }
+
+ private:
+  const GridLayout* layout_;
+  std::vector<uint32_t> stamp_;   // == epoch_ when visited in the current search
+  std::vector<uint8_t> owner_;    // which source reached a visited cell first
+  std::vector<int32_t> queue_[3];
+  uint32_t epoch_ = 0;
+  uint64_t searched_ = 0;
+};
+
+/// Marks, in `reachable` (size layout.size()), every empty cell connected to the exterior
+/// through empty cells of z >= 0 (face moves): where a module from the outside can get to.
+void computeReachable(const GridLayout& layout, const CellState* s, std::vector<uint8_t>& reachable);
+
+/// True if cell i is reachable from the exterior through empty cells (face moves), found by a
+/// breadth-first search from i that stops at the first exterior cell; O(cells visited). With
+/// `remainingIsEmpty`, kRemaining cells count as empty: the physical view, where only the
+/// assembled cubes and the ground are there.
+bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_t i,
+                            bool remainingIsEmpty = false);
+
+}  // namespace swarmbuild

@@ -1,0 +1,84 @@
+#pragma once
+
+#include "maps/cell.hpp"
+#include "planner/assembly_state.hpp"
+#include "planner/attachment_rates.hpp"
+#include "planner/sequence_generator.hpp"
+#include "planner/time_estimate.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace swarmbuild {
+
+/// How promotion sites are chosen among the cells that sampling found (the paper's 4.3).
+enum class SiteHeuristic {
+  kQuickest,  ///< Lowest mean serial cost first (ties: more samples, then cell order).
+  kMost,      ///< Most samples first (ties: lower mean cost, then cell order).
+  kRandom,    ///< Uniformly at random among the cells found.
+};
+
+std::string_view toString(SiteHeuristic h);
+/// Parses "quickest", "most" or "random"; throws Error naming the value otherwise.
+SiteHeuristic parseSiteHeuristic(std::string_view text);
+
+/// Parameters of Algorithm 2. Defaults are the paper's section 6.1 run.
+struct PlannerConfig {
+  int samples = 40;  ///< S: Algorithm 1 runs per stage, >= 1.
+  int sites = 4;     ///< N: promotion sites chosen per stage, >= 1.
+  SiteHeuristic heuristic = SiteHeuristic::kQuickest;
+
+  /// Throws Error naming the flag and value when out of range.
+  void validate() const;
+};
+
+/// A cell where some sampled sequence starts, with what sampling learnt about it.
+struct Candidate {
+  Cell cell;
+  int configuration = 0;  ///< k the cube would have if assembled now.
+  int count = 0;          ///< Samples that start (end, disassembling) here.
+  double totalCost = 0;   ///< Sum of those samples' serial costs, seconds.
+  double totalCostSquared = 0;
+  double meanCost() const { return totalCost / count; }
+};
+
+/// One stage's result: every candidate found, the promoted sites and the time estimate.
+struct StagePlan {
+  PlanStatus status = PlanStatus::kOk;
+  int samples = 0;
+  int failedSamples = 0;              ///< Samples that got stuck.
+  std::vector<Candidate> candidates;  ///< In cell order.
+  std::vector<Candidate> sites;       ///< The promoted ones, in the heuristic's order.
+  TimeEstimate estimate;
+};
+
+/// Algorithm 2, the parallel stochastic assembly planner: S runs of Algorithm 1 from the
+/// current state, counted per start cell, then N sites by the heuristic. Stateless between
+/// stages, so a new target or new rates take effect at the next call. Deterministic for a
+/// seed: sample j of a stage draws from the stream deriveSeed(stageSeed, j).
+class SamplingPlanner {
+ public:
+  SamplingPlanner(PlannerConfig config, AttachmentRates rates);
+
+  const PlannerConfig& config() const { return config_; }
+  const AttachmentRates& rates() const { return rates_; }
+  void setRates(AttachmentRates rates) { rates_ = std::move(rates); }
+
+  /// Plans one stage. kComplete when nothing remains; kStuck when every sample got stuck
+  /// (a dead state: must never happen on a state the planner itself led to).
+  StagePlan plan(const AssemblyState& state, uint64_t stageSeed) const;
+
+ private:
+  PlannerConfig config_;
+  AttachmentRates rates_;
+};
+
+/// Looks for one way to complete `state`: up to `attempts` runs of Algorithm 1. Returns the
+/// assembly order found, or nullopt if every run got stuck (which suggests, but does not
+/// prove, that the state is dead).
+std::optional<std::vector<Cell>> findCompletion(const AssemblyState& state, uint64_t seed,
+                                                int attempts);
+
+}  // namespace swarmbuild

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# swarmbuild_test(NAME SOURCE LABEL LIBS...): one GoogleTest executable, its tests labelled
+# (unit / scenario / slow) for `ctest -L`.
+function(swarmbuild_test name source label)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    SWARMBUILD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWARMBUILD_BINARY="$<TARGET_FILE:swarmbuild>")
+  swarmbuild_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
+swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
+swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
+                swarmbuild::planner Boost::headers)
+swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
+                swarmbuild::planner Boost::headers)

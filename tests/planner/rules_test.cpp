@@ -1,0 +1,139 @@
+// The lattice rules on hand-made cases (the paper's Fig. 2 among them) and against the
+// reference oracle on random shapes.
+#include "planner/rules.hpp"
+
+#include "planner/assembly_state.hpp"
+#include "tests/support/random_shapes.hpp"
+#include "tests/support/reference_rules.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace swarmbuild {
+namespace {
+
+// A grid holding `cells` as remaining cubes over their bounding box (or `box` if given).
+struct Grid {
+  explicit Grid(const std::vector<Cell>& cells) : map(cells, "test") {
+    layout = GridLayout(map.bounds());
+    states.assign(layout.size(), CellState::kEmpty);
+    for (int32_t i = 0; i < layout.size(); ++i) {
+      if (layout.cell(i).z < 0) states[i] = CellState::kGround;
+    }
+    for (const Cell& c : cells) states[layout.index(c)] = CellState::kRemaining;
+  }
+  int32_t at(Cell c) const { return layout.index(c); }
+  ShapeMap map;
+  GridLayout layout;
+  std::vector<CellState> states;
+};
+
+TEST(RulesTest, CubeBetweenTwoOthersIsNotInsertable) {
+  // Fig. 2(a): a column of three; the middle one has cubes above and below.
+  const Grid dut({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}});
+  EXPECT_FALSE(isInsertable(dut.layout, dut.states.data(), dut.at({0, 0, 1})));
+  EXPECT_TRUE(isInsertable(dut.layout, dut.states.data(), dut.at({0, 0, 2})));
+  EXPECT_EQ(occupiedFaces(dut.layout, dut.states.data(), dut.at({0, 0, 2})), 1);
+}
+
+TEST(RulesTest, CubeBetweenCubeAndGroundIsNotInsertable) {
+  const Grid dut({{0, 0, 0}, {0, 0, 1}});
+  EXPECT_FALSE(isInsertable(dut.layout, dut.states.data(), dut.at({0, 0, 0})));
+  EXPECT_EQ(occupiedFaces(dut.layout, dut.states.data(), dut.at({0, 0, 0})), 2);
+}
+
+TEST(RulesTest, FourNeighboursNeverInsertable) {
+  // Fig. 2(b): any four face neighbours include an opposite pair.
+  const Grid dut({{1, 1, 0}, {0, 1, 1}, {2, 1, 1}, {1, 0, 1}, {1, 1, 1}});
+  EXPECT_FALSE(isInsertable(dut.layout, dut.states.data(), dut.at({1, 1, 1})));
+}
+
+TEST(RulesTest, ThreeNeighboursOnDistinctAxesAreInsertable) {
+  const Grid dut({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
+  // The top corner of a 2x2x2 block touches one cube along each axis: k = 3, insertable. A
+  // bottom corner also has the ground under it: k = 4, not insertable.
+  EXPECT_TRUE(isInsertable(dut.layout, dut.states.data(), dut.at({1, 1, 1})));
+  EXPECT_EQ(occupiedFaces(dut.layout, dut.states.data(), dut.at({1, 1, 1})), 3);
+  EXPECT_EQ(occupiedFaces(dut.layout, dut.states.data(), dut.at({1, 1, 0})), 4);
+  EXPECT_FALSE(isInsertable(dut.layout, dut.states.data(), dut.at({1, 1, 0})));
+}
+
+TEST(RulesTest, BridgeBetweenLongProtrusionsDisconnects) {
+  // Fig. 2(c): two long towers joined by one cube at the top; the cantilevered cube hanging on
+  // the joint is cut off when the joint goes, and the joint itself is removable.
+  std::vector<Cell> cells;
+  for (int z = 0; z < 20; ++z) {
+    cells.push_back({0, 0, z});
+    cells.push_back({2, 0, z});
+  }
+  cells.push_back({1, 0, 19});  // joint
+  cells.push_back({1, 0, 20});  // hangs on the joint only
+  const Grid dut(cells);
+  ConnectivityChecker checker(dut.layout);
+  EXPECT_FALSE(checker.removalKeepsConnected(dut.states.data(), dut.at({1, 0, 19})));
+  EXPECT_FALSE(removalIsLocallySafe(dut.layout, dut.states.data(), dut.at({1, 0, 19})));
+  // A tower cube removed halfway cuts the top of its tower off... unless the joint holds it:
+  // the top of tower 0 still hangs on the joint and tower 2.
+  EXPECT_TRUE(checker.removalKeepsConnected(dut.states.data(), dut.at({0, 0, 10})));
+  EXPECT_GT(checker.searchedCells(), 0u);  // needed the global search: local test cannot see it
+}
+
+TEST(RulesTest, LocalTestSeesShortLoops) {
+  // A 2x2 wall: the top corner's two neighbours (below it and beside it) are joined through
+  // the diagonal cube, inside its 3x3x3 neighbourhood.
+  const Grid dut({{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {1, 0, 1}});
+  EXPECT_TRUE(removalIsLocallySafe(dut.layout, dut.states.data(), dut.at({1, 0, 1})));
+}
+
+TEST(RulesTest, ReachabilitySeesEnclosedCavities) {
+  // A closed 3x3x3 shell with an empty centre: the centre is not reachable.
+  std::vector<Cell> cells;
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z < 3; ++z)
+        if (!(x == 1 && y == 1 && z == 1)) cells.push_back({x, y, z});
+  const Grid dut(cells);
+  std::vector<uint8_t> reachable;
+  computeReachable(dut.layout, dut.states.data(), reachable);
+  EXPECT_EQ(reachable[dut.at({1, 1, 1})], 0);
+  EXPECT_FALSE(isReachableFromOutside(dut.layout, dut.states.data(), dut.at({1, 1, 1})));
+  EXPECT_TRUE(isReachableFromOutside(dut.layout, dut.states.data(), dut.at({1, 1, 1}),
+                                     /*remainingIsEmpty=*/true));
+}
+
+// Every rule of the grid code agrees with the oracle, on every cube of random shapes.
+TEST(RulesTest, AgreesWithReferenceOnRandomShapes) {
+  Rng rng(20261213);
+  int globalSearches = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const ShapeMap map = test_support::randomShape(rng, 5 + trial % 30, 3 + trial % 4, "random");
+    const Grid dut(map.cells());
+    const reference::CellSet present(map.cells().begin(), map.cells().end());
+    ConnectivityChecker checker(dut.layout);
+    std::vector<uint8_t> reach;
+    computeReachable(dut.layout, dut.states.data(), reach);
+    for (const Cell& c : map.cells()) {
+      const int32_t i = dut.at(c);
+      reference::CellSet rest = present;
+      rest.erase(c);
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << " cube " << toString(c));
+      EXPECT_EQ(isInsertable(dut.layout, dut.states.data(), i), reference::insertable(rest, c));
+      EXPECT_EQ(occupiedFaces(dut.layout, dut.states.data(), i), reference::occupiedFaces(rest, c));
+      const bool keeps = checker.removalKeepsConnected(dut.states.data(), i);
+      EXPECT_EQ(keeps, reference::connected(rest));
+      if (removalIsLocallySafe(dut.layout, dut.states.data(), i)) {
+        EXPECT_TRUE(reference::connected(rest)) << "the local test must be sound";
+      } else {
+        ++globalSearches;
+      }
+      bool touchesReachable = false;
+      for (int32_t d : dut.layout.faceStrides()) touchesReachable |= reach[i + d] != 0;
+      EXPECT_EQ(touchesReachable, reference::reachable(rest, c, map.bounds()));
+    }
+  }
+  EXPECT_GT(globalSearches, 50) << "the random shapes must exercise the global search";
+}
+
+}  // namespace
+}  // namespace swarmbuild

@@ -1,0 +1,200 @@
+// Algorithm 1: every sequence is a legal assembly order, and each step's draw is uniform among
+// the removable cubes (exact enumeration + chi-square at fixed seeds).
+#include "planner/sequence_generator.hpp"
+
+#include "maps/builtin_shapes.hpp"
+#include "tests/support/random_shapes.hpp"
+#include "tests/support/reference_rules.hpp"
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <vector>
+
+namespace swarmbuild {
+namespace {
+
+const AttachmentRates kUnit{"unit", {1, 1, 1}};
+
+// Replays `order` onto `state` with the oracle checking every placement; returns the number
+// of illegal ones.
+int countIllegal(const ShapeMap& target, const std::vector<Cell>& built,
+                 const std::vector<Cell>& order) {
+  reference::CellSet present(built.begin(), built.end());
+  int illegal = 0;
+  for (const Cell& c : order) {
+    if (!reference::legalPlacement(present, target, c)) ++illegal;
+    present.insert(c);
+  }
+  if (present.size() != target.size()) ++illegal;  // must complete the target
+  return illegal;
+}
+
+TEST(SequenceGeneratorTest, SequencesAreLegalOnRandomShapesAndPartialStates) {
+  Rng rng(7);
+  int checked = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const ShapeMap target = test_support::randomShape(rng, 8 + trial % 40, 3 + trial % 5, "random");
+    validateAdmissible(target);
+    // A partial state reached legally: a prefix of a sampled sequence.
+    AssemblyState empty(target);
+    StageSnapshot first(empty);
+    SequenceGenerator g0(first);
+    const SequenceSample full = g0.sample(rng, kUnit, /*recordOrder=*/true);
+    ASSERT_EQ(full.status, PlanStatus::kOk) << "trial " << trial;
+    ASSERT_EQ(countIllegal(target, {}, full.order), 0) << "trial " << trial;
+    const std::size_t prefix = rng.uniformBelow(full.order.size());
+    const std::vector<Cell> built(full.order.begin(), full.order.begin() + static_cast<long>(prefix));
+    AssemblyState state(target, built);
+    StageSnapshot snapshot(state);
+    SequenceGenerator dut(snapshot);
+    for (int s = 0; s < 5; ++s) {
+      const SequenceSample sample = dut.sample(rng, kUnit, /*recordOrder=*/true);
+      ASSERT_EQ(sample.status, PlanStatus::kOk) << "trial " << trial;
+      EXPECT_EQ(sample.steps, static_cast<int32_t>(target.size() - prefix));
+      EXPECT_EQ(sample.order.front(), sample.first);
+      EXPECT_EQ(countIllegal(target, built, sample.order), 0) << "trial " << trial;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 400);
+}
+
+TEST(SequenceGeneratorTest, CostSumsExpectedTimesOfEachConfiguration) {
+  // A wall of two on the ground: first cube k=1 (ground), second k=2 (ground + neighbour).
+  const ShapeMap target({{0, 0, 0}, {1, 0, 0}}, "pair");
+  AssemblyState state(target);
+  StageSnapshot snapshot(state);
+  SequenceGenerator dut(snapshot);
+  Rng rng(1);
+  const SequenceSample s = dut.sample(rng, AttachmentRates{"t", {10, 200, 3000}});
+  ASSERT_EQ(s.status, PlanStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.cost, 210.0);
+  EXPECT_EQ(s.firstConfiguration, 1);
+}
+
+TEST(SequenceGeneratorTest, DeadStateIsReportedStuckNotLooped) {
+  // Remaining (1,0,0) sits between two assembled cubes: it can never be inserted.
+  const ShapeMap target({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "row");
+  AssemblyState state(target, {{0, 0, 0}, {2, 0, 0}});
+  StageSnapshot snapshot(state);
+  SequenceGenerator dut(snapshot);
+  Rng rng(3);
+  EXPECT_EQ(dut.sample(rng, kUnit).status, PlanStatus::kStuck);
+  EXPECT_EQ(dut.sample(rng, kUnit).status, PlanStatus::kStuck);  // and again after restoring
+}
+
+TEST(SequenceGeneratorTest, SamplesRepeatForASeed) {
+  const ShapeMap target = loadBuiltinShape(*findBuiltinShape("arch"));
+  AssemblyState state(target);
+  StageSnapshot snapshot(state);
+  SequenceGenerator a(snapshot), b(snapshot);
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    Rng ra(seed), rb(seed);
+    const SequenceSample sa = a.sample(ra, kUnit, true), sb = b.sample(rb, kUnit, true);
+    EXPECT_EQ(sa.order, sb.order);
+    EXPECT_EQ(sa.cost, sb.cost);
+  }
+}
+
+// Chi-square statistic's p-value of `observed` counts against `expected` probabilities
+// (cells of probability zero must have no counts: returns 0 then).
+double chiSquarePValue(const std::map<Cell, int>& observed, const std::map<Cell, double>& expected,
+                       int total, int* degrees = nullptr) {
+  double statistic = 0;
+  for (const auto& [cell, count] : observed) {
+    if (!expected.count(cell)) return 0.0;
+  }
+  for (const auto& [cell, p] : expected) {
+    const double e = p * total;
+    const auto it = observed.find(cell);
+    const double o = it == observed.end() ? 0 : it->second;
+    statistic += (o - e) * (o - e) / e;
+  }
+  const int df = static_cast<int>(expected.size()) - 1;
+  if (degrees) *degrees = df;
+  if (df < 1) return 1.0;
+  return boost::math::cdf(boost::math::complement(boost::math::chi_squared(df), statistic));
+}
+
+struct DistributionCase {
+  const char* name;
+  std::vector<Cell> target;
+  std::vector<Cell> built;
+};
+
+std::vector<DistributionCase> distributionCases() {
+  return {
+      {"block2x2x2",
+       {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
+       {}},
+      {"arch", {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {1, 0, 2}, {2, 0, 2}, {2, 0, 1}, {2, 0, 0}}, {}},
+      {"l_with_overhang",
+       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {2, 1, 1}, {1, 1, 1}, {0, 1, 1}, {0, 0, 1}},
+       {}},
+      {"partial_ring",
+       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0},
+        {1, 1, 1}, {0, 0, 1}},
+       {{0, 0, 0}, {1, 0, 0}}},
+      // A post under a roof, walled in but for a door: once roof and door are in, the post
+      // cannot be reached, so the hollow-shape rule shapes the distribution.
+      {"roofed_post",
+       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0},
+        {2, 2, 0}, {0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {0, 1, 1}, {1, 1, 1}, {2, 1, 1}, {0, 2, 1},
+        {1, 2, 1}, {2, 2, 1}},
+       {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0}}},
+  };
+}
+
+TEST(SequenceGeneratorTest, FirstPlacementFollowsTheExactDistribution) {
+  constexpr int kSamples = 20000;
+  for (const DistributionCase& c : distributionCases()) {
+    SCOPED_TRACE(c.name);
+    const ShapeMap target(c.target, c.name);
+    const reference::CellSet fixed(c.built.begin(), c.built.end());
+    double stuck = 0;
+    const auto exact = reference::exactFirstPlacement(
+        target, fixed, [](Cell) { return 1.0; }, &stuck);
+    ASSERT_GE(exact.size(), 2u) << "a case must offer a choice";
+
+    AssemblyState state(target, c.built);
+    StageSnapshot snapshot(state);
+    SequenceGenerator dut(snapshot);
+    Rng rng(deriveSeed(12345, c.name));
+    std::map<Cell, int> observed;
+    int stuckRuns = 0;
+    for (int i = 0; i < kSamples; ++i) {
+      const SequenceSample s = dut.sample(rng, kUnit);
+      if (s.status == PlanStatus::kOk) {
+        ++observed[s.first];
+      } else {
+        ++stuckRuns;
+      }
+    }
+    EXPECT_EQ(stuck, 0.0);
+    EXPECT_EQ(stuckRuns, 0);
+    const double p = chiSquarePValue(observed, exact, kSamples - stuckRuns);
+    EXPECT_GT(p, 1e-3) << "sampled first placements differ from the exact distribution";
+  }
+}
+
+TEST(SequenceGeneratorTest, ChiSquareTestDetectsABiasedSampler) {
+  // The same samples against the distribution of a sampler that prefers high cubes: the test
+  // must reject it, or it could not catch a wrong sampler either.
+  constexpr int kSamples = 20000;
+  const DistributionCase c = distributionCases()[2];
+  const ShapeMap target(c.target, c.name);
+  const auto biased = reference::exactFirstPlacement(target, {}, [](Cell x) { return 1.0 + x.z; });
+  AssemblyState state(target);
+  StageSnapshot snapshot(state);
+  SequenceGenerator dut(snapshot);
+  Rng rng(99);
+  std::map<Cell, int> observed;
+  for (int i = 0; i < kSamples; ++i) ++observed[dut.sample(rng, kUnit).first];
+  EXPECT_LT(chiSquarePValue(observed, biased, kSamples), 1e-6);
+}
+
+}  // namespace
+}  // namespace swarmbuild
