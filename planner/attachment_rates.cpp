@@ -11,7 +11,7 @@
 namespace swarmbuild {
 
 AttachmentRates AttachmentRates::experimental() {
-  return {"experimental", {4.5, 4.0, 3.5}};  // placeholders, see the header
+  return {"experimental", {4.4, 3.7, 3.5}};  // placeholders, see the header
 }
 
 AttachmentRates AttachmentRates::testCase(int n) {

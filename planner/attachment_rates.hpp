@@ -24,7 +24,10 @@ struct AttachmentRates {
 
   /// The paper's Fig. 8(d) experiment: three similar times of a few seconds. PLACEHOLDERS: the
   /// paper's measured numbers are not in our copy; these only keep their character (similar,
-  /// a few seconds, more outlets attract a little faster).
+  /// a few seconds, more outlets attract a little faster). They are deliberately not affine
+  /// in k: the sum of k over any complete sequence is the number of contacts of the target,
+  /// the same for every order, so with E[k] = a + b k every sequence would cost the same and
+  /// the quickest heuristic could not tell sites apart.
   static AttachmentRates experimental();
   /// Test case n in {1, 2, 3}: configuration n takes 100 s, the other two 1 s (section 6.1).
   static AttachmentRates testCase(int n);

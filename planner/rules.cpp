@@ -108,18 +108,19 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
     owner_[n] = static_cast<uint8_t>(sources);
     ++sources;
   }
-  SWARMBUILD_DEMAND(sources <= 3, "a removable cube has at most three cube neighbours");
   const bool onGround = s[i + layout_->faceStride(5)] == CellState::kGround;
 
-  // Union-find over the sources and the ground (index 3), which every z == 0 cube touches.
-  std::array<int, 4> parent = {0, 1, 2, 3};
+  // Union-find over the sources and the ground (index kGround), which every z == 0 cube
+  // touches.
+  constexpr int kGround = 6;
+  std::array<int, 7> parent = {0, 1, 2, 3, 4, 5, 6};
   auto find = [&](int a) {
     while (parent[a] != a) a = parent[a];
     return a;
   };
   // Done when every source is joined with the others and, if i stands on the ground, with it.
   auto joined = [&] {
-    const int root = onGround ? find(3) : find(0);
+    const int root = onGround ? find(kGround) : find(0);
     for (int src = 0; src < sources; ++src) {
       if (find(src) != root) return false;
     }
@@ -127,7 +128,7 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
   };
   auto unite = [&](int a, int b) { parent[find(a)] = find(b); };
 
-  std::array<std::size_t, 3> head = {0, 0, 0};
+  std::array<std::size_t, 6> head = {0, 0, 0, 0, 0, 0};
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
   // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case).
   while (!joined()) {
@@ -139,7 +140,7 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
         const int32_t n = c + d;
         const CellState st = s[n];
         if (st == CellState::kGround) {
-          unite(src, 3);
+          unite(src, kGround);
         } else if (isCube(st)) {
           if (stamp_[n] != epoch_) {
             stamp_[n] = epoch_;
@@ -155,7 +156,7 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
     // ground, it is cut off from it (and, not being joined, from the other parts).
     for (int src = 0; src < sources; ++src) {
       const int root = find(src);
-      if (root == find(3)) continue;
+      if (root == find(kGround)) continue;
       bool alive = false;
       for (int other = 0; other < sources; ++other) {
         if (find(other) == root && head[other] < queue_[other].size()) alive = true;

@@ -2,6 +2,7 @@
 
 #include "planner/lattice_grid.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,7 +43,7 @@ class ConnectivityChecker {
   const GridLayout* layout_;
   std::vector<uint32_t> stamp_;   // == epoch_ when visited in the current search
   std::vector<uint8_t> owner_;    // which source reached a visited cell first
-  std::vector<int32_t> queue_[3];
+  std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour
   uint32_t epoch_ = 0;
   uint64_t searched_ = 0;
 };

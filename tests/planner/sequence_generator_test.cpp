@@ -126,7 +126,7 @@ struct DistributionCase {
 };
 
 std::vector<DistributionCase> distributionCases() {
-  return {
+  std::vector<DistributionCase> cases = {
       {"block2x2x2",
        {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
        {}},
@@ -136,16 +136,21 @@ std::vector<DistributionCase> distributionCases() {
        {}},
       {"partial_ring",
        {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0},
-        {1, 1, 1}, {0, 0, 1}},
+        {1, 0, 1}, {0, 0, 1}},
        {{0, 0, 0}, {1, 0, 0}}},
-      // A post under a roof, walled in but for a door: once roof and door are in, the post
-      // cannot be reached, so the hollow-shape rule shapes the distribution.
-      {"roofed_post",
-       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0},
-        {2, 2, 0}, {0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {0, 1, 1}, {1, 1, 1}, {2, 1, 1}, {0, 2, 1},
-        {1, 2, 1}, {2, 2, 1}},
-       {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0}}},
   };
+  // Random shapes in a small box, partly built along a sampled sequence, 11 cubes left.
+  Rng rng(31337);
+  for (const char* name : {"random_a", "random_b", "random_c"}) {
+    const ShapeMap shape = test_support::randomShape(rng, 24, 4, name);
+    AssemblyState empty(shape);
+    StageSnapshot snapshot(empty);
+    SequenceGenerator generator(snapshot);
+    const SequenceSample s = generator.sample(rng, kUnit, /*recordOrder=*/true);
+    std::vector<Cell> built(s.order.begin(), s.order.end() - 11);
+    cases.push_back({name, shape.cells(), built});
+  }
+  return cases;
 }
 
 TEST(SequenceGeneratorTest, FirstPlacementFollowsTheExactDistribution) {
@@ -153,6 +158,7 @@ TEST(SequenceGeneratorTest, FirstPlacementFollowsTheExactDistribution) {
   for (const DistributionCase& c : distributionCases()) {
     SCOPED_TRACE(c.name);
     const ShapeMap target(c.target, c.name);
+    validateAdmissible(target);
     const reference::CellSet fixed(c.built.begin(), c.built.end());
     double stuck = 0;
     const auto exact = reference::exactFirstPlacement(

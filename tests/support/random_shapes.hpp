@@ -4,15 +4,17 @@
 #include "maps/shape_map.hpp"
 #include "planner/random.hpp"
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
 
 namespace swarmbuild::test_support {
 
-/// A random shape of `cubes` cubes grown face by face from the ground inside a box of
-/// side `side`: connected to the ground by construction, so admissible.
+/// A random shape of `cubes` cubes (at most half the box) grown face by face from the ground
+/// inside a box of side `side`: connected to the ground by construction, so admissible.
 inline ShapeMap randomShape(Rng& rng, int cubes, int side, const std::string& name) {
+  cubes = std::min(cubes, side * side * side / 2);
   std::set<Cell> cells;
   std::vector<Cell> list;
   const auto inBox = [&](Cell c) {
