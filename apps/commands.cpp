@@ -44,34 +44,38 @@ AssemblyState loadState(const PlanningOptions& o) {
 }
 
 // "STEP:VALUE" of a repeatable flag.
-std::pair<std::size_t, std::string> parseStepSpec(const std::string& flag, const std::string& spec) {
+std::pair<std::size_t, std::string> parseStepSpec(const std::string& flag,
+                                                  const std::string& spec) {
   const std::size_t colon = spec.find(':');
   std::size_t step = 0;
   const char* end = spec.data() + (colon == std::string::npos ? spec.size() : colon);
   const auto [ptr, ec] = std::from_chars(spec.data(), end, step);
   if (colon == std::string::npos || colon == 0 || ec != std::errc() || ptr != end ||
       colon + 1 == spec.size()) {
-    throw Error(fmt::format("{} \"{}\": expected STEP:VALUE with STEP a placement count "
-                            "(e.g. 100:tower.xyz)",
-                            flag, spec));
+    throw Error(
+        fmt::format("{} \"{}\": expected STEP:VALUE with STEP a placement count "
+                    "(e.g. 100:tower.xyz)",
+                    flag, spec));
   }
   return {step, spec.substr(colon + 1)};
 }
 
 Json ratesJson(const AttachmentRates& r) {
-  return Json{{"name", r.name}, {"E1", r.expected[0]}, {"E2", r.expected[1]},
-              {"E3", r.expected[2]}};
+  return Json{
+      {"name", r.name}, {"E1", r.expected[0]}, {"E2", r.expected[1]}, {"E3", r.expected[2]}};
 }
 
 Json estimateJson(const TimeEstimate& e) {
   if (!e.valid) return nullptr;
-  return Json{{"expected", e.expected},   {"normal_low", e.normalLow},
-              {"normal_high", e.normalHigh}, {"gamma_low", e.gammaLow},
+  return Json{{"expected", e.expected},
+              {"normal_low", e.normalLow},
+              {"normal_high", e.normalHigh},
+              {"gamma_low", e.gammaLow},
               {"gamma_high", e.gammaHigh}};
 }
 
 Json candidateJson(const Candidate& c) {
-  return Json{{"x", c.cell.x},   {"y", c.cell.y},         {"z", c.cell.z},
+  return Json{{"x", c.cell.x},        {"y", c.cell.y},    {"z", c.cell.z},
               {"k", c.configuration}, {"count", c.count}, {"mean_cost", c.meanCost()}};
 }
 
@@ -142,9 +146,8 @@ int runAssemble(const AssembleOptions& options) {
 
   ProgressBar bar("assembling " + shapeName, cubes - initiallyBuilt, !options.quiet);
   const auto wallStart = std::chrono::steady_clock::now();
-  const AssemblyRun run = assembly.run([&](const AssemblyState& s) {
-    bar.update(s.assembled().size() - initiallyBuilt);
-  });
+  const AssemblyRun run = assembly.run(
+      [&](const AssemblyState& s) { bar.update(s.assembled().size() - initiallyBuilt); });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   bar.finish();
@@ -193,8 +196,11 @@ int runAssemble(const AssembleOptions& options) {
                                   {"mean_relative_error", coverage.meanRelativeError}};
   Json changesJson = Json::array();
   for (const ChangeOutcome& c : run.changes) {
-    changesJson.push_back({{"after_placements", c.atPlacement}, {"t", toSeconds(c.t)},
-                           {"kind", c.kind}, {"what", c.what}, {"accepted", c.accepted},
+    changesJson.push_back({{"after_placements", c.atPlacement},
+                           {"t", toSeconds(c.t)},
+                           {"kind", c.kind},
+                           {"what", c.what},
+                           {"accepted", c.accepted},
                            {"reason", c.reason}});
   }
   summary["changes"] = changesJson;
@@ -206,27 +212,28 @@ int runAssemble(const AssembleOptions& options) {
   writeFile(out / "stages.csv", stagesCsv(run));
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
-  fmt::print("swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "
-             "seed {}\n",
-             shapeName, cubes, o.planner.samples, o.planner.sites,
-             toString(o.planner.heuristic), rates.name, rates.expected[0], rates.expected[1],
-             rates.expected[2], o.seed);
-  fmt::print("{}: {} of {} cubes placed in {:.1f} s simulated ({:.3f} s per cube), {} stages, "
-             "{:.2f} s wall\n",
-             run.complete ? "complete" : "INCOMPLETE", initiallyBuilt + placed,
-             run.finalTargetCubes, total, placed > 0 ? total / static_cast<double>(placed) : 0.0,
-             run.stages.size(), wall);
+  fmt::print(
+      "swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "
+      "seed {}\n",
+      shapeName, cubes, o.planner.samples, o.planner.sites, toString(o.planner.heuristic),
+      rates.name, rates.expected[0], rates.expected[1], rates.expected[2], o.seed);
+  fmt::print(
+      "{}: {} of {} cubes placed in {:.1f} s simulated ({:.3f} s per cube), {} stages, "
+      "{:.2f} s wall\n",
+      run.complete ? "complete" : "INCOMPLETE", initiallyBuilt + placed, run.finalTargetCubes,
+      total, placed > 0 ? total / static_cast<double>(placed) : 0.0, run.stages.size(), wall);
   if (!run.stages.empty() && run.stages.front().estimate.valid) {
     const TimeEstimate& e = run.stages.front().estimate;
-    fmt::print("first-stage estimate: {:.1f} s (95% sampling {:.1f}-{:.1f}, arrivals {:.1f}-{:.1f}); "
-               "truth inside the arrival interval at {:.0f}% of stages\n",
-               e.expected, e.normalLow, e.normalHigh, e.gammaLow, e.gammaHigh,
-               100 * coverage.gamma);
+    fmt::print(
+        "first-stage estimate: {:.1f} s (95% sampling {:.1f}-{:.1f}, arrivals {:.1f}-{:.1f}); "
+        "truth inside the arrival interval at {:.0f}% of stages\n",
+        e.expected, e.normalLow, e.normalHigh, e.gammaLow, e.gammaHigh, 100 * coverage.gamma);
   }
   fmt::print("outputs: {}/{{placements.csv,stages.csv,summary.json}}\n", out.string());
   if (run.stuck) {
-    std::fprintf(stderr, "swarmbuild: dead state: the planner found no assembly sequence after "
-                         "%zu placements\n",
+    std::fprintf(stderr,
+                 "swarmbuild: dead state: the planner found no assembly sequence after "
+                 "%zu placements\n",
                  placed);
     return 3;
   }

@@ -21,7 +21,7 @@ struct PlanningOptions {
 struct AssembleOptions {
   PlanningOptions planning;
   std::string out = "out/assemble";
-  std::vector<std::string> retargets;  ///< "STEP:MAP"
+  std::vector<std::string> retargets;    ///< "STEP:MAP"
   std::vector<std::string> rateChanges;  ///< "STEP:RATES"
   bool quiet = false;
 };

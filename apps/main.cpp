@@ -2,8 +2,8 @@
 #include "apps/commands.hpp"
 #include "maps/error.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -14,8 +14,9 @@ namespace {
 using swarmbuild::PlanningOptions;
 
 void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
-  cmd.add_option("--shape", o.shape, "Target shape map: a file (.xyz .txt .csv .layers .vox "
-                                     ".binvox) or a built-in name (see `swarmbuild shapes`)")
+  cmd.add_option("--shape", o.shape,
+                 "Target shape map: a file (.xyz .txt .csv .layers .vox "
+                 ".binvox) or a built-in name (see `swarmbuild shapes`)")
       ->capture_default_str();
   cmd.add_option("--assembled", o.assembled,
                  "Shape map of the cubes already built (a subset of the target)");
@@ -38,8 +39,9 @@ void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmbuild: on-line assembly planning for stochastic and swarm construction "
-               "(Tolley & Lipson, IJRR 2011)"};
+  CLI::App app{
+      "swarmbuild: on-line assembly planning for stochastic and swarm construction "
+      "(Tolley & Lipson, IJRR 2011)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "swarmbuild " SWARMBUILD_VERSION);
 
@@ -56,8 +58,9 @@ int main(int argc, char** argv) {
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
-      "plan", "Plan one stage and print the candidates, the promoted sites and the estimate "
-              "as JSON");
+      "plan",
+      "Plan one stage and print the candidates, the promoted sites and the estimate "
+      "as JSON");
   addPlanningFlags(*planCmd, plan);
 
   std::string checkShape = "hand";

@@ -8,7 +8,8 @@
 namespace swarmbuild {
 
 ProgressBar::ProgressBar(std::string label, std::size_t total, bool enabled)
-    : label_(std::move(label)), total_(std::max<std::size_t>(total, 1)),
+    : label_(std::move(label)),
+      total_(std::max<std::size_t>(total, 1)),
       enabled_(enabled && isatty(STDERR_FILENO) != 0) {}
 
 ProgressBar::~ProgressBar() { finish(); }

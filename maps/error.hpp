@@ -21,7 +21,7 @@ class Error : public std::runtime_error {
 }  // namespace swarmbuild
 
 /// Always-on invariant check (also in Release builds).
-#define SWARMBUILD_DEMAND(condition, message)                                       \
-  do {                                                                              \
+#define SWARMBUILD_DEMAND(condition, message)                                                \
+  do {                                                                                       \
     if (!(condition)) ::swarmbuild::demandFailed(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

@@ -40,9 +40,10 @@ void validateAdmissible(const ShapeMap& map) {
   for (int a = 0; a < 3; ++a) {
     const int64_t extent = int64_t{hi[a]} - int64_t{lo[a]} + 1;
     if (extent > kMaxExtent) {
-      throw Error(fmt::format("{}: the map spans {} cells along {} (from {} to {}); at most {} "
-                              "are supported",
-                              map.source(), extent, "xyz"[a], lo[a], hi[a], kMaxExtent));
+      throw Error(
+          fmt::format("{}: the map spans {} cells along {} (from {} to {}); at most {} "
+                      "are supported",
+                      map.source(), extent, "xyz"[a], lo[a], hi[a], kMaxExtent));
     }
     box *= extent;
   }
@@ -51,9 +52,10 @@ void validateAdmissible(const ShapeMap& map) {
                             map.source(), box, kMaxBoxCells));
   }
   if (lo.z() != 0) {
-    throw Error(fmt::format("{}: no cube touches the ground (the lowest layer is z = {}, "
-                            "expected z = 0)",
-                            map.source(), lo.z()));
+    throw Error(
+        fmt::format("{}: no cube touches the ground (the lowest layer is z = {}, "
+                    "expected z = 0)",
+                    map.source(), lo.z()));
   }
 
   // Union-find over face adjacency; cubes at z == 0 join the ground (index n).

@@ -72,9 +72,10 @@ AssemblyState::AssemblyState(ShapeMap target, const std::vector<Cell>& assembled
   }
   for (const Cell& c : assembled_) {
     if (!grounded[layout_.index(c)]) {
-      throw Error(fmt::format("assembled cube {} is not connected to the ground through "
-                              "assembled cubes",
-                              toString(c)));
+      throw Error(
+          fmt::format("assembled cube {} is not connected to the ground through "
+                      "assembled cubes",
+                      toString(c)));
     }
   }
 }
@@ -133,8 +134,8 @@ void AssemblyState::place(Cell c) {
 void AssemblyState::setTarget(ShapeMap target) {
   for (const Cell& c : assembled_) {
     if (!target.contains(c)) {
-      throw Error(fmt::format("new target {}: the built cube {} is not part of it",
-                              target.source(), toString(c)));
+      throw Error(fmt::format("new target {}: the built cube {} is not part of it", target.source(),
+                              toString(c)));
     }
   }
   target_ = std::move(target);

@@ -26,18 +26,18 @@ AttachmentRates AttachmentRates::parse(std::string_view text) {
   if (text == "case2") return testCase(2);
   if (text == "case3") return testCase(3);
   const auto bad = [&](const std::string& why) {
-    return Error(fmt::format("--rates \"{}\": {}; expected experimental, case1, case2, case3 or "
-                             "three positive seconds E1,E2,E3 (e.g. 4.5,4,3.5)",
-                             text, why));
+    return Error(
+        fmt::format("--rates \"{}\": {}; expected experimental, case1, case2, case3 or "
+                    "three positive seconds E1,E2,E3 (e.g. 4.5,4,3.5)",
+                    text, why));
   };
   AttachmentRates r{"custom", {}};
   std::size_t start = 0;
   for (int k = 0; k < 3; ++k) {
     const std::size_t comma = text.find(',', start);
     if ((k < 2) != (comma != std::string_view::npos)) throw bad("not three comma-separated values");
-    const std::string_view field = text.substr(start, comma == std::string_view::npos
-                                                          ? std::string_view::npos
-                                                          : comma - start);
+    const std::string_view field = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     double value = 0;
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
     if (ec != std::errc() || end != field.data() + field.size() || field.empty()) {

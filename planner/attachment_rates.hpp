@@ -10,8 +10,8 @@ namespace swarmbuild {
 /// number of occupied face neighbours). A site of configuration k receives modules at rate
 /// 1 / E[k] (the paper's section 5).
 struct AttachmentRates {
-  std::string name;                   ///< "experimental", "case1".."case3" or "custom".
-  std::array<double, 3> expected{};   ///< E[1], E[2], E[3] in seconds, each > 0 and finite.
+  std::string name;                  ///< "experimental", "case1".."case3" or "custom".
+  std::array<double, 3> expected{};  ///< E[1], E[2], E[3] in seconds, each > 0 and finite.
 
   /// E[k] in seconds, k in {1, 2, 3}.
   double expectedTime(int k) const { return expected[static_cast<std::size_t>(k - 1)]; }

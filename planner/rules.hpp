@@ -41,8 +41,8 @@ class ConnectivityChecker {
 
  private:
   const GridLayout* layout_;
-  std::vector<uint32_t> stamp_;   // == epoch_ when visited in the current search
-  std::vector<uint8_t> owner_;    // which source reached a visited cell first
+  std::vector<uint32_t> stamp_;                // == epoch_ when visited in the current search
+  std::vector<uint8_t> owner_;                 // which source reached a visited cell first
   std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour
   uint32_t epoch_ = 0;
   uint64_t searched_ = 0;
@@ -50,7 +50,8 @@ class ConnectivityChecker {
 
 /// Marks, in `reachable` (size layout.size()), every empty cell connected to the exterior
 /// through empty cells of z >= 0 (face moves): where a module from the outside can get to.
-void computeReachable(const GridLayout& layout, const CellState* s, std::vector<uint8_t>& reachable);
+void computeReachable(const GridLayout& layout, const CellState* s,
+                      std::vector<uint8_t>& reachable);
 
 /// True if cell i is reachable from the exterior through empty cells (face moves), found by a
 /// breadth-first search from i that stops at the first exterior cell; O(cells visited). With

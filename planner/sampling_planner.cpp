@@ -26,8 +26,8 @@ SiteHeuristic parseSiteHeuristic(std::string_view text) {
   if (text == "quickest") return SiteHeuristic::kQuickest;
   if (text == "most") return SiteHeuristic::kMost;
   if (text == "random") return SiteHeuristic::kRandom;
-  throw Error(
-      fmt::format("--heuristic \"{}\": unknown heuristic; expected quickest, most or random", text));
+  throw Error(fmt::format(
+      "--heuristic \"{}\": unknown heuristic; expected quickest, most or random", text));
 }
 
 void PlannerConfig::validate() const {
@@ -72,8 +72,8 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) 
   for (auto& [cell, c] : found) out.candidates.push_back(c);
 
   std::vector<Candidate> ranked = out.candidates;
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(config_.sites),
-                                              ranked.size());
+  const std::size_t n =
+      std::min<std::size_t>(static_cast<std::size_t>(config_.sites), ranked.size());
   switch (config_.heuristic) {
     case SiteHeuristic::kQuickest:
       std::stable_sort(ranked.begin(), ranked.end(), [](const Candidate& a, const Candidate& b) {
@@ -107,13 +107,14 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) 
     pooledSquares += c.totalCostSquared - c.totalCost * c.meanCost();
     pooledDegrees += c.count - 1;
   }
-  const double pooledVariance = pooledDegrees > 0 ? std::max(0.0, pooledSquares / pooledDegrees) : 0;
+  const double pooledVariance =
+      pooledDegrees > 0 ? std::max(0.0, pooledSquares / pooledDegrees) : 0;
   std::vector<SiteCostStats> stats;
   for (const Candidate& c : out.sites) {
     const double variance =
-        c.count >= 2 ? std::max(0.0, (c.totalCostSquared - c.totalCost * c.meanCost()) /
-                                         (c.count - 1))
-                     : 0;
+        c.count >= 2
+            ? std::max(0.0, (c.totalCostSquared - c.totalCost * c.meanCost()) / (c.count - 1))
+            : 0;
     stats.push_back({c.count, c.meanCost(), variance});
   }
   out.estimate = estimateTimeRemaining(stats, state.remainingCount(), pooledVariance);

@@ -91,8 +91,7 @@ void SequenceGenerator::restore() {
   candidates_.clear();
 }
 
-SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates,
-                                         bool recordOrder) {
+SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates, bool recordOrder) {
   SequenceSample out;
   for (int32_t i : snapshot_->accessible()) {
     candidatePos_[i] = static_cast<int32_t>(candidates_.size());

@@ -22,11 +22,11 @@ enum class PlanStatus {
 /// One run of Algorithm 1: a random disassembly of what remains, read backwards.
 struct SequenceSample {
   PlanStatus status = PlanStatus::kStuck;
-  Cell first;              ///< The cube removed last = assembled first (valid if kOk).
+  Cell first;                  ///< The cube removed last = assembled first (valid if kOk).
   int firstConfiguration = 0;  ///< Its configuration k at assembly.
-  double cost = 0;         ///< Sum of E[k] over the sequence, seconds (valid if kOk).
-  int32_t steps = 0;       ///< Removals made (== cubes remaining if kOk).
-  std::vector<Cell> order; ///< Assembly order, if recorded (first() is order.front()).
+  double cost = 0;             ///< Sum of E[k] over the sequence, seconds (valid if kOk).
+  int32_t steps = 0;           ///< Removals made (== cubes remaining if kOk).
+  std::vector<Cell> order;     ///< Assembly order, if recorded (first() is order.front()).
 };
 
 /// Where every sample of one stage starts: the assembly state seen as a structure to take
@@ -71,10 +71,10 @@ class SequenceGenerator {
 
  private:
   bool accessible(int32_t i) const;
-  void offer(int32_t i);        // adds i to the candidates if it is accessible now
+  void offer(int32_t i);  // adds i to the candidates if it is accessible now
   void dropCandidate(int32_t i);
-  void afterRemoval(int32_t i); // updates reachability and candidates around i
-  void restore();               // back to the snapshot
+  void afterRemoval(int32_t i);  // updates reachability and candidates around i
+  void restore();                // back to the snapshot
 
   const StageSnapshot* snapshot_;
   const GridLayout* layout_;

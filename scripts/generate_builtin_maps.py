@@ -313,6 +313,28 @@ def build_shell() -> list[Cell]:
     return b.cubes
 
 
+# ---- vault ----------------------------------------------------------------------------------
+
+VAULT_X, VAULT_Y, VAULT_Z = (0, 6), (0, 6), (0, 4)  # outer box; the roof is z = 4
+
+
+def vault_walls_and_roof(b: Builder) -> None:
+    """Four walls and a roof, one cube thick, with no opening: once closed, nothing gets in."""
+    (x0, x1), (y0, y1), (_, z1) = VAULT_X, VAULT_Y, VAULT_Z
+    for x in range(x0, x1 + 1):
+        for y in range(y0, y1 + 1):
+            for z in range(0, z1 + 1):
+                if x in (x0, x1) or y in (y0, y1) or z == z1:
+                    b.cells([(x, y, z)])
+
+
+def build_vault() -> list[Cell]:
+    b = Builder()
+    vault_walls_and_roof(b)
+    b.box((3, 3), (3, 3), (0, 1))  # a short post in the middle, clear of walls and roof
+    return b.cubes
+
+
 # ---- protrusions ----------------------------------------------------------------------------
 
 PROTRUSION_HEIGHT = 30
@@ -375,6 +397,11 @@ SHAPES: tuple[ShapeSpec, ...] = (
               "and a free-standing pillar inside that touches no wall (an enclosed space "
               "whose inside is built through the door)",
               build_shell, (300, 800)),
+    ShapeSpec("vault",
+              "a closed box (walls and roof one cube thick, no opening) with a short post "
+              "inside: the post must be built while the inside can still be reached (the "
+              "hollow-shape rule)",
+              build_vault, (100, 200)),
     ShapeSpec("protrusions",
               "two tall thin towers joined only at their tops by a single cube (the worst "
               "case of a long search down both protrusions to remove the joining cube)",

@@ -46,9 +46,9 @@ void OnlineAssembly::applyChanges(std::size_t placed, SimTime now, AssemblyRun& 
           state_ = std::move(next);
           outcome.accepted = true;
         } else {
-          outcome.reason = fmt::format(
-              "no assembly sequence from the {} built cubes to {} in {} attempts", placed,
-              change.target->source(), kRetargetAttempts);
+          outcome.reason =
+              fmt::format("no assembly sequence from the {} built cubes to {} in {} attempts",
+                          placed, change.target->source(), kRetargetAttempts);
         }
       } catch (const Error& e) {
         outcome.reason = e.what();
@@ -74,7 +74,8 @@ AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>&
       run.complete = true;
       break;
     }
-    const StagePlan plan = planner_.plan(state_, deriveSeed(stageSeeds, static_cast<uint64_t>(stage)));
+    const StagePlan plan =
+        planner_.plan(state_, deriveSeed(stageSeeds, static_cast<uint64_t>(stage)));
     StageRecord record{stage,
                        now,
                        state_.remainingCount(),
@@ -96,8 +97,7 @@ AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>&
     const int k = state_.configuration(cell);
     state_.place(cell);
     ++run.configurationCounts[static_cast<std::size_t>(k - 1)];
-    run.placements.push_back(
-        {static_cast<int>(state_.assembled().size()), now, cell, k, stage});
+    run.placements.push_back({static_cast<int>(state_.assembled().size()), now, cell, k, stage});
     if (onStage) onStage(state_);
   }
   run.totalTime = now;

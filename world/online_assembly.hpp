@@ -28,16 +28,16 @@ struct ScheduledChange {
 struct ChangeOutcome {
   std::size_t atPlacement = 0;
   SimTime t = 0;
-  std::string kind;    ///< "target" or "rates".
-  std::string what;    ///< The new target's source or the rates' name.
+  std::string kind;  ///< "target" or "rates".
+  std::string what;  ///< The new target's source or the rates' name.
   bool accepted = false;
   std::string reason;  ///< Why a target was refused.
 };
 
 /// One placement of a run.
 struct PlacementRecord {
-  int step = 0;           ///< 1-based.
-  SimTime t = 0;          ///< When the cube arrived.
+  int step = 0;   ///< 1-based.
+  SimTime t = 0;  ///< When the cube arrived.
   Cell cell;
   int configuration = 0;  ///< k when it was placed.
   int stage = 0;          ///< The stage whose promoted sites it filled.
@@ -61,7 +61,7 @@ struct AssemblyRun {
   std::vector<StageRecord> stages;
   std::vector<ChangeOutcome> changes;
   bool complete = false;
-  bool stuck = false;   ///< Stopped because the planner found no sequence (a dead state).
+  bool stuck = false;  ///< Stopped because the planner found no sequence (a dead state).
   SimTime totalTime = 0;
   std::array<int, 3> configurationCounts{};  ///< Placements with k = 1, 2, 3.
   std::string finalTarget;                   ///< Source of the target in force at the end.
@@ -70,9 +70,9 @@ struct AssemblyRun {
 
 /// How often the truth fell inside the per-stage intervals (DESIGN.md: measured, not assumed).
 struct EstimateCoverage {
-  int stages = 0;          ///< Stages with a valid estimate.
-  double normal = 0;       ///< Fraction whose true remaining time is inside [normalLow, High].
-  double gamma = 0;        ///< The same for [gammaLow, gammaHigh].
+  int stages = 0;     ///< Stages with a valid estimate.
+  double normal = 0;  ///< Fraction whose true remaining time is inside [normalLow, High].
+  double gamma = 0;   ///< The same for [gammaLow, gammaHigh].
   double meanRelativeError = 0;  ///< Mean of |expected - truth| / truth.
 };
 

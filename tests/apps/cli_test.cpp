@@ -30,9 +30,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("swarmbuild_cli_" + std::string(::testing::UnitTest::GetInstance()
-                                                ->current_test_info()
-                                                ->name()));
+           ("swarmbuild_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -40,8 +39,8 @@ class CliTest : public ::testing::Test {
 
   Result run(const std::string& args) {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string(SWARMBUILD_BINARY) + " " + args + " >" +
-                                out.string() + " 2>" + err.string() + " </dev/null";
+    const std::string command = std::string(SWARMBUILD_BINARY) + " " + args + " >" + out.string() +
+                                " 2>" + err.string() + " </dev/null";
     const int status = std::system(command.c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -88,8 +87,10 @@ TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {
 
 TEST_F(CliTest, AssembleAcceptsOnlineChanges) {
   const fs::path small = write("small.xyz", "0 0 0\n1 0 0\n");
-  const Result r = run("assemble --shape " + small.string() + " --retarget 1:wall --rates-at "
-                       "5:case1 --out " + (dir_ / "o").string());
+  const Result r = run("assemble --shape " + small.string() +
+                       " --retarget 1:wall --rates-at "
+                       "5:case1 --out " +
+                       (dir_ / "o").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir_ / "o" / "summary.json"));
   EXPECT_EQ(summary["cubes"], 32);
@@ -104,8 +105,8 @@ TEST_F(CliTest, PlanPrintsCandidatesSitesAndEstimate) {
     for (int y = 0; y < 3; ++y) slab += std::to_string(x) + " " + std::to_string(y) + " 0\n";
   const fs::path target = write("slab.xyz", slab);
   const fs::path built = write("built.xyz", "0 0 0\n");
-  const Result r = run("plan --shape " + target.string() + " --assembled " + built.string() +
-                       " --sites 2");
+  const Result r =
+      run("plan --shape " + target.string() + " --assembled " + built.string() + " --sites 2");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto plan = nlohmann::json::parse(r.out);
   EXPECT_EQ(plan["status"], "ok");

@@ -50,7 +50,8 @@ TEST(RulesTest, FourNeighboursNeverInsertable) {
 }
 
 TEST(RulesTest, ThreeNeighboursOnDistinctAxesAreInsertable) {
-  const Grid dut({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
+  const Grid dut(
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
   // The top corner of a 2x2x2 block touches one cube along each axis: k = 3, insertable. A
   // bottom corner also has the ground under it: k = 4, not insertable.
   EXPECT_TRUE(isInsertable(dut.layout, dut.states.data(), dut.at({1, 1, 1})));

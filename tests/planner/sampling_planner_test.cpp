@@ -5,8 +5,8 @@
 #include "maps/error.hpp"
 #include "planner/time_estimate.hpp"
 
-#include <boost/math/distributions/gamma.hpp>
 #include <gtest/gtest.h>
+#include <boost/math/distributions/gamma.hpp>
 
 #include <cmath>
 #include <set>
@@ -140,7 +140,8 @@ TEST(AttachmentRatesTest, ParsesNamesAndNumbers) {
   EXPECT_EQ(AttachmentRates::parse("case2").expected, (std::array<double, 3>{1, 100, 1}));
   EXPECT_EQ(AttachmentRates::parse("2.5,3,0.5").expected, (std::array<double, 3>{2.5, 3, 0.5}));
   EXPECT_EQ(AttachmentRates::parse("experimental").name, "experimental");
-  for (const char* bad : {"", "fast", "1,2", "1,2,3,4", "1,-2,3", "1,x,3", "1,,3", "0,1,1", "1,2,inf"}) {
+  for (const char* bad :
+       {"", "fast", "1,2", "1,2,3,4", "1,-2,3", "1,x,3", "1,,3", "0,1,1", "1,2,inf"}) {
     SCOPED_TRACE(bad);
     EXPECT_THROW(AttachmentRates::parse(bad), Error);
   }

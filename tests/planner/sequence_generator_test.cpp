@@ -6,8 +6,8 @@
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <gtest/gtest.h>
+#include <boost/math/distributions/chi_squared.hpp>
 
 #include <map>
 #include <set>
@@ -46,7 +46,8 @@ TEST(SequenceGeneratorTest, SequencesAreLegalOnRandomShapesAndPartialStates) {
     ASSERT_EQ(full.status, PlanStatus::kOk) << "trial " << trial;
     ASSERT_EQ(countIllegal(target, {}, full.order), 0) << "trial " << trial;
     const std::size_t prefix = rng.uniformBelow(full.order.size());
-    const std::vector<Cell> built(full.order.begin(), full.order.begin() + static_cast<long>(prefix));
+    const std::vector<Cell> built(full.order.begin(),
+                                  full.order.begin() + static_cast<long>(prefix));
     AssemblyState state(target, built);
     StageSnapshot snapshot(state);
     SequenceGenerator dut(snapshot);
@@ -135,8 +136,16 @@ std::vector<DistributionCase> distributionCases() {
        {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {2, 1, 1}, {1, 1, 1}, {0, 1, 1}, {0, 0, 1}},
        {}},
       {"partial_ring",
-       {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0},
-        {1, 0, 1}, {0, 0, 1}},
+       {{0, 0, 0},
+        {1, 0, 0},
+        {2, 0, 0},
+        {0, 1, 0},
+        {2, 1, 0},
+        {0, 2, 0},
+        {1, 2, 0},
+        {2, 2, 0},
+        {1, 0, 1},
+        {0, 0, 1}},
        {{0, 0, 0}, {1, 0, 0}}},
   };
   // Random shapes in a small box, partly built along a sampled sequence, 11 cubes left.

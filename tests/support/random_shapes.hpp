@@ -24,8 +24,8 @@ inline ShapeMap randomShape(Rng& rng, int cubes, int side, const std::string& na
     Cell c;
     // One time in five start a new footing on the ground; otherwise grow from a cube.
     if (list.empty() || rng.uniformBelow(5) == 0) {
-      c = {static_cast<int32_t>(rng.uniformBelow(side)), static_cast<int32_t>(rng.uniformBelow(side)),
-           0};
+      c = {static_cast<int32_t>(rng.uniformBelow(side)),
+           static_cast<int32_t>(rng.uniformBelow(side)), 0};
     } else {
       c = list[rng.uniformBelow(list.size())] + kFaceOffsets[rng.uniformBelow(6)];
     }

@@ -28,7 +28,8 @@ inline int occupiedFaces(const CellSet& present, Cell c) {
 
 inline bool insertable(const CellSet& present, Cell c) {
   for (int a = 0; a < 3; ++a) {
-    if (occupied(present, c + kFaceOffsets[2 * a]) && occupied(present, c + kFaceOffsets[2 * a + 1]))
+    if (occupied(present, c + kFaceOffsets[2 * a]) &&
+        occupied(present, c + kFaceOffsets[2 * a + 1]))
       return false;
   }
   return true;

@@ -6,8 +6,8 @@
 #include "tests/support/reference_rules.hpp"
 #include "world/arrival_model.hpp"
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <gtest/gtest.h>
+#include <boost/math/distributions/chi_squared.hpp>
 
 #include <cmath>
 #include <map>
