@@ -12,6 +12,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SWARMBUILD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWARMBUILD_BUILD_BENCHMARKS "Build the Google Benchmark targets (bench/)" ON)
 option(SWARMBUILD_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(SWARMBUILD_WERROR "Treat compiler warnings as errors" OFF)
 
@@ -63,4 +64,8 @@ add_subdirectory(apps)
 if(SWARMBUILD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SWARMBUILD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
 endif()

@@ -34,6 +34,9 @@ void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
                  "case2, case3 or E1,E2,E3 in seconds")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "Master seed of the run")->capture_default_str();
+  cmd.add_option("--threads", o.planner.threads,
+                 "Sampling threads (0: one per core); results do not depend on it")
+      ->capture_default_str();
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ add_library(swarmbuild_maps
   error.cpp
   shape_map.cpp
   shape_io.cpp
+  shape_generators.cpp
   builtin_shapes.cpp
   ${SWARMBUILD_BUILTIN_CPP})
 add_library(swarmbuild::maps ALIAS swarmbuild_maps)

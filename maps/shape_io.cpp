@@ -2,6 +2,7 @@
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
+#include "maps/shape_generators.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -850,12 +851,20 @@ ShapeMap readShapeFile(const std::string& path) {
 
 ShapeMap loadShape(const std::string& mapOrName) {
   std::error_code ec;
-  if (std::filesystem::exists(mapOrName, ec)) return readShapeFile(mapOrName);
+  // A regular file wins; a directory that happens to have a built-in's name does not.
+  if (std::filesystem::is_regular_file(mapOrName, ec)) return readShapeFile(mapOrName);
   if (const BuiltinShape* shape = findBuiltinShape(mapOrName)) return loadBuiltinShape(*shape);
+  if (std::optional<ShapeMap> generated = generateShape(mapOrName)) {
+    validateAdmissible(*generated);
+    return std::move(*generated);
+  }
+  if (std::filesystem::exists(mapOrName, ec)) return readShapeFile(mapOrName);
   std::vector<std::string_view> names;
   for (const BuiltinShape& s : builtinShapes()) names.push_back(s.name);
-  throw Error(fmt::format("{}: no such file, and not a built-in shape (built-ins: {})", mapOrName,
-                          fmt::join(names, ", ")));
+  throw Error(
+      fmt::format("{}: no such file, and not a built-in shape (built-ins: {}; "
+                  "generated: pyramid:BASE, sponge:LEVEL)",
+                  mapOrName, fmt::join(names, ", ")));
 }
 
 }  // namespace swarmbuild

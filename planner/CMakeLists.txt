@@ -7,7 +7,9 @@ add_library(swarmbuild_planner
   rules.cpp
   sampling_planner.cpp
   sequence_generator.cpp
-  time_estimate.cpp)
+  time_estimate.cpp
+  worker_pool.cpp)
 add_library(swarmbuild::planner ALIAS swarmbuild_planner)
-target_link_libraries(swarmbuild_planner PUBLIC swarmbuild::maps PRIVATE fmt::fmt Boost::headers)
+target_link_libraries(swarmbuild_planner PUBLIC swarmbuild::maps Threads::Threads
+                                         PRIVATE fmt::fmt Boost::headers)
 swarmbuild_warnings(swarmbuild_planner)

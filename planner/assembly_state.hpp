@@ -4,6 +4,7 @@
 #include "planner/lattice_grid.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -52,6 +53,17 @@ class AssemblyState {
   /// check first.
   void place(Cell c);
 
+  /// Empty cells a module from outside can reach when the whole target stands (1 = reachable),
+  /// over layout(): where every disassembly starts. Placing cubes does not change it.
+  const std::vector<uint8_t>& targetReachable() const { return targetReachable_; }
+  /// Target cells (flat indices, in target order) that could be placed last onto the whole
+  /// target: insertable and next to a reachable cell. Placing cubes does not change it.
+  const std::vector<int32_t>& targetAccessible() const { return targetAccessible_; }
+
+  /// occupiedFaceMask of every grid cell with the whole target standing (0 outside the box).
+  /// Placing cubes does not change it.
+  const std::vector<uint8_t>& targetFaceMasks() const { return targetFaceMasks_; }
+
   /// Replaces the target, keeping what is built. Throws Error naming a built cube that is not
   /// in `target`. Whether the new target can still be completed is the planner's question
   /// (findCompletion).
@@ -64,6 +76,9 @@ class AssemblyState {
   GridLayout layout_;
   std::vector<CellState> states_;
   std::vector<Cell> assembled_;
+  std::vector<uint8_t> targetReachable_;
+  std::vector<int32_t> targetAccessible_;
+  std::vector<uint8_t> targetFaceMasks_;
 };
 
 }  // namespace swarmbuild

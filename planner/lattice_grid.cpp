@@ -20,6 +20,7 @@ GridLayout::GridLayout(const Eigen::AlignedBox3i& box) : box_(box) {
     const Cell o = kFaceOffsets[d];
     faceStride_[d] = stride(o.x, o.y, o.z);
   }
+  for (int p = 0; p < 27; ++p) neighbourhood_[p] = stride(p % 3 - 1, (p / 3) % 3 - 1, p / 9 - 1);
   exterior_.assign(size_, 0);
   for (int32_t i = 0; i < size_; ++i) {
     const Cell c = cell(i);

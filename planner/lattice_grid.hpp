@@ -50,6 +50,9 @@ class GridLayout {
   const std::array<int32_t, 6>& faceStrides() const { return faceStride_; }
   /// Offset of neighbour (dx, dy, dz), each in {-1, 0, 1}.
   int32_t stride(int dx, int dy, int dz) const { return dx + nx_ * (dy + ny_ * dz); }
+  /// Offsets of the 3x3x3 neighbourhood, position p = (dx+1) + 3 (dy+1) + 9 (dz+1); p = 13 is
+  /// the cell itself.
+  const std::array<int32_t, 27>& neighbourhood() const { return neighbourhood_; }
   /// True for a margin cell (exterior; z >= 0 outside the box).
   bool isExterior(int32_t i) const { return exterior_[i] != 0; }
   const Eigen::AlignedBox3i& box() const { return box_; }
@@ -59,6 +62,7 @@ class GridLayout {
   Cell origin_;
   int32_t nx_ = 0, ny_ = 0, nz_ = 0, size_ = 0;
   std::array<int32_t, 6> faceStride_{};
+  std::array<int32_t, 27> neighbourhood_{};
   std::vector<uint8_t> exterior_;
 };
 

@@ -5,9 +5,17 @@
 #include <algorithm>
 #include <array>
 #include <deque>
+#include <limits>
 #include <unordered_set>
 
 namespace swarmbuild {
+
+uint8_t occupiedFaceMask(const GridLayout& layout, const CellState* s, int32_t i) {
+  unsigned mask = 0;
+  for (int d = 0; d < 6; ++d)
+    mask |= static_cast<unsigned>(isOccupied(s[i + layout.faceStride(d)])) << d;
+  return static_cast<uint8_t>(mask);
+}
 
 int occupiedFaces(const GridLayout& layout, const CellState* s, int32_t i) {
   int k = 0;
@@ -26,6 +34,9 @@ bool isInsertable(const GridLayout& layout, const CellState* s, int32_t i) {
 }
 
 namespace {
+
+constexpr uint32_t kMaxEpoch = 1u << 29;
+constexpr int kBlocked = 7;  // owner of the cell being removed
 
 // Positions in the 3x3x3 neighbourhood are p = (dx+1) + 3 (dy+1) + 9 (dz+1); 13 is the centre.
 constexpr int kCentre = 13;
@@ -60,14 +71,35 @@ constexpr LocalTables kLocal = makeLocalTables();
 }  // namespace
 
 bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i) {
-  uint32_t occupied = 0;
-  for (int dz = -1, p = 0; dz <= 1; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx, ++p) {
-        if (p != kCentre && isOccupied(s[i + layout.stride(dx, dy, dz)])) occupied |= 1u << p;
+  return removalIsLocallySafe(layout, s, i, occupiedFaceMask(layout, s, i));
+}
+
+bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
+                          uint8_t faceMask) {
+  // Fast path: few occupied face neighbours on distinct axes (always so for an insertable
+  // cube), pairwise joined through the cell diagonal to both, need no further look.
+  const std::array<int32_t, 6>& face = layout.faceStrides();
+  int dirs[6];
+  int m = 0;
+  for (int d = 0; d < 6; ++d) {
+    if (faceMask >> d & 1) dirs[m++] = d;
+  }
+  if (m <= 1) return true;
+  if (m <= 3 && isInsertableMask(faceMask)) {
+    int joins = 0;
+    for (int a = 0; a < m; ++a) {
+      for (int b = a + 1; b < m; ++b) {
+        joins += isOccupied(s[i + face[dirs[a]] + face[dirs[b]]]) ? 1 : 0;
       }
     }
+    if (joins >= m - 1) return true;  // m - 1 of the pairs joined span all m neighbours
   }
+  uint32_t occupied = 0;
+  const std::array<int32_t, 27>& offsets = layout.neighbourhood();
+  for (int p = 0; p < 27; ++p) {
+    occupied |= static_cast<uint32_t>(isOccupied(s[i + offsets[p]])) << p;
+  }
+  occupied &= ~(1u << kCentre);
   const uint32_t faces = occupied & kLocal.centreFaces;
   if ((faces & (faces - 1)) == 0) return true;  // zero or one neighbour: nothing to split
   uint32_t reached = faces & (~faces + 1);      // start from the lowest face neighbour
@@ -85,27 +117,32 @@ bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t 
 }
 
 ConnectivityChecker::ConnectivityChecker(const GridLayout& layout)
-    : layout_(&layout), stamp_(layout.size(), 0), owner_(layout.size(), 0) {}
+    : layout_(&layout), mark_(layout.size(), 0) {}
 
-bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
-  if (removalIsLocallySafe(*layout_, s, i)) return true;
+bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
+                                                int32_t* cutRemaining) {
+  return removalKeepsConnected(s, i, occupiedFaceMask(*layout_, s, i), cutRemaining);
+}
+
+bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i, uint8_t faceMask,
+                                                int32_t* cutRemaining) {
+  if (removalIsLocallySafe(*layout_, s, i, faceMask)) return true;
 
   // Sources: the cube neighbours of i. The ground is one more part that every cube at z == 0
   // touches; it never needs searching, it is only met.
-  if (++epoch_ == 0) {  // wrapped: clear the stamps once every 2^32 searches
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+  if (++epoch_ == kMaxEpoch) {  // wrapped: clear the marks once every 2^29 searches
+    std::fill(mark_.begin(), mark_.end(), 0);
     epoch_ = 1;
   }
-  stamp_[i] = epoch_;  // the removed cube blocks every path
-  owner_[i] = 0xFF;
+  const uint32_t visited = epoch_ << 3;  // marks of this search: visited | owner
+  mark_[i] = visited | kBlocked;         // the removed cube blocks every path
   int sources = 0;
   for (int32_t d : layout_->faceStrides()) {
     const int32_t n = i + d;
     if (!isCube(s[n])) continue;
     queue_[sources].clear();
     queue_[sources].push_back(n);
-    stamp_[n] = epoch_;
-    owner_[n] = static_cast<uint8_t>(sources);
+    mark_[n] = visited | static_cast<uint32_t>(sources);
     ++sources;
   }
   const bool onGround = s[i + layout_->faceStride(5)] == CellState::kGround;
@@ -126,12 +163,28 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
     }
     return true;
   };
-  auto unite = [&](int a, int b) { parent[find(a)] = find(b); };
+  // Returns true when a and b were in different parts.
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent[a] = b;
+    return true;
+  };
 
   std::array<std::size_t, 6> head = {0, 0, 0, 0, 0, 0};
+  std::array<int32_t, 6> fixedSeen = {0, 0, 0, 0, 0, 0};
+  for (int src = 0; src < sources; ++src) {
+    fixedSeen[src] = s[queue_[src][0]] == CellState::kFixed ? 1 : 0;
+  }
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
-  // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case).
-  while (!joined()) {
+  // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case). The
+  // joined and exhausted tests run only when a merge or an empty queue can change them.
+  bool merged = true;
+  while (true) {
+    if (merged && joined()) return true;
+    merged = false;
+    bool drained = false;
     for (int src = 0; src < sources; ++src) {
       if (head[src] == queue_[src].size()) continue;
       const int32_t c = queue_[src][head[src]++];
@@ -140,18 +193,23 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
         const int32_t n = c + d;
         const CellState st = s[n];
         if (st == CellState::kGround) {
-          unite(src, kGround);
+          merged |= unite(src, kGround);
         } else if (isCube(st)) {
-          if (stamp_[n] != epoch_) {
-            stamp_[n] = epoch_;
-            owner_[n] = static_cast<uint8_t>(src);
+          const uint32_t mark = mark_[n];
+          if ((mark & ~7u) != visited) {
+            mark_[n] = visited | static_cast<uint32_t>(src);
             queue_[src].push_back(n);
-          } else if (owner_[n] != 0xFF) {
-            unite(src, owner_[n]);
+            fixedSeen[src] += st == CellState::kFixed ? 1 : 0;
+          } else if (const int owner = static_cast<int>(mark & 7u);
+                     owner != src && owner != kBlocked) {
+            merged |= unite(src, owner);
           }
         }
       }
+      drained |= head[src] == queue_[src].size();
     }
+    if (!drained) continue;
+    if (merged && joined()) return true;
     // A part none of whose searches can grow has been explored whole: unless it met the
     // ground, it is cut off from it (and, not being joined, from the other parts).
     for (int src = 0; src < sources; ++src) {
@@ -161,10 +219,23 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i) {
       for (int other = 0; other < sources; ++other) {
         if (find(other) == root && head[other] < queue_[other].size()) alive = true;
       }
-      if (!alive) return false;
+      if (!alive) {
+        if (cutRemaining) {
+          // The cut-off part: every cell its searches visited. Its remaining cubes must all go
+          // before i can be removed; with a fixed cube in it, never.
+          int64_t cubes = 0, fixed = 0;
+          for (int other = 0; other < sources; ++other) {
+            if (find(other) != root) continue;
+            cubes += static_cast<int64_t>(queue_[other].size());
+            fixed += fixedSeen[other];
+          }
+          *cutRemaining =
+              fixed > 0 ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
+        }
+        return false;
+      }
     }
   }
-  return true;
 }
 
 void computeReachable(const GridLayout& layout, const CellState* s,

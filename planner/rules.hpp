@@ -12,6 +12,16 @@ namespace swarmbuild {
 /// cell by flat index `i` of a cell inside the layout's box; they read `s` (size layout.size()).
 /// Allocation-free and thread compatible (no shared state).
 
+/// Bit d set when face neighbour d (kFaceOffsets order) is occupied (cube or ground).
+uint8_t occupiedFaceMask(const GridLayout& layout, const CellState* s, int32_t i);
+/// Insertable, from a face mask: no axis with both ends occupied.
+constexpr bool isInsertableMask(uint8_t mask) { return (mask & (mask >> 1) & 0x15) == 0; }
+/// Number of occupied faces in a face mask.
+constexpr int faceCount(uint8_t mask) {
+  return (mask & 1) + (mask >> 1 & 1) + (mask >> 2 & 1) + (mask >> 3 & 1) + (mask >> 4 & 1) +
+         (mask >> 5 & 1);
+}
+
 /// Number of occupied face neighbours (cubes or ground): a site's configuration k.
 int occupiedFaces(const GridLayout& layout, const CellState* s, int32_t i);
 
@@ -23,6 +33,9 @@ bool isInsertable(const GridLayout& layout, const CellState* s, int32_t i);
 /// face neighbours are connected to each other through occupied cells of its 3x3x3
 /// neighbourhood, without i. False means "unknown", not "disconnects".
 bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i);
+/// The same with i's face mask (occupiedFaceMask) already known.
+bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
+                          uint8_t faceMask);
 
 /// Exact test whether removing the cube at i keeps every other cube connected to the ground.
 /// Tries removalIsLocallySafe first, then searches from all occupied neighbours at once, in
@@ -33,16 +46,21 @@ class ConnectivityChecker {
   explicit ConnectivityChecker(const GridLayout& layout);
 
   /// True if the cube at i can be removed without disconnecting any cube from the ground.
-  /// Precondition: every cube in `s` is connected to the ground.
-  bool removalKeepsConnected(const CellState* s, int32_t i);
+  /// Precondition: every cube in `s` is connected to the ground. When false and `cutRemaining`
+  /// is set, it receives the number of cubes in a part that removing i would cut off (INT32_MAX
+  /// if that part holds a fixed cube). That part stays hanging on i alone until all its cubes
+  /// are gone (removals never add connections), so i cannot become removable sooner.
+  bool removalKeepsConnected(const CellState* s, int32_t i, int32_t* cutRemaining = nullptr);
+  /// The same with i's face mask (occupiedFaceMask) already known.
+  bool removalKeepsConnected(const CellState* s, int32_t i, uint8_t faceMask,
+                             int32_t* cutRemaining);
 
   /// Cells expanded by global searches so far (a cost counter for benchmarks).
   uint64_t searchedCells() const { return searched_; }
 
  private:
   const GridLayout* layout_;
-  std::vector<uint32_t> stamp_;                // == epoch_ when visited in the current search
-  std::vector<uint8_t> owner_;                 // which source reached a visited cell first
+  std::vector<uint32_t> mark_;  // epoch_ * 8 + the source that reached the cell first
   std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour
   uint32_t epoch_ = 0;
   uint64_t searched_ = 0;

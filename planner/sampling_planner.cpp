@@ -2,13 +2,18 @@
 
 #include "maps/error.hpp"
 #include "planner/random.hpp"
+#include "planner/worker_pool.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <map>
+#include <thread>
 
 namespace swarmbuild {
+namespace {
+constexpr int kMaxThreads = 256;
+}  // namespace
 
 std::string_view toString(SiteHeuristic h) {
   switch (h) {
@@ -33,11 +38,43 @@ SiteHeuristic parseSiteHeuristic(std::string_view text) {
 void PlannerConfig::validate() const {
   if (samples < 1) throw Error(fmt::format("--samples {}: expected at least 1 sample", samples));
   if (sites < 1) throw Error(fmt::format("--sites {}: expected at least 1 site", sites));
+  if (threads < 0 || threads > kMaxThreads) {
+    throw Error(fmt::format("--threads {}: expected 0 (one per core) to {}", threads, kMaxThreads));
+  }
 }
+
+// One generator per thread, kept across stages so that their buffers are reused.
+struct SamplingPlanner::Workspace {
+  explicit Workspace(int threads) : pool(threads), generators(static_cast<std::size_t>(threads)) {}
+  WorkerPool pool;
+  std::vector<std::unique_ptr<SequenceGenerator>> generators;
+  uint64_t samples = 0;  // drawn so far
+};
 
 SamplingPlanner::SamplingPlanner(PlannerConfig config, AttachmentRates rates)
     : config_(config), rates_(std::move(rates)) {
   config_.validate();
+  int threads = config_.threads;
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, config_.samples);
+  workspace_ = std::make_unique<Workspace>(threads);
+}
+
+SamplingPlanner::~SamplingPlanner() = default;
+SamplingPlanner::SamplingPlanner(SamplingPlanner&&) noexcept = default;
+SamplingPlanner& SamplingPlanner::operator=(SamplingPlanner&&) noexcept = default;
+
+int SamplingPlanner::threads() const { return workspace_->pool.threads(); }
+
+PlannerStatistics SamplingPlanner::statistics() const {
+  PlannerStatistics total;
+  total.samples = workspace_->samples;
+  for (const auto& g : workspace_->generators) {
+    if (!g) continue;
+    total.removals += g->removals();
+    total.searchedCells += g->searchedCells();
+  }
+  return total;
 }
 
 StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) const {
@@ -48,12 +85,25 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) 
     return out;
   }
   const StageSnapshot snapshot(state);
-  SequenceGenerator generator(snapshot);
+  Workspace& ws = *workspace_;
+  for (auto& g : ws.generators) {
+    if (!g) {
+      g = std::make_unique<SequenceGenerator>(snapshot);
+    } else {
+      g->reset(snapshot);
+    }
+  }
+  std::vector<SequenceSample> samples(static_cast<std::size_t>(config_.samples));
+  ws.pool.run(config_.samples, [&](int worker, int j) {
+    Rng rng(deriveSeed(stageSeed, static_cast<uint64_t>(j)));
+    samples[static_cast<std::size_t>(j)] =
+        ws.generators[static_cast<std::size_t>(worker)]->sample(rng, rates_);
+  });
+  ws.samples += static_cast<uint64_t>(config_.samples);
+
   // Keyed by cell so that the candidates come out in cell order, whatever the sample order.
   std::map<Cell, Candidate> found;
-  for (int j = 0; j < config_.samples; ++j) {
-    Rng rng(deriveSeed(stageSeed, static_cast<uint64_t>(j)));
-    const SequenceSample s = generator.sample(rng, rates_);
+  for (const SequenceSample& s : samples) {
     if (s.status != PlanStatus::kOk) {
       ++out.failedSamples;
       continue;

@@ -7,6 +7,7 @@
 #include "planner/time_estimate.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,9 @@ struct PlannerConfig {
   int samples = 40;  ///< S: Algorithm 1 runs per stage, >= 1.
   int sites = 4;     ///< N: promotion sites chosen per stage, >= 1.
   SiteHeuristic heuristic = SiteHeuristic::kQuickest;
+  /// Threads that sample in parallel, the caller included; 0: one per core. The results do
+  /// not depend on it.
+  int threads = 0;
 
   /// Throws Error naming the flag and value when out of range.
   void validate() const;
@@ -54,13 +58,26 @@ struct StagePlan {
   TimeEstimate estimate;
 };
 
+/// Work counters of a planner, summed over its stages (for benchmarks and reports).
+struct PlannerStatistics {
+  uint64_t samples = 0;
+  uint64_t removals = 0;       ///< Algorithm 1 removal steps.
+  uint64_t searchedCells = 0;  ///< Cells expanded by global connectivity searches.
+};
+
 /// Algorithm 2, the parallel stochastic assembly planner: S runs of Algorithm 1 from the
-/// current state, counted per start cell, then N sites by the heuristic. Stateless between
-/// stages, so a new target or new rates take effect at the next call. Deterministic for a
-/// seed: sample j of a stage draws from the stream deriveSeed(stageSeed, j).
+/// current state, counted per start cell, then N sites by the heuristic. Holds no planning
+/// state between stages (only reusable scratch space and worker threads), so a new target or
+/// new rates take effect at the next call. Deterministic for a seed, whatever the number of
+/// threads: sample j of a stage draws from the stream deriveSeed(stageSeed, j), and samples
+/// are combined in the order of j. Movable, not copyable; plan() must not be called from two
+/// threads at once.
 class SamplingPlanner {
  public:
   SamplingPlanner(PlannerConfig config, AttachmentRates rates);
+  ~SamplingPlanner();
+  SamplingPlanner(SamplingPlanner&&) noexcept;
+  SamplingPlanner& operator=(SamplingPlanner&&) noexcept;
 
   const PlannerConfig& config() const { return config_; }
   const AttachmentRates& rates() const { return rates_; }
@@ -70,9 +87,15 @@ class SamplingPlanner {
   /// (a dead state: must never happen on a state the planner itself led to).
   StagePlan plan(const AssemblyState& state, uint64_t stageSeed) const;
 
+  /// Threads plan() samples with.
+  int threads() const;
+  PlannerStatistics statistics() const;
+
  private:
+  struct Workspace;
   PlannerConfig config_;
   AttachmentRates rates_;
+  std::unique_ptr<Workspace> workspace_;  // scratch space and threads; not planning state
 };
 
 /// Looks for one way to complete `state`: up to `attempts` runs of Algorithm 1. Returns the

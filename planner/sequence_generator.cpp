@@ -2,49 +2,51 @@
 
 #include "maps/error.hpp"
 
+#include <algorithm>
+#include <cassert>
+#include <limits>
 #include <utility>
 
 namespace swarmbuild {
 
 StageSnapshot::StageSnapshot(const AssemblyState& state)
-    : layout_(state.layout()), states_(state.states()) {
-  computeReachable(layout_, states_.data(), reachable_);
-  for (const Cell& c : state.target().cells()) {
-    const int32_t i = layout_.index(c);
-    if (states_[i] != CellState::kRemaining) continue;
-    ++remaining_;
-    if (!isInsertable(layout_, states_.data(), i)) continue;
-    for (int32_t d : layout_.faceStrides()) {
-      if (reachable_[i + d]) {
-        accessible_.push_back(i);
-        break;
-      }
-    }
+    : layout_(&state.layout()),
+      states_(&state.states()),
+      reachable_(&state.targetReachable()),
+      faceMasks_(&state.targetFaceMasks()) {
+  remaining_ = static_cast<int32_t>(state.remainingCount());
+  for (int32_t i : state.targetAccessible()) {
+    if ((*states_)[i] == CellState::kRemaining) accessible_.push_back(i);
   }
 }
+
+SequenceGenerator::SequenceGenerator(const GridLayout& layout)
+    : layout_(layout),
+      states_(layout.size(), CellState::kEmpty),
+      reachable_(layout.size(), 0),
+      candidatePos_(layout.size(), -1),
+      retestAt_(layout.size(), 0),
+      connectivity_(layout_) {}
 
 SequenceGenerator::SequenceGenerator(const StageSnapshot& snapshot)
-    : snapshot_(&snapshot),
-      layout_(&snapshot.layout()),
-      states_(snapshot.states()),
-      reachable_(snapshot.reachable()),
-      candidatePos_(snapshot.layout().size(), -1),
-      connectivity_(snapshot.layout()) {}
-
-bool SequenceGenerator::accessible(int32_t i) const {
-  if (states_[i] != CellState::kRemaining || !isInsertable(*layout_, states_.data(), i)) {
-    return false;
-  }
-  for (int32_t d : layout_->faceStrides()) {
-    if (reachable_[i + d]) return true;
-  }
-  return false;
+    : SequenceGenerator(snapshot.layout()) {
+  reset(snapshot);
 }
 
-void SequenceGenerator::offer(int32_t i) {
-  if (candidatePos_[i] >= 0 || !accessible(i)) return;
-  candidatePos_[i] = static_cast<int32_t>(candidates_.size());
-  candidates_.push_back(i);
+void SequenceGenerator::reset(const StageSnapshot& snapshot) {
+  const Eigen::AlignedBox3i& box = snapshot.layout().box();
+  if (box.min() != layout_.box().min() || box.max() != layout_.box().max()) {
+    // A new target: a new grid. The checker keeps pointing at layout_, which is reassigned in
+    // place; only its buffers need resizing.
+    layout_ = snapshot.layout();
+    candidatePos_.assign(layout_.size(), -1);
+    retestAt_.assign(layout_.size(), 0);
+    connectivity_ = ConnectivityChecker(layout_);
+  }
+  states_ = snapshot.states();
+  reachable_ = snapshot.reachable();
+  faceMasks_ = snapshot.faceMasks();
+  snapshot_ = &snapshot;
 }
 
 void SequenceGenerator::dropCandidate(int32_t i) {
@@ -58,22 +60,26 @@ void SequenceGenerator::dropCandidate(int32_t i) {
 
 void SequenceGenerator::afterRemoval(int32_t i) {
   // Removing a cube only frees space: insertability of its neighbours and reachability can
-  // only grow, so candidates are only ever added here.
-  // A candidate always touches a reachable cell, so its cell joins the reachable space and
-  // may open a cavity behind it.
-  bool touchesReachable = false;
-  for (int32_t d : layout_->faceStrides()) touchesReachable |= reachable_[i + d] != 0;
-  SWARMBUILD_DEMAND(touchesReachable, "a removed cube touches the reachable space");
+  // only grow, so candidates are only ever added here. A removed cube was accessible, so it
+  // touched the reachable space: its cell joins it and may open a cavity behind it. Every
+  // remaining cube next to a newly reachable cell is reachable, so only its insertability
+  // decides whether it is a candidate.
+  assert(std::any_of(layout_.faceStrides().begin(), layout_.faceStrides().end(),
+                     [&](int32_t d) { return reachable_[i + d] != 0; }));
   flood_.clear();
   flood_.push_back(i);
   reachable_[i] = 1;
   opened_.push_back(i);
   for (std::size_t h = 0; h < flood_.size(); ++h) {
-    for (int32_t d : layout_->faceStrides()) {
+    for (int32_t d : layout_.faceStrides()) {
       const int32_t n = flood_[h] + d;
-      if (states_[n] == CellState::kRemaining) {
-        offer(n);
-      } else if (states_[n] == CellState::kEmpty && !reachable_[n]) {
+      const CellState st = states_[n];
+      if (st == CellState::kRemaining) {
+        if (candidatePos_[n] < 0 && isInsertableMask(faceMasks_[n])) {
+          candidatePos_[n] = static_cast<int32_t>(candidates_.size());
+          candidates_.push_back(n);
+        }
+      } else if (st == CellState::kEmpty && !reachable_[n]) {
         reachable_[n] = 1;
         opened_.push_back(n);
         flood_.push_back(n);
@@ -83,9 +89,15 @@ void SequenceGenerator::afterRemoval(int32_t i) {
 }
 
 void SequenceGenerator::restore() {
-  for (int32_t i : removed_) states_[i] = CellState::kRemaining;
+  const std::array<int32_t, 6>& face = layout_.faceStrides();
+  for (int32_t i : removed_) {
+    states_[i] = CellState::kRemaining;
+    for (int d = 0; d < 6; ++d) faceMasks_[i + face[d]] |= static_cast<uint8_t>(1u << (d ^ 1));
+  }
   for (int32_t i : opened_) reachable_[i] = 0;
   for (int32_t i : candidates_) candidatePos_[i] = -1;
+  for (int32_t i : delayed_) retestAt_[i] = 0;
+  delayed_.clear();
   removed_.clear();
   opened_.clear();
   candidates_.clear();
@@ -104,17 +116,26 @@ SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates,
   }
   int32_t last = -1;
   int lastK = 0;
+  int32_t step = 0;
   while (remaining > 0) {
     // Draw uniformly among the candidates not yet rejected in this step; rejected ones are
-    // swapped to the tail, so the draw is uniform over the removable ones.
+    // swapped to the tail, so the draw is uniform over the removable ones. A candidate known
+    // to cut off a part of c cubes is rejected without a search for the next c steps.
     std::size_t untested = candidates_.size();
     int32_t chosen = -1;
     while (untested > 0) {
       const std::size_t j = rng.uniformBelow(untested);
       const int32_t c = candidates_[j];
-      if (connectivity_.removalKeepsConnected(states_.data(), c)) {
-        chosen = c;
-        break;
+      if (retestAt_[c] <= step) {
+        int32_t cut = 0;
+        if (connectivity_.removalKeepsConnected(states_.data(), c, faceMasks_[c], &cut)) {
+          chosen = c;
+          break;
+        }
+        if (retestAt_[c] == 0) delayed_.push_back(c);
+        retestAt_[c] = cut > std::numeric_limits<int32_t>::max() - step
+                           ? std::numeric_limits<int32_t>::max()
+                           : step + cut;
       }
       --untested;
       std::swap(candidates_[j], candidates_[untested]);
@@ -126,28 +147,32 @@ SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates,
       break;
     }
     // The configuration the cube has when it is assembled: its occupied neighbours now.
-    const int k = occupiedFaces(*layout_, states_.data(), chosen);
+    const int k = faceCount(faceMasks_[chosen]);
     SWARMBUILD_DEMAND(k >= 1 && k <= 3, "a removable cube has 1 to 3 occupied neighbours");
     out.cost += rates.expectedTime(k);
     dropCandidate(chosen);
     states_[chosen] = CellState::kEmpty;
+    for (int d = 0; d < 6; ++d) {
+      faceMasks_[chosen + layout_.faceStride(d)] &= static_cast<uint8_t>(~(1u << (d ^ 1)));
+    }
     removed_.push_back(chosen);
     afterRemoval(chosen);
     last = chosen;
     lastK = k;
     --remaining;
+    ++step;
     ++out.steps;
     ++removals_;
   }
   if (remaining == 0) {
     out.status = PlanStatus::kOk;
-    out.first = layout_->cell(last);
+    out.first = layout_.cell(last);
     out.firstConfiguration = lastK;
   }
   if (recordOrder) {
     out.order.reserve(removed_.size());
     for (auto it = removed_.rbegin(); it != removed_.rend(); ++it) {
-      out.order.push_back(layout_->cell(*it));
+      out.order.push_back(layout_.cell(*it));
     }
   }
   restore();

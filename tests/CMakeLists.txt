@@ -24,3 +24,5 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+swarmbuild_test(worker_pool_test planner/worker_pool_test.cpp unit swarmbuild::planner)
+swarmbuild_test(shape_generators_test maps/shape_generators_test.cpp unit swarmbuild::maps)

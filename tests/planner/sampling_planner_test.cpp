@@ -100,6 +100,44 @@ TEST(SamplingPlannerTest, SameSeedSamePlan) {
   EXPECT_TRUE(differs) << "another seed should sample differently";
 }
 
+TEST(SamplingPlannerTest, ResultsDoNotDependOnTheThreadCount) {
+  const AssemblyState state(builtin("cantilever"));
+  std::vector<StagePlan> plans;
+  for (int threads : {1, 2, 3, 8}) {
+    const SamplingPlanner dut({40, 4, SiteHeuristic::kQuickest, threads},
+                              AttachmentRates::experimental());
+    EXPECT_EQ(dut.threads(), threads);
+    plans.push_back(dut.plan(state, 99));
+    EXPECT_EQ(dut.statistics().samples, 40u);
+  }
+  for (const StagePlan& p : plans) {
+    ASSERT_EQ(p.candidates.size(), plans[0].candidates.size());
+    for (std::size_t i = 0; i < p.candidates.size(); ++i) {
+      EXPECT_EQ(p.candidates[i].cell, plans[0].candidates[i].cell);
+      EXPECT_EQ(p.candidates[i].count, plans[0].candidates[i].count);
+      EXPECT_EQ(p.candidates[i].totalCost, plans[0].candidates[i].totalCost);
+    }
+    ASSERT_EQ(p.sites.size(), plans[0].sites.size());
+    for (std::size_t i = 0; i < p.sites.size(); ++i)
+      EXPECT_EQ(p.sites[i].cell, plans[0].sites[i].cell);
+  }
+}
+
+TEST(SamplingPlannerTest, KeepsWorkingAcrossStagesAndTargets) {
+  // The same planner (reused scratch space) plans a new target with another grid correctly.
+  const SamplingPlanner dut({20, 2, SiteHeuristic::kMost, 2}, AttachmentRates::experimental());
+  const StagePlan a = dut.plan(AssemblyState(builtin("hand")), 1);
+  const StagePlan b = dut.plan(AssemblyState(builtin("wall")), 1);
+  const SamplingPlanner fresh({20, 2, SiteHeuristic::kMost, 2}, AttachmentRates::experimental());
+  const StagePlan c = fresh.plan(AssemblyState(builtin("wall")), 1);
+  EXPECT_EQ(a.status, PlanStatus::kOk);
+  ASSERT_EQ(b.candidates.size(), c.candidates.size());
+  for (std::size_t i = 0; i < b.candidates.size(); ++i) {
+    EXPECT_EQ(b.candidates[i].cell, c.candidates[i].cell);
+    EXPECT_EQ(b.candidates[i].count, c.candidates[i].count);
+  }
+}
+
 TEST(SamplingPlannerTest, DeadStateIsStuck) {
   const ShapeMap target({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "row");
   const SamplingPlanner dut({10, 2, SiteHeuristic::kQuickest}, AttachmentRates::experimental());
@@ -127,6 +165,12 @@ TEST(SamplingPlannerTest, RejectsBadConfig) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "--sites 0: expected at least 1 site");
+  }
+  try {
+    PlannerConfig{4, 1, SiteHeuristic::kMost, -1}.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "--threads -1: expected 0 (one per core) to 256");
   }
   try {
     parseSiteHeuristic("fastest");

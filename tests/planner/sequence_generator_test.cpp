@@ -3,8 +3,10 @@
 #include "planner/sequence_generator.hpp"
 
 #include "maps/builtin_shapes.hpp"
+#include "planner/sampling_planner.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
+#include "tests/support/reference_sampler.hpp"
 
 #include <gtest/gtest.h>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -209,6 +211,91 @@ TEST(SequenceGeneratorTest, ChiSquareTestDetectsABiasedSampler) {
   std::map<Cell, int> observed;
   for (int i = 0; i < kSamples; ++i) ++observed[dut.sample(rng, kUnit).first];
   EXPECT_LT(chiSquarePValue(observed, biased, kSamples), 1e-6);
+}
+
+TEST(SequenceGeneratorTest, MatchesTheReferenceSamplerOnMediumShapes) {
+  // Medium shapes are too big to enumerate; compare the fast sampler's first placements with
+  // those of the from-scratch reference sampler (two-sample chi-square test of homogeneity,
+  // bins with small expected counts pooled).
+  constexpr int kSamples = 1200;
+  Rng shapes(4242);
+  for (int trial = 0; trial < 3; ++trial) {
+    SCOPED_TRACE(trial);
+    const ShapeMap target = test_support::randomShape(shapes, 36, 5, "medium");
+    validateAdmissible(target);
+    // A third of the cubes built, along a sampled sequence.
+    AssemblyState empty(target);
+    StageSnapshot start(empty);
+    SequenceGenerator g0(start);
+    const SequenceSample seq = g0.sample(shapes, kUnit, /*recordOrder=*/true);
+    ASSERT_EQ(seq.status, PlanStatus::kOk);
+    const std::vector<Cell> built(seq.order.begin(),
+                                  seq.order.begin() + static_cast<long>(target.size() / 3));
+    AssemblyState state(target, built);
+    StageSnapshot snapshot(state);
+    SequenceGenerator dut(snapshot);
+    const reference::CellSet fixed(built.begin(), built.end());
+    std::map<Cell, std::pair<int, int>> counts;  // cell -> (fast, reference)
+    Rng fastRng(deriveSeed(5, static_cast<uint64_t>(trial)));
+    Rng referenceRng(deriveSeed(6, static_cast<uint64_t>(trial)));
+    for (int i = 0; i < kSamples; ++i) {
+      const SequenceSample s = dut.sample(fastRng, kUnit);
+      ASSERT_EQ(s.status, PlanStatus::kOk);
+      ++counts[s.first].first;
+      const auto r = reference::sampleFirstPlacement(target, fixed, referenceRng);
+      ASSERT_TRUE(r.has_value());
+      ++counts[*r].second;
+    }
+    ASSERT_GE(counts.size(), 3u) << "the state must offer a choice";
+    // Pool cells whose expected count per sampler is below 5.
+    std::vector<std::pair<double, double>> bins;
+    std::pair<double, double> pooled{0, 0};
+    for (const auto& [cell, c] : counts) {
+      if ((c.first + c.second) / 2.0 < 5) {
+        pooled.first += c.first;
+        pooled.second += c.second;
+      } else {
+        bins.emplace_back(c.first, c.second);
+      }
+    }
+    if (pooled.first + pooled.second > 0) bins.push_back(pooled);
+    double statistic = 0;
+    for (const auto& [a, b] : bins) {
+      const double e = (a + b) / 2;
+      statistic += (a - e) * (a - e) / e + (b - e) * (b - e) / e;
+    }
+    const int df = static_cast<int>(bins.size()) - 1;
+    ASSERT_GE(df, 1);
+    const double p =
+        boost::math::cdf(boost::math::complement(boost::math::chi_squared(df), statistic));
+    EXPECT_GT(p, 1e-3) << "fast and reference first placements differ (" << bins.size() << " bins)";
+  }
+}
+
+TEST(SequenceGeneratorTest, ReuseLeavesNoTrace) {
+  // A generator that has sampled many times (and been reset to another stage) gives exactly
+  // what a fresh one gives: its undo logs restore every buffer.
+  const ShapeMap target = loadBuiltinShape(*findBuiltinShape("shell"));
+  AssemblyState empty(target);
+  const auto order = findCompletion(empty, 1, 1);
+  ASSERT_TRUE(order.has_value());
+  AssemblyState half(target, std::vector<Cell>(order->begin(), order->begin() + 200));
+  StageSnapshot a(empty), b(half);
+  SequenceGenerator used(a);
+  for (uint64_t j = 0; j < 30; ++j) {
+    Rng rng(j);
+    used.sample(rng, kUnit);
+  }
+  used.reset(b);
+  for (uint64_t j = 0; j < 10; ++j) {
+    Rng rng(j);
+    used.sample(rng, kUnit);
+  }
+  for (uint64_t j = 100; j < 105; ++j) {
+    SequenceGenerator fresh(b);
+    Rng r1(j), r2(j);
+    EXPECT_EQ(used.sample(r1, kUnit, true).order, fresh.sample(r2, kUnit, true).order);
+  }
 }
 
 }  // namespace
