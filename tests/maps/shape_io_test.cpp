@@ -804,9 +804,9 @@ TEST(LoadShape, NeitherFileNorBuiltInListsTheBuiltIns) {
     if (!names.empty()) names += ", ";
     names += s.name;
   }
-  EXPECT_TRUE(hasText(
-      errorOf([] { loadShape("no_such_shape_42"); }),
-      "no_such_shape_42: no such file, and not a built-in shape (built-ins: " + names + ")"));
+  EXPECT_TRUE(hasText(errorOf([] { loadShape("no_such_shape_42"); }),
+                      "no_such_shape_42: no such file, and not a built-in shape (built-ins: " +
+                          names + "; generated: pyramid:BASE, sponge:LEVEL)"));
 }
 
 }  // namespace
