@@ -76,24 +76,7 @@ bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t 
 
 bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
                           uint8_t faceMask) {
-  // Fast path: few occupied face neighbours on distinct axes (always so for an insertable
-  // cube), pairwise joined through the cell diagonal to both, need no further look.
-  const std::array<int32_t, 6>& face = layout.faceStrides();
-  int dirs[6];
-  int m = 0;
-  for (int d = 0; d < 6; ++d) {
-    if (faceMask >> d & 1) dirs[m++] = d;
-  }
-  if (m <= 1) return true;
-  if (m <= 3 && isInsertableMask(faceMask)) {
-    int joins = 0;
-    for (int a = 0; a < m; ++a) {
-      for (int b = a + 1; b < m; ++b) {
-        joins += isOccupied(s[i + face[dirs[a]] + face[dirs[b]]]) ? 1 : 0;
-      }
-    }
-    if (joins >= m - 1) return true;  // m - 1 of the pairs joined span all m neighbours
-  }
+  if (removalIsTriviallySafe(layout, s, i, faceMask)) return true;
   uint32_t occupied = 0;
   const std::array<int32_t, 27>& offsets = layout.neighbourhood();
   for (int p = 0; p < 27; ++p) {
@@ -121,10 +104,11 @@ ConnectivityChecker::ConnectivityChecker(const GridLayout& layout)
 
 bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
                                                 int32_t* cutRemaining) {
-  return removalKeepsConnected(s, i, occupiedFaceMask(*layout_, s, i), cutRemaining);
+  return removalKeepsConnected(s, nullptr, i, occupiedFaceMask(*layout_, s, i), cutRemaining);
 }
 
-bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i, uint8_t faceMask,
+bool ConnectivityChecker::removalKeepsConnected(const CellState* s, const uint8_t* faceMasks,
+                                                int32_t i, uint8_t faceMask,
                                                 int32_t* cutRemaining) {
   if (removalIsLocallySafe(*layout_, s, i, faceMask)) return true;
 
@@ -189,8 +173,10 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i, u
       if (head[src] == queue_[src].size()) continue;
       const int32_t c = queue_[src][head[src]++];
       ++searched_;
-      for (int32_t d : layout_->faceStrides()) {
-        const int32_t n = c + d;
+      // Only the occupied faces: with the masks at hand, empty neighbours cost nothing.
+      const unsigned mask = faceMasks ? faceMasks[c] : occupiedFaceMask(*layout_, s, c);
+      for (unsigned bits = mask; bits != 0; bits &= bits - 1) {
+        const int32_t n = c + layout_->faceStride(__builtin_ctz(bits));
         const CellState st = s[n];
         if (st == CellState::kGround) {
           merged |= unite(src, kGround);

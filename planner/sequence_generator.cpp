@@ -66,12 +66,29 @@ void SequenceGenerator::afterRemoval(int32_t i) {
   // decides whether it is a candidate.
   assert(std::any_of(layout_.faceStrides().begin(), layout_.faceStrides().end(),
                      [&](int32_t d) { return reachable_[i + d] != 0; }));
-  flood_.clear();
-  flood_.push_back(i);
   reachable_[i] = 1;
   opened_.push_back(i);
+  // Usually no empty unreachable cell touches i (no cavity opens): then only i's remaining
+  // neighbours need a look, and no flood.
+  const std::array<int32_t, 6>& face = layout_.faceStrides();
+  bool opens = false;
+  for (int32_t d : face) {
+    const int32_t n = i + d;
+    const CellState st = states_[n];
+    if (st == CellState::kRemaining) {
+      if (candidatePos_[n] < 0 && isInsertableMask(faceMasks_[n])) {
+        candidatePos_[n] = static_cast<int32_t>(candidates_.size());
+        candidates_.push_back(n);
+      }
+    } else if (st == CellState::kEmpty && !reachable_[n]) {
+      opens = true;
+    }
+  }
+  if (!opens) return;
+  flood_.clear();
+  flood_.push_back(i);
   for (std::size_t h = 0; h < flood_.size(); ++h) {
-    for (int32_t d : layout_.faceStrides()) {
+    for (int32_t d : face) {
       const int32_t n = flood_[h] + d;
       const CellState st = states_[n];
       if (st == CellState::kRemaining) {
@@ -89,12 +106,20 @@ void SequenceGenerator::afterRemoval(int32_t i) {
 }
 
 void SequenceGenerator::restore() {
-  const std::array<int32_t, 6>& face = layout_.faceStrides();
-  for (int32_t i : removed_) {
-    states_[i] = CellState::kRemaining;
-    for (int d = 0; d < 6; ++d) faceMasks_[i + face[d]] |= static_cast<uint8_t>(1u << (d ^ 1));
+  // Undo what the sample changed, or copy the snapshot back when that is cheaper (a whole
+  // disassembly of a compact shape touches a good part of the grid).
+  if (removed_.size() * 16 >= states_.size()) {
+    std::copy(snapshot_->states().begin(), snapshot_->states().end(), states_.begin());
+    std::copy(snapshot_->reachable().begin(), snapshot_->reachable().end(), reachable_.begin());
+    std::copy(snapshot_->faceMasks().begin(), snapshot_->faceMasks().end(), faceMasks_.begin());
+  } else {
+    const std::array<int32_t, 6>& face = layout_.faceStrides();
+    for (int32_t i : removed_) {
+      states_[i] = CellState::kRemaining;
+      for (int d = 0; d < 6; ++d) faceMasks_[i + face[d]] |= static_cast<uint8_t>(1u << (d ^ 1));
+    }
+    for (int32_t i : opened_) reachable_[i] = 0;
   }
-  for (int32_t i : opened_) reachable_[i] = 0;
   for (int32_t i : candidates_) candidatePos_[i] = -1;
   for (int32_t i : delayed_) retestAt_[i] = 0;
   delayed_.clear();
@@ -128,7 +153,9 @@ SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates,
       const int32_t c = candidates_[j];
       if (retestAt_[c] <= step) {
         int32_t cut = 0;
-        if (connectivity_.removalKeepsConnected(states_.data(), c, faceMasks_[c], &cut)) {
+        if (removalIsTriviallySafe(layout_, states_.data(), c, faceMasks_[c]) ||
+            connectivity_.removalKeepsConnected(states_.data(), faceMasks_.data(), c, faceMasks_[c],
+                                                &cut)) {
           chosen = c;
           break;
         }
