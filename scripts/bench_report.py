@@ -53,6 +53,11 @@ def main():
         b = by_name.get(name)
         return None if b is None else b.get(key)
 
+    def ns(name):
+        # Google Benchmark writes inverted rates (kIsRate | kInvert) in seconds per item.
+        value = get(name, "ns_per_removal")
+        return None if value is None else value * 1e9
+
     def seconds(name):
         b = by_name.get(name)
         if b is None:
@@ -74,8 +79,8 @@ def main():
               ("sponge_8000", "sponge:3", 8000), ("pyramid_85320", "pyramid:79", 85320)]
     rows = []
     for key, shape, cubes in shapes:
-        literal = get(f"literalSampling/{key}", "ns_per_removal")
-        product = get(f"sampling/{key}", "ns_per_removal")
+        literal = ns(f"literalSampling/{key}")
+        product = ns(f"sampling/{key}")
         rows.append({
             "shape": shape,
             "cubes": cubes,
