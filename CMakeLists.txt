@@ -41,6 +41,9 @@ find_package(Threads REQUIRED)
 message(STATUS "swarmbuild stands on: Eigen ${Eigen3_VERSION}, Box2D ${box2d_VERSION}, "
                "OMPL ${OMPL_VERSION}, MRPT ${mrpt-poses_VERSION}, LCM ${LCM_VERSION}")
 
+# The LCM message types, generated with lcm-gen at build time (swarmbuild::lcmtypes).
+add_subdirectory(lcmtypes)
+
 if(SWARMBUILD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

@@ -1,6 +1,7 @@
 #include "apps/commands.hpp"
 
 #include "apps/progress_bar.hpp"
+#include "apps/run_outputs.hpp"
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "maps/shape_io.hpp"
@@ -8,6 +9,8 @@
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "world/arrival_model.hpp"
+#include "world/assembly_logger.hpp"
+#include "world/event_log.hpp"
 #include "world/online_assembly.hpp"
 
 #include <fmt/format.h>
@@ -22,15 +25,6 @@
 #include <set>
 
 namespace swarmbuild {
-namespace {
-
-using Json = nlohmann::ordered_json;
-
-// Exact decimal seconds of a simulated time ("12.000250").
-std::string formatTime(SimTime t) {
-  return fmt::format("{}{}.{:06}", t < 0 ? "-" : "", std::abs(t) / kMicrosPerSecond,
-                     std::abs(t) % kMicrosPerSecond);
-}
 
 AssemblyState loadState(const PlanningOptions& o) {
   ShapeMap target = loadShape(o.shape);
@@ -41,6 +35,13 @@ AssemblyState loadState(const PlanningOptions& o) {
   } catch (const Error& e) {
     throw Error(fmt::format("--assembled {}: {}", o.assembled, e.what()));
   }
+}
+
+namespace {
+
+Json candidateJson(const Candidate& c) {
+  return Json{{"x", c.cell.x},        {"y", c.cell.y},    {"z", c.cell.z},
+              {"k", c.configuration}, {"count", c.count}, {"mean_cost", c.meanCost()}};
 }
 
 // "STEP:VALUE" of a repeatable flag.
@@ -58,56 +59,6 @@ std::pair<std::size_t, std::string> parseStepSpec(const std::string& flag,
                     flag, spec));
   }
   return {step, spec.substr(colon + 1)};
-}
-
-Json ratesJson(const AttachmentRates& r) {
-  return Json{
-      {"name", r.name}, {"E1", r.expected[0]}, {"E2", r.expected[1]}, {"E3", r.expected[2]}};
-}
-
-Json estimateJson(const TimeEstimate& e) {
-  if (!e.valid) return nullptr;
-  return Json{{"expected", e.expected},
-              {"normal_low", e.normalLow},
-              {"normal_high", e.normalHigh},
-              {"gamma_low", e.gammaLow},
-              {"gamma_high", e.gammaHigh}};
-}
-
-Json candidateJson(const Candidate& c) {
-  return Json{{"x", c.cell.x},        {"y", c.cell.y},    {"z", c.cell.z},
-              {"k", c.configuration}, {"count", c.count}, {"mean_cost", c.meanCost()}};
-}
-
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw Error(fmt::format("{}: cannot write the file", path.string()));
-}
-
-std::string placementsCsv(const AssemblyRun& run) {
-  std::string s = "step,t,x,y,z,k,stage\n";
-  for (const PlacementRecord& p : run.placements) {
-    s += fmt::format("{},{},{},{},{},{},{}\n", p.step, formatTime(p.t), p.cell.x, p.cell.y,
-                     p.cell.z, p.configuration, p.stage);
-  }
-  return s;
-}
-
-std::string stagesCsv(const AssemblyRun& run) {
-  std::string s =
-      "stage,t,remaining,samples,failed_samples,sites_found,sites_chosen,estimate,normal_low,"
-      "normal_high,gamma_low,gamma_high\n";
-  for (const StageRecord& r : run.stages) {
-    const TimeEstimate& e = r.estimate;
-    s += fmt::format("{},{},{},{},{},{},{},", r.stage, formatTime(r.t), r.remaining, r.samples,
-                     r.failedSamples, r.sitesFound, r.sitesChosen);
-    s += e.valid ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", e.expected, e.normalLow,
-                               e.normalHigh, e.gammaLow, e.gammaHigh)
-                 : ",,,,\n";
-  }
-  return s;
 }
 
 }  // namespace
@@ -131,26 +82,53 @@ int runAssemble(const AssembleOptions& options) {
     changes.push_back({step, std::nullopt, AttachmentRates::parse(text)});
   }
 
+  createOutputDirectory(options.out);
   const std::filesystem::path out(options.out);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out)) {
-    throw Error(fmt::format("--out {}: cannot create the directory ({})", options.out,
-                            ec ? ec.message() : "not a directory"));
-  }
+  // The run's LCM traffic, as a planner node and its reporter would have exchanged it.
+  EventLogWriter log((out / "events.lcm").string());
+  AssemblyLogger logger([&log](SimTime t, const Message& m) { log.write(t, m); }, o.assembled);
 
   GillespieArrivals arrivals;
   OnlineAssembly assembly(std::move(state), SamplingPlanner(o.planner, rates), rates, arrivals,
                           o.seed);
   for (ScheduledChange& c : changes) assembly.schedule(std::move(c));
 
+  // Progress on stderr, and the event log, watch the same run.
+  struct Watchers final : AssemblyObserver {
+    AssemblyLogger* logger;
+    ProgressBar* bar;
+    std::size_t initiallyBuilt;
+    void onStart(const AssemblyState& s, const SamplingPlanner& p, uint64_t seed) override {
+      logger->onStart(s, p, seed);
+    }
+    void onChange(const ScheduledChange& c, const ChangeOutcome& outcome,
+                  const AssemblyState& s) override {
+      logger->onChange(c, outcome, s);
+    }
+    void onStage(const StageRecord& r, const StagePlan& p, uint64_t seed,
+                 const AssemblyState& s) override {
+      logger->onStage(r, p, seed, s);
+    }
+    void onPlacement(const PlacementRecord& r, const AssemblyState& s) override {
+      logger->onPlacement(r, s);
+      bar->update(s.assembled().size() - initiallyBuilt);
+    }
+    void onFinish(const AssemblyRun& run, const AssemblyState& s) override {
+      logger->onFinish(run, s);
+    }
+  };
   ProgressBar bar("assembling " + shapeName, cubes - initiallyBuilt, !options.quiet);
+  Watchers watchers;
+  watchers.logger = &logger;
+  watchers.bar = &bar;
+  watchers.initiallyBuilt = initiallyBuilt;
   const auto wallStart = std::chrono::steady_clock::now();
-  const AssemblyRun run = assembly.run(
-      [&](const AssemblyState& s) { bar.update(s.assembled().size() - initiallyBuilt); });
+  const AssemblyRun run = assembly.run(watchers);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   bar.finish();
+  logger.finish();
+  log.flush();
 
   for (const ChangeOutcome& c : run.changes) {
     if (!c.accepted) {
@@ -159,82 +137,29 @@ int runAssemble(const AssembleOptions& options) {
     }
   }
 
-  const std::size_t placed = run.placements.size();
-  const double total = toSeconds(run.totalTime);
-  const EstimateCoverage coverage = measureCoverage(run);
-  int failedSamples = 0;
-  for (const StageRecord& s : run.stages) failedSamples += s.failedSamples;
-
-  Json summary;
-  summary["swarmbuild"] = SWARMBUILD_VERSION;
-  summary["command"] = "assemble";
-  summary["shape"] = shapeName;
-  summary["cubes"] = run.finalTargetCubes;
-  summary["initially_assembled"] = initiallyBuilt;
-  summary["placed"] = placed;
-  summary["complete"] = run.complete;
-  summary["dead_state"] = run.stuck;
-  summary["total_time"] = total;
-  summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
-  summary["samples"] = o.planner.samples;
-  summary["sites"] = o.planner.sites;
-  summary["heuristic"] = toString(o.planner.heuristic);
-  summary["rates"] = ratesJson(rates);
-  summary["seed"] = o.seed;
-  summary["assembled_map"] = o.assembled.empty() ? Json(nullptr) : Json(o.assembled);
-  summary["stages"] = run.stages.size();
-  summary["samples_drawn"] = static_cast<int64_t>(run.stages.size()) * o.planner.samples;
-  summary["failed_samples"] = failedSamples;
-  summary["configuration_counts"] = {{"k1", run.configurationCounts[0]},
-                                     {"k2", run.configurationCounts[1]},
-                                     {"k3", run.configurationCounts[2]}};
-  summary["first_estimate"] =
-      run.stages.empty() ? Json(nullptr) : estimateJson(run.stages.front().estimate);
-  summary["estimate_coverage"] = {{"stages", coverage.stages},
-                                  {"normal", coverage.normal},
-                                  {"gamma", coverage.gamma},
-                                  {"mean_relative_error", coverage.meanRelativeError}};
-  Json changesJson = Json::array();
-  for (const ChangeOutcome& c : run.changes) {
-    changesJson.push_back({{"after_placements", c.atPlacement},
-                           {"t", toSeconds(c.t)},
-                           {"kind", c.kind},
-                           {"what", c.what},
-                           {"accepted", c.accepted},
-                           {"reason", c.reason}});
-  }
-  summary["changes"] = changesJson;
-  summary["final_target"] = run.finalTarget;
-  summary["wall_seconds"] = wall;
-  summary["outputs"] = {"placements.csv", "stages.csv", "summary.json"};
-
+  const RunDescription description{
+      "assemble",     shapeName,
+      initiallyBuilt, 0,
+      o.planner,      rates,
+      o.seed,         o.assembled,
+      wall,           {"placements.csv", "stages.csv", "summary.json", "events.lcm"}};
   writeFile(out / "placements.csv", placementsCsv(run));
   writeFile(out / "stages.csv", stagesCsv(run));
-  writeFile(out / "summary.json", summary.dump(2) + "\n");
+  writeFile(out / "summary.json", summaryJson(description, run).dump(2) + "\n");
 
   fmt::print(
       "swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "
       "seed {}\n",
       shapeName, cubes, o.planner.samples, o.planner.sites, toString(o.planner.heuristic),
       rates.name, rates.expected[0], rates.expected[1], rates.expected[2], o.seed);
-  fmt::print(
-      "{}: {} of {} cubes placed in {:.1f} s simulated ({:.3f} s per cube), {} stages, "
-      "{:.2f} s wall\n",
-      run.complete ? "complete" : "INCOMPLETE", initiallyBuilt + placed, run.finalTargetCubes,
-      total, placed > 0 ? total / static_cast<double>(placed) : 0.0, run.stages.size(), wall);
-  if (!run.stages.empty() && run.stages.front().estimate.valid) {
-    const TimeEstimate& e = run.stages.front().estimate;
-    fmt::print(
-        "first-stage estimate: {:.1f} s (95% sampling {:.1f}-{:.1f}, arrivals {:.1f}-{:.1f}); "
-        "truth inside the arrival interval at {:.0f}% of stages\n",
-        e.expected, e.normalLow, e.normalHigh, e.gammaLow, e.gammaHigh, 100 * coverage.gamma);
-  }
-  fmt::print("outputs: {}/{{placements.csv,stages.csv,summary.json}}\n", out.string());
+  printRunSummary(description, run);
+  fmt::print("outputs: {}/{{placements.csv,stages.csv,summary.json,events.lcm}} ({} events)\n",
+             out.string(), log.events());
   if (run.stuck) {
     std::fprintf(stderr,
                  "swarmbuild: dead state: the planner found no assembly sequence after "
                  "%zu placements\n",
-                 placed);
+                 run.placements.size());
     return 3;
   }
   return 0;
@@ -245,7 +170,7 @@ int runPlan(const PlanningOptions& o) {
   const AttachmentRates rates = AttachmentRates::parse(o.rates);
   const AssemblyState state = loadState(o);
   const SamplingPlanner planner(o.planner, rates);
-  const StagePlan plan = planner.plan(state, deriveSeed(deriveSeed(o.seed, "stage"), 0));
+  const StagePlan plan = planner.plan(state, stageSeed(o.seed, 0));
   Json out;
   out["shape"] = state.target().source();
   out["cubes"] = state.target().size();

@@ -1,8 +1,10 @@
 #pragma once
 
+#include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,10 +28,51 @@ struct AssembleOptions {
   bool quiet = false;
 };
 
+/// `swarmbuild planner`: the central planner as a service on a message bus.
+struct PlannerOptions {
+  PlanningOptions planning;
+  std::string census;  ///< MAP of the cubes present at the start (lenient: physical truth).
+  std::string resume;  ///< LOG of an earlier planner to resume exactly where it stopped.
+  std::string lcmUrl;  ///< "" is LCM's default (LCM_DEFAULT_URL, else udpm).
+  std::string out = "out/planner";
+  std::string name = "planner";
+  bool untilComplete = false;  ///< Exit when the target is complete (or dead).
+  double maxIdle = 0;          ///< Exit after this many wall seconds without a message; 0: never.
+  double republish = 1;        ///< Send the latest site set again after this many idle seconds.
+  int queue = 100000;          ///< Messages each subscription holds.
+  bool quiet = false;
+};
+
+/// `swarmbuild report`: the paper's arrival process as a reporter on a bus.
+struct ReportOptions {
+  std::string lcmUrl;
+  std::string name = "reporter";
+  std::string rates = "experimental";  ///< The environment's true rates.
+  uint64_t seed = 1;
+  double maxIdle = 0;
+  int queue = 100000;
+  bool quiet = false;
+};
+
+/// `swarmbuild replay`: a run rebuilt from its event log.
+struct ReplayCommandOptions {
+  std::string log;
+  bool check = false;
+  std::optional<double> until;  ///< Simulated seconds; nullopt: the whole log.
+  std::string out;              ///< "" writes no files.
+  int threads = 0;
+};
+
+/// The target and built cubes of --shape and --assembled. Throws Error for bad maps.
+AssemblyState loadState(const PlanningOptions& o);
+
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);
 int runPlan(const PlanningOptions& options);
 int runCheck(const std::string& shape, bool json, uint64_t seed);
 int runShapes(bool json);
+int runPlanner(const PlannerOptions& options);
+int runReport(const ReportOptions& options);
+int runReplay(const ReplayCommandOptions& options);
 
 }  // namespace swarmbuild

@@ -75,6 +75,86 @@ int main(int argc, char** argv) {
   checkCmd->add_flag("--json", checkJson, "Print the report as JSON");
   checkCmd->add_option("--seed", checkSeed, "Seed of the trial assemblies")->capture_default_str();
 
+  swarmbuild::PlannerOptions planner;
+  CLI::App* plannerCmd = app.add_subcommand(
+      "planner",
+      "The central planner as a service on an LCM bus: takes placement reports, publishes "
+      "promotion sites, logs everything to OUT/events.lcm");
+  addPlanningFlags(*plannerCmd, planner.planning);
+  CLI::Option* censusOpt = plannerCmd->add_option(
+      "--census", planner.census,
+      "Shape map of the cubes present at the start, as found (cubes outside the target or not "
+      "yet connected are recorded, not refused)");
+  CLI::Option* resumeOpt = plannerCmd->add_option(
+      "--resume", planner.resume,
+      "Event log of an earlier planner: resume exactly where it stopped (its target, "
+      "configuration, state, counters and epoch)");
+  for (const char* flag :
+       {"--shape", "--assembled", "--samples", "--sites", "--heuristic", "--rates", "--seed"}) {
+    resumeOpt->excludes(plannerCmd->get_option(flag));
+  }
+  resumeOpt->excludes(censusOpt);
+  plannerCmd->add_option("--lcm-url", planner.lcmUrl,
+                         "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size="
+                         "4194304 between processes (\"\": LCM's default)");
+  plannerCmd->add_option("--name", planner.name, "The planner's name in its status messages")
+      ->capture_default_str();
+  plannerCmd->add_option("--out", planner.out, "Output directory (events.lcm, summary.json, ...)")
+      ->capture_default_str();
+  plannerCmd->add_flag("--until-complete", planner.untilComplete,
+                       "Exit when the target is complete (or the state is dead)");
+  plannerCmd
+      ->add_option("--max-idle", planner.maxIdle,
+                   "Exit after this many wall-clock seconds without a message (0: never)")
+      ->capture_default_str();
+  plannerCmd
+      ->add_option("--republish", planner.republish,
+                   "Publish the latest site set again after this many idle wall-clock "
+                   "seconds")
+      ->capture_default_str();
+  plannerCmd->add_option("--queue", planner.queue, "Messages held per subscription")
+      ->capture_default_str();
+  plannerCmd->add_flag("--quiet,-q", planner.quiet, "Print nothing but errors");
+
+  swarmbuild::ReportOptions report;
+  CLI::App* reportCmd = app.add_subcommand(
+      "report",
+      "A reporter for tests and demos: answers each site set on the bus with one placement, "
+      "drawn by the paper's arrival process (Gillespie) in simulated time");
+  reportCmd->add_option("--lcm-url", report.lcmUrl, "LCM URL (as for `planner`)");
+  reportCmd->add_option("--name", report.name, "Reporter name, unique on the bus")
+      ->capture_default_str();
+  reportCmd
+      ->add_option("--rates", report.rates,
+                   "The environment's true expected attachment times (as for `assemble`)")
+      ->capture_default_str();
+  reportCmd->add_option("--seed", report.seed, "Seed of the arrivals (as for `assemble`)")
+      ->capture_default_str();
+  reportCmd
+      ->add_option("--max-idle", report.maxIdle,
+                   "Exit after this many wall-clock seconds without a message (0: never)")
+      ->capture_default_str();
+  reportCmd->add_option("--queue", report.queue, "Messages held per subscription")
+      ->capture_default_str();
+  reportCmd->add_flag("--quiet,-q", report.quiet, "Print nothing but errors");
+
+  swarmbuild::ReplayCommandOptions replay;
+  CLI::App* replayCmd = app.add_subcommand(
+      "replay",
+      "Rebuild a run from its event log (events.lcm): check every placement against the rules "
+      "and the target, print the run's summary; --check re-plans every site set");
+  replayCmd->add_option("log", replay.log, "The event log (LCM format)")->required();
+  replayCmd->add_flag("--check", replay.check,
+                      "Re-run the planner on the logged placements and confirm that every "
+                      "logged site set and status is reproduced exactly");
+  replayCmd->add_option_function<double>(
+      "--until", [&replay](double t) { replay.until = t; }, "Stop at this simulated time, seconds");
+  replayCmd->add_option("--out", replay.out,
+                        "Write placements.csv, stages.csv, summary.json and assembled.xyz here");
+  replayCmd
+      ->add_option("--threads", replay.threads, "Sampling threads for --check (0: one per core)")
+      ->capture_default_str();
+
   bool shapesJson = false;
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
@@ -100,6 +180,9 @@ int main(int argc, char** argv) {
     if (*planCmd) return swarmbuild::runPlan(plan);
     if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed);
     if (*shapesCmd) return swarmbuild::runShapes(shapesJson);
+    if (*plannerCmd) return swarmbuild::runPlanner(planner);
+    if (*reportCmd) return swarmbuild::runReport(report);
+    if (*replayCmd) return swarmbuild::runReplay(replay);
   } catch (const swarmbuild::Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
     return 2;

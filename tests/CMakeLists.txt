@@ -24,5 +24,15 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+# The message bus, event logs and the planner as a service (LCM, memq:// in-process).
+swarmbuild_test(message_codec_test world/message_codec_test.cpp unit swarmbuild::world)
+swarmbuild_test(event_log_test world/event_log_test.cpp unit swarmbuild::world PkgConfig::LCM)
+swarmbuild_test(message_bus_test world/message_bus_test.cpp unit swarmbuild::world)
+swarmbuild_test(planner_node_test world/planner_node_test.cpp scenario swarmbuild::world)
+swarmbuild_test(log_replay_test world/log_replay_test.cpp scenario swarmbuild::world)
+# Planner node and reporter as processes over udpm://, inside a network namespace of its own.
+swarmbuild_test(planner_process_test apps/planner_process_test.cpp scenario
+                nlohmann_json::nlohmann_json)
+add_dependencies(planner_process_test swarmbuild)
 swarmbuild_test(worker_pool_test planner/worker_pool_test.cpp unit swarmbuild::planner)
 swarmbuild_test(shape_generators_test maps/shape_generators_test.cpp unit swarmbuild::maps)

@@ -12,9 +12,47 @@
 namespace swarmbuild {
 
 namespace {
-// Runs of Algorithm 1 tried before a new target is refused as unreachable from what is built.
-constexpr int kRetargetAttempts = 64;
+
+// Adapts the progress callback of run() to an observer.
+class PlacementCallback final : public AssemblyObserver {
+ public:
+  explicit PlacementCallback(const std::function<void(const AssemblyState&)>& f) : f_(&f) {}
+  void onPlacement(const PlacementRecord&, const AssemblyState& state) override {
+    if (*f_) (*f_)(state);
+  }
+
+ private:
+  const std::function<void(const AssemblyState&)>* f_;
+};
+
 }  // namespace
+
+uint64_t stageSeed(uint64_t seed, int64_t stage) {
+  return deriveSeed(deriveSeed(seed, "stage"), static_cast<uint64_t>(stage));
+}
+
+ChangeOutcome applyTargetChange(AssemblyState& state, const ShapeMap& target, uint64_t seed,
+                                SimTime now) {
+  const std::size_t placed = state.assembled().size();
+  ChangeOutcome outcome{placed, now, "target", target.source(), false, ""};
+  try {
+    validateAdmissible(target);
+    AssemblyState next = state;
+    next.setTarget(target);
+    const uint64_t attemptSeed = deriveSeed(deriveSeed(seed, "retarget"), placed);
+    if (findCompletion(next, attemptSeed, kRetargetAttempts)) {
+      state = std::move(next);
+      outcome.accepted = true;
+    } else {
+      outcome.reason =
+          fmt::format("no assembly sequence from the {} built cubes to {} in {} attempts", placed,
+                      target.source(), kRetargetAttempts);
+    }
+  } catch (const Error& e) {
+    outcome.reason = e.what();
+  }
+  return outcome;
+}
 
 OnlineAssembly::OnlineAssembly(AssemblyState state, SamplingPlanner planner,
                                AttachmentRates trueRates, ArrivalModel& arrivals, uint64_t seed)
@@ -32,50 +70,42 @@ void OnlineAssembly::schedule(ScheduledChange change) {
   changes_.insert(at, std::move(change));
 }
 
-void OnlineAssembly::applyChanges(std::size_t placed, SimTime now, AssemblyRun& run) {
+void OnlineAssembly::applyChanges(std::size_t placed, SimTime now, AssemblyRun& run,
+                                  AssemblyObserver& observer) {
   while (!changes_.empty() && changes_.front().atPlacement <= placed) {
     ScheduledChange change = std::move(changes_.front());
     changes_.erase(changes_.begin());
     if (change.target) {
-      ChangeOutcome outcome{placed, now, "target", change.target->source(), false, ""};
-      try {
-        AssemblyState next = state_;
-        next.setTarget(*change.target);
-        const uint64_t seed = deriveSeed(deriveSeed(seed_, "retarget"), placed);
-        if (findCompletion(next, seed, kRetargetAttempts)) {
-          state_ = std::move(next);
-          outcome.accepted = true;
-        } else {
-          outcome.reason =
-              fmt::format("no assembly sequence from the {} built cubes to {} in {} attempts",
-                          placed, change.target->source(), kRetargetAttempts);
-        }
-      } catch (const Error& e) {
-        outcome.reason = e.what();
-      }
-      run.changes.push_back(std::move(outcome));
+      run.changes.push_back(applyTargetChange(state_, *change.target, seed_, now));
+      observer.onChange(change, run.changes.back(), state_);
     }
     if (change.rates) {
       trueRates_ = *change.rates;
       planner_.setRates(*change.rates);
       run.changes.push_back({placed, now, "rates", change.rates->name, true, ""});
+      observer.onChange(change, run.changes.back(), state_);
     }
   }
 }
 
 AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>& onStage) {
+  PlacementCallback observer(onStage);
+  return run(observer);
+}
+
+AssemblyRun OnlineAssembly::run(AssemblyObserver& observer) {
   AssemblyRun run;
   Rng arrivalRng(deriveSeed(seed_, "arrivals"));
-  const uint64_t stageSeeds = deriveSeed(seed_, "stage");
   SimTime now = 0;
+  observer.onStart(state_, planner_, seed_);
   for (int stage = 0;; ++stage) {
-    applyChanges(state_.assembled().size(), now, run);
+    applyChanges(state_.assembled().size(), now, run, observer);
     if (state_.complete()) {
       run.complete = true;
       break;
     }
-    const StagePlan plan =
-        planner_.plan(state_, deriveSeed(stageSeeds, static_cast<uint64_t>(stage)));
+    const uint64_t seed = stageSeed(seed_, stage);
+    const StagePlan plan = planner_.plan(state_, seed);
     StageRecord record{stage,
                        now,
                        state_.remainingCount(),
@@ -85,6 +115,7 @@ AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>&
                        static_cast<int>(plan.sites.size()),
                        plan.estimate};
     run.stages.push_back(record);
+    observer.onStage(record, plan, seed, state_);
     if (plan.status == PlanStatus::kStuck) {
       run.stuck = true;
       break;
@@ -98,11 +129,12 @@ AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>&
     state_.place(cell);
     ++run.configurationCounts[static_cast<std::size_t>(k - 1)];
     run.placements.push_back({static_cast<int>(state_.assembled().size()), now, cell, k, stage});
-    if (onStage) onStage(state_);
+    observer.onPlacement(run.placements.back(), state_);
   }
   run.totalTime = now;
   run.finalTarget = state_.target().source();
   run.finalTargetCubes = state_.target().size();
+  observer.onFinish(run, state_);
   return run;
 }
 

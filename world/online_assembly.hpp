@@ -79,6 +79,40 @@ struct EstimateCoverage {
 /// Coverage of a complete run's estimates (all zero for an incomplete run).
 EstimateCoverage measureCoverage(const AssemblyRun& run);
 
+/// The planner seed of stage `stage` of a run with master seed `seed`:
+/// deriveSeed(deriveSeed(seed, "stage"), stage). Every planner of a run (OnlineAssembly,
+/// PlannerNode, a replay) uses it, so that each stage can be reproduced from a log.
+uint64_t stageSeed(uint64_t seed, int64_t stage);
+
+/// Runs of Algorithm 1 tried before a new target is refused as unreachable from what is built.
+inline constexpr int kRetargetAttempts = 64;
+
+/// An on-line target change (DESIGN.md section 2): `target` replaces the target of `state`
+/// unless it is not admissible, a built cube is not part of it, or kRetargetAttempts runs of
+/// Algorithm 1 from the built cubes all get stuck (seeded with deriveSeed(deriveSeed(seed,
+/// "retarget"), built cubes)). `state` changes only if the outcome is accepted. Deterministic.
+ChangeOutcome applyTargetChange(AssemblyState& state, const ShapeMap& target, uint64_t seed,
+                                SimTime now);
+
+/// Watches an OnlineAssembly run as it happens (event logs, progress). Called on the run's
+/// thread, in the order things happen; the state passed is the state after the event. An
+/// observer must not throw (it keeps its own errors for later).
+class AssemblyObserver {
+ public:
+  virtual ~AssemblyObserver() = default;
+  /// Before the first change or stage, with the run's planner and master seed.
+  virtual void onStart(const AssemblyState&, const SamplingPlanner&, uint64_t /*seed*/) {}
+  /// A scheduled change was applied or refused (its time is outcome.t).
+  virtual void onChange(const ScheduledChange&, const ChangeOutcome&, const AssemblyState&) {}
+  /// A stage was planned with `stageSeed`; record.t is the simulated time.
+  virtual void onStage(const StageRecord&, const StagePlan&, uint64_t /*stageSeed*/,
+                       const AssemblyState&) {}
+  /// A cube was placed.
+  virtual void onPlacement(const PlacementRecord&, const AssemblyState&) {}
+  /// The run ended (complete, or a dead state).
+  virtual void onFinish(const AssemblyRun&, const AssemblyState&) {}
+};
+
 /// The on-line loop of Algorithm 2: plan a stage, let the arrival model fill one promoted site,
 /// re-plan, until the target is complete. Scheduled changes take effect between stages.
 /// Randomness: stage j's planner seed is deriveSeed(seed, "stage") then j; arrivals draw from
@@ -93,11 +127,13 @@ class OnlineAssembly {
 
   /// Runs to completion (or a dead state). `onStage`, if set, is called after each placement.
   AssemblyRun run(const std::function<void(const AssemblyState&)>& onStage = {});
+  /// The same run, reported event by event to `observer`.
+  AssemblyRun run(AssemblyObserver& observer);
 
   const AssemblyState& state() const { return state_; }
 
  private:
-  void applyChanges(std::size_t placed, SimTime now, AssemblyRun& run);
+  void applyChanges(std::size_t placed, SimTime now, AssemblyRun& run, AssemblyObserver& observer);
 
   AssemblyState state_;
   SamplingPlanner planner_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,150 @@ TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {
   const Result rc = run("assemble --shape wall --seed 5 --out " + (dir_ / "c").string());
   ASSERT_EQ(rc.code, 0);
   EXPECT_NE(placements, slurp(dir_ / "c" / "placements.csv"));
+  // Every run's LCM traffic, byte-identical for the same seed.
+  const std::string log = slurp(fs::path(a) / "events.lcm");
+  EXPECT_GT(log.size(), 5000u);
+  EXPECT_EQ(log.substr(0, 4), std::string("\xED\xA1\xDA\x01"));  // the LCM sync word
+  EXPECT_EQ(log, slurp(fs::path(b) / "events.lcm"));
+  EXPECT_NE(log, slurp(dir_ / "c" / "events.lcm"));
+  EXPECT_NE(ra.out.find("events.lcm"), std::string::npos);
+}
+
+TEST_F(CliTest, ReplayCheckReproducesAnAssembleRun) {
+  const std::string a = (dir_ / "a").string(), r = (dir_ / "r").string();
+  const Result live = run("assemble --shape arch --seed 3 --rates-at 50:case2 --out " + a);
+  ASSERT_EQ(live.code, 0) << live.err;
+  const Result replay = run("replay " + a + "/events.lcm --check --out " + r);
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  EXPECT_NE(replay.out.find("check: 276 site sets and 2 statuses reproduced exactly"),
+            std::string::npos)
+      << replay.out;
+  EXPECT_NE(replay.out.find("276 received, 276 applied; 0 duplicate"), std::string::npos)
+      << replay.out;
+  // The same summary line as the live run (less its wall time), and the same files.
+  const auto line = [](const std::string& out, const std::string& start) {
+    const std::size_t at = out.find(start);
+    return at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
+  };
+  const std::string liveLine = line(live.out, "complete: ");
+  EXPECT_EQ(liveLine.substr(0, liveLine.rfind(", ")), line(replay.out, "complete: "));
+  EXPECT_EQ(slurp(fs::path(a) / "placements.csv"), slurp(fs::path(r) / "placements.csv"));
+  EXPECT_EQ(slurp(fs::path(a) / "stages.csv"), slurp(fs::path(r) / "stages.csv"));
+  auto liveSummary = nlohmann::json::parse(slurp(fs::path(a) / "summary.json"));
+  auto replaySummary = nlohmann::json::parse(slurp(fs::path(r) / "summary.json"));
+  for (const char* key : {"command", "wall_seconds", "outputs"}) {
+    liveSummary.erase(key);
+    replaySummary.erase(key);
+  }
+  for (const char* key : {"node", "epochs", "reports", "conflicts", "held", "off_target", "log",
+                          "events", "until", "check"}) {
+    EXPECT_TRUE(replaySummary.contains(key)) << key;
+    replaySummary.erase(key);
+  }
+  EXPECT_EQ(liveSummary, replaySummary);
+  const std::string built = slurp(fs::path(r) / "assembled.xyz");
+  EXPECT_EQ(std::count(built.begin(), built.end(), '\n'), 277);  // a comment, then each cube
+}
+
+TEST_F(CliTest, ReplayUntilStopsAtASimulatedTime) {
+  const std::string a = (dir_ / "a").string(), r = (dir_ / "r").string();
+  ASSERT_EQ(run("assemble --shape wall --seed 2 --out " + a).code, 0);
+  const Result replay = run("replay " + a + "/events.lcm --until 10 --check --out " + r);
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  // The cubes placed by t = 10 s, by the live run's own record.
+  int expected = 0;
+  std::istringstream csv(slurp(fs::path(a) / "placements.csv"));
+  std::string row;
+  std::getline(csv, row);
+  while (std::getline(csv, row)) {
+    const std::size_t c1 = row.find(','), c2 = row.find(',', c1 + 1);
+    expected += std::stod(row.substr(c1 + 1, c2 - c1 - 1)) <= 10 ? 1 : 0;
+  }
+  EXPECT_GT(expected, 0);
+  EXPECT_LT(expected, 32);
+  EXPECT_NE(
+      replay.out.find("until 10.000000 s simulated: " + std::to_string(expected) + " cubes known"),
+      std::string::npos)
+      << replay.out;
+  EXPECT_NE(replay.out.find("INCOMPLETE: " + std::to_string(expected) + " of 32"),
+            std::string::npos);
+  const std::string built = slurp(fs::path(r) / "assembled.xyz");
+  EXPECT_EQ(std::count(built.begin(), built.end(), '\n'), expected + 1);
+  // The state at 10 s is a valid start for a new run.
+  EXPECT_EQ(run("assemble --shape wall --assembled " + r + "/assembled.xyz --quiet --out " +
+                (dir_ / "b").string())
+                .code,
+            0);
+}
+
+TEST_F(CliTest, APlannerNodeRunsStopsAndResumes) {
+  // memq:// keeps it in one process: nobody reports, so it plans epoch 0 and goes idle.
+  const std::string p = (dir_ / "p").string(), q = (dir_ / "q").string();
+  const fs::path built = write("built.xyz", "0 0 0\n1 0 0\n9 9 0\n");
+  const Result first = run("planner --shape wall --census " + built.string() +
+                           " --lcm-url memq:// --max-idle 0.2 --out " + p);
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_NE(first.out.find("no message for 0.2 s (--max-idle)"), std::string::npos) << first.out;
+  EXPECT_NE(first.out.find("2 cubes from censuses"), std::string::npos) << first.out;
+  const auto summary = nlohmann::json::parse(slurp(fs::path(p) / "summary.json"));
+  EXPECT_EQ(summary["reports"]["census_cubes"], 2);
+  EXPECT_EQ(summary["reports"]["not_in_target"], 1);
+  EXPECT_EQ(summary["off_target"], nlohmann::json::parse("[[9,9,0]]"));
+  EXPECT_EQ(summary["epochs"], 1);
+  // Resumed from its own log, in the same directory: it goes on where it stopped.
+  const Result second =
+      run("planner --resume " + p + "/events.lcm --lcm-url memq:// --max-idle 0.2 --out " + p);
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.out.find("resumed from " + p + "/events.lcm at epoch 1"), std::string::npos)
+      << second.out;
+  EXPECT_NE(second.out.find("2 cubes from censuses"), std::string::npos) << second.out;
+  const Result check = run("replay --check " + p + "/events.lcm");
+  EXPECT_EQ(check.code, 0) << check.err;
+  EXPECT_NE(check.out.find("1 site sets and 4 statuses reproduced exactly"), std::string::npos)
+      << check.out;
+  // An assemble log can be resumed too: the planner starts where that run ended.
+  ASSERT_EQ(run("assemble --shape wall --quiet --out " + q).code, 0);
+  const Result after =
+      run("planner --resume " + q + "/events.lcm --lcm-url memq:// --until-complete --out " +
+          (dir_ / "r").string());
+  EXPECT_EQ(after.code, 0) << after.err;
+  EXPECT_NE(after.out.find("complete: 32 of 32 cubes"), std::string::npos) << after.out;
+}
+
+TEST_F(CliTest, BadLogsAndBusFlagsGiveOneClearErrorAndExitCode2) {
+  const fs::path text = write("notalog.lcm", "hello world\n");
+  const std::string a = (dir_ / "a").string();
+  ASSERT_EQ(run("assemble --shape wall --quiet --out " + a).code, 0);
+  const std::string log = slurp(fs::path(a) / "events.lcm");
+  const fs::path cut = write("cut.lcm", log.substr(0, log.size() - 7));
+  const struct {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {"replay " + (dir_ / "missing.lcm").string(), "missing.lcm: no such event log"},
+      {"replay " + text.string(),
+       "notalog.lcm: byte 0: event 0: expected the LCM sync word 0xEDA1DA01"},
+      {"replay " + cut.string(), "cut.lcm: byte"},
+      {"replay " + a + "/events.lcm --until -3", "--until -3: expected a simulated time"},
+      {"replay", "log is required"},
+      {"planner --lcm-url nosuch://", "--lcm-url \"nosuch://\": not a transport swarmbuild uses"},
+      {"planner --max-idle -1 --lcm-url memq://", "--max-idle -1: expected a number of seconds"},
+      {"planner --republish 0 --lcm-url memq://", "--republish 0: expected a number of seconds"},
+      {"planner --resume " + a + "/events.lcm --shape hand", "excludes"},
+      {"planner --resume " + text.string() + " --lcm-url memq://", "notalog.lcm: byte 0"},
+      {"planner --census nosuchmap --lcm-url memq://", "nosuchmap: no such file"},
+      {"report --rates 1,2 --lcm-url memq://", "--rates \"1,2\""},
+      {"report --queue 0 --lcm-url memq://", "--queue 0: expected at least 1 message"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const bool planner = c.args.rfind("planner", 0) == 0;
+    const Result r = run(c.args + (planner ? " --out " + (dir_ / "never").string() : ""));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "never" / "summary.json"));
+  }
 }
 
 TEST_F(CliTest, AssembleAcceptsOnlineChanges) {

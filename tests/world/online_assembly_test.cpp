@@ -162,6 +162,41 @@ TEST(OnlineAssemblyTest, EstimatesAreRecordedAndCoverageMeasured) {
   EXPECT_GT(coverage.gamma, 0.5);
 }
 
+TEST(OnlineAssemblyTest, AnObserverSeesEveryEventInOrder) {
+  // What an event log is built from: start, the changes, each stage and placement, the end.
+  struct Recorder final : AssemblyObserver {
+    std::string events;
+    void onStart(const AssemblyState& s, const SamplingPlanner&, uint64_t seed) override {
+      events += "start:" + std::to_string(s.assembled().size()) + ":" + std::to_string(seed);
+    }
+    void onChange(const ScheduledChange&, const ChangeOutcome& c, const AssemblyState&) override {
+      events += " change:" + c.kind + ":" + std::to_string(c.atPlacement);
+    }
+    void onStage(const StageRecord& r, const StagePlan&, uint64_t seed,
+                 const AssemblyState&) override {
+      events += " stage:" + std::to_string(r.stage);
+      EXPECT_EQ(seed, stageSeed(5, r.stage));
+    }
+    void onPlacement(const PlacementRecord& p, const AssemblyState& s) override {
+      events += " place:" + std::to_string(p.step);
+      EXPECT_TRUE(s.isAssembled(p.cell));
+    }
+    void onFinish(const AssemblyRun& run, const AssemblyState&) override {
+      events += run.complete ? " complete" : " stuck";
+    }
+  };
+  const ShapeMap row({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "row");
+  GillespieArrivals arrivals;
+  const AttachmentRates rates = AttachmentRates::experimental();
+  OnlineAssembly dut(AssemblyState(row), SamplingPlanner({}, rates), rates, arrivals, 5);
+  dut.schedule({1, std::nullopt, AttachmentRates::testCase(1)});
+  Recorder recorder;
+  const AssemblyRun run = dut.run(recorder);
+  EXPECT_EQ(recorder.events,
+            "start:0:5 stage:0 place:1 change:rates:1 stage:1 place:2 stage:2 place:3 complete");
+  EXPECT_EQ(run.placements.size(), 3u);
+}
+
 TEST(GillespieArrivalsTest, SitesAreDrawnInProportionToTheirRates) {
   // Three sites of configuration 1, 2 and 3 with E = 4, 2, 1 s: rates 1/4, 1/2, 1 per second.
   const ShapeMap target({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 0, 0}, {5, 0, 0}},

@@ -1,0 +1,57 @@
+#pragma once
+
+#include "planner/attachment_rates.hpp"
+#include "planner/sampling_planner.hpp"
+#include "world/online_assembly.hpp"
+#include "world/sim_time.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmbuild {
+
+using Json = nlohmann::ordered_json;
+
+/// What a run was, for its summary: the same fields whether it ran live (`assemble`,
+/// `planner`) or was rebuilt from its log (`replay`).
+struct RunDescription {
+  std::string command;  ///< "assemble", "planner", "replay".
+  std::string shape;    ///< The first target's source.
+  std::size_t initiallyBuilt = 0;
+  std::size_t censusCubes = 0;  ///< Cubes a planner learnt from a census, not a placement.
+  PlannerConfig planner;
+  AttachmentRates rates;  ///< The rates at the start.
+  uint64_t seed = 1;
+  std::string assembledMap;           ///< Where the cubes built at the start came from, or "".
+  std::optional<double> wallSeconds;  ///< Wall-clock duration (the apps' only clock use).
+  std::vector<std::string> outputs;   ///< File names written next to summary.json.
+};
+
+/// Exact decimal seconds of a simulated time ("12.000250").
+std::string formatTime(SimTime t);
+
+Json ratesJson(const AttachmentRates& r);
+Json estimateJson(const TimeEstimate& e);
+
+/// placements.csv and stages.csv (README: output files).
+std::string placementsCsv(const AssemblyRun& run);
+std::string stagesCsv(const AssemblyRun& run);
+
+/// summary.json's object.
+Json summaryJson(const RunDescription& description, const AssemblyRun& run);
+
+/// Creates `dir` (and parents) for --out. Throws Error naming the flag value.
+void createOutputDirectory(const std::string& dir);
+/// Writes a whole file. Throws Error naming the path.
+void writeFile(const std::filesystem::path& path, const std::string& text);
+
+/// The lines every run prints: "{complete|INCOMPLETE}: ... cubes placed in ... s simulated
+/// (...), N stages[, W s wall]" and, with a first estimate, its interval and coverage.
+void printRunSummary(const RunDescription& description, const AssemblyRun& run);
+
+}  // namespace swarmbuild

@@ -1,0 +1,593 @@
+// The one place that knows the generated LCM types: conversion between world/messages.hpp and
+// the swarmbuild_v1 wire types, with a decoder that survives any bytes.
+#include "world/message_codec.hpp"
+
+#include "maps/error.hpp"
+
+#include <fmt/format.h>
+
+#include <swarmbuild_v1/census_t.hpp>
+#include <swarmbuild_v1/fault_event_t.hpp>
+#include <swarmbuild_v1/placement_report_t.hpp>
+#include <swarmbuild_v1/planner_status_t.hpp>
+#include <swarmbuild_v1/rate_update_t.hpp>
+#include <swarmbuild_v1/robot_state_t.hpp>
+#include <swarmbuild_v1/site_set_t.hpp>
+#include <swarmbuild_v1/target_change_t.hpp>
+
+#include <array>
+#include <climits>
+#include <exception>
+#include <type_traits>
+
+namespace swarmbuild {
+namespace {
+
+namespace wire = swarmbuild_v1;
+
+struct ChannelType {
+  std::string_view channel;
+  std::string_view type;
+};
+
+constexpr std::array<ChannelType, 8> kChannelTypes = {{
+    {channels::kPlacement, "swarmbuild_v1.placement_report_t"},
+    {channels::kSites, "swarmbuild_v1.site_set_t"},
+    {channels::kStatus, "swarmbuild_v1.planner_status_t"},
+    {channels::kTarget, "swarmbuild_v1.target_change_t"},
+    {channels::kRates, "swarmbuild_v1.rate_update_t"},
+    {channels::kCensus, "swarmbuild_v1.census_t"},
+    {channels::kRobotState, "swarmbuild_v1.robot_state_t"},
+    {channels::kFault, "swarmbuild_v1.fault_event_t"},
+}};
+
+uint64_t readBigEndian(std::span<const uint8_t> bytes, std::size_t offset, int width) {
+  uint64_t v = 0;
+  for (int i = 0; i < width; ++i) v = (v << 8) | bytes[offset + static_cast<std::size_t>(i)];
+  return v;
+}
+
+int32_t checkedCount(std::size_t n, std::string_view what) {
+  SWARMBUILD_DEMAND(n <= static_cast<std::size_t>(INT32_MAX),
+                    fmt::format("{}: {} elements do not fit an LCM array", what, n));
+  return static_cast<int32_t>(n);
+}
+
+template <class T>
+std::vector<uint8_t> encodeLcm(const T& m) {
+  const int size = m.getEncodedSize();
+  std::vector<uint8_t> out(static_cast<std::size_t>(size));
+  const int written = m.encode(out.data(), 0, size);
+  SWARMBUILD_DEMAND(written == size, fmt::format("LCM encoding of {} failed", T::getTypeName()));
+  return out;
+}
+
+// The shape of a type on the wire after its fingerprint, to check bytes before lcm-gen's
+// decoder sees them: that decoder resizes an array to the length it reads before reading one
+// element (a bad length would allocate gigabytes), and computes a string's size as its length
+// minus one (a length of INT_MIN wraps to a 2 GB read). kBytes: fixed-size fields; kCount: an
+// int32 array length; kArray: that many elements of a fixed size; kString: int32 length
+// (NUL included) and bytes. Kept in the order of the .lcm fields; the round-trip tests fail if
+// it drifts from them.
+struct WireField {
+  enum Kind { kBytes, kCount, kArray, kString } kind;
+  int bytes = 0;
+};
+constexpr WireField fixedBytes(int n) { return {WireField::kBytes, n}; }
+constexpr WireField arrayLength() { return {WireField::kCount, 4}; }
+constexpr WireField arrayOf(int elementBytes) { return {WireField::kArray, elementBytes}; }
+constexpr WireField stringField() { return {WireField::kString, 0}; }
+
+int wireSize(const wire::cell_t& m) { return m._getEncodedSizeNoHash(); }
+int wireSize(const wire::site_t& m) { return m._getEncodedSizeNoHash(); }
+int wireSize(const wire::time_estimate_t& m) { return m._getEncodedSizeNoHash(); }
+int wireSize(const wire::report_counters_t& m) { return m._getEncodedSizeNoHash(); }
+
+std::vector<WireField> wireShape(const wire::placement_report_t*) {
+  // utime, seq, site_epoch, cell, reporter
+  return {fixedBytes(8), fixedBytes(8), fixedBytes(8), fixedBytes(wireSize(wire::cell_t{})),
+          stringField()};
+}
+std::vector<WireField> wireShape(const wire::site_set_t*) {
+  // utime, num_sites, epoch, seed, target_version, assembled, remaining, status, samples,
+  // failed_samples, candidates, sites, estimate
+  return {fixedBytes(8),
+          arrayLength(),
+          fixedBytes(8),
+          fixedBytes(8),
+          fixedBytes(4),
+          fixedBytes(4),
+          fixedBytes(4),
+          fixedBytes(1),
+          fixedBytes(4),
+          fixedBytes(4),
+          fixedBytes(4),
+          arrayOf(wireSize(wire::site_t{})),
+          fixedBytes(wireSize(wire::time_estimate_t{}))};
+}
+std::vector<WireField> wireShape(const wire::planner_status_t*) {
+  // utime, state, epoch, target_version, target_cubes, assembled, remaining, held, off_target,
+  // samples, sites, seed, expected[3], changes_accepted, changes_refused, reports; node,
+  // target, heuristic, rates, detail
+  return {fixedBytes(8 + 1 + 8 + 4 * 8 + 8 + 3 * 8 + 4 + 4),
+          fixedBytes(wireSize(wire::report_counters_t{})),
+          stringField(),
+          stringField(),
+          stringField(),
+          stringField(),
+          stringField()};
+}
+std::vector<WireField> wireShape(const wire::target_change_t*) {
+  // utime, num_cells, kind, version, cells, source
+  return {
+      fixedBytes(8), arrayLength(), fixedBytes(1), fixedBytes(4), arrayOf(wireSize(wire::cell_t{})),
+      stringField()};
+}
+std::vector<WireField> wireShape(const wire::rate_update_t*) {
+  return {fixedBytes(8), fixedBytes(3 * 8), stringField()};  // utime, expected[3], name
+}
+std::vector<WireField> wireShape(const wire::census_t*) {
+  // utime, num_cells, cells, source
+  return {fixedBytes(8), arrayLength(), arrayOf(wireSize(wire::cell_t{})), stringField()};
+}
+std::vector<WireField> wireShape(const wire::robot_state_t*) {
+  // utime, mode, position, carrying, goal, site_epoch, deposits, robot
+  const int cell = wireSize(wire::cell_t{});
+  return {fixedBytes(8 + 1), fixedBytes(cell),  fixedBytes(1),
+          fixedBytes(cell),  fixedBytes(8 + 4), stringField()};
+}
+std::vector<WireField> wireShape(const wire::fault_event_t*) {
+  // utime, kind, cell, source, detail
+  return {fixedBytes(8 + 1), fixedBytes(wireSize(wire::cell_t{})), stringField(), stringField()};
+}
+
+// Walks the bytes by the type's shape; throws Error at the first field that cannot be right.
+void checkWireShape(std::string_view channel, std::string_view type, std::span<const uint8_t> bytes,
+                    const std::vector<WireField>& shape) {
+  std::size_t pos = 8;  // after the fingerprint
+  int64_t count = 0;
+  const auto truncated = [&]() {
+    return Error(fmt::format("{}: truncated {} ({} bytes)", channel, type, bytes.size()));
+  };
+  for (const WireField& f : shape) {
+    const std::size_t left = bytes.size() - pos;
+    switch (f.kind) {
+      case WireField::kBytes:
+        if (left < static_cast<std::size_t>(f.bytes)) throw truncated();
+        pos += static_cast<std::size_t>(f.bytes);
+        break;
+      case WireField::kCount:
+        if (left < 4) throw truncated();
+        count = static_cast<int32_t>(readBigEndian(bytes, pos, 4));
+        pos += 4;
+        break;
+      case WireField::kArray:
+        if (count < 0 || static_cast<uint64_t>(count) > left / static_cast<std::size_t>(f.bytes)) {
+          throw Error(fmt::format("{}: array length {} does not fit the {} bytes of the {}",
+                                  channel, count, bytes.size(), type));
+        }
+        pos += static_cast<std::size_t>(count) * static_cast<std::size_t>(f.bytes);
+        break;
+      case WireField::kString: {
+        if (left < 4) throw truncated();
+        const auto length = static_cast<int32_t>(readBigEndian(bytes, pos, 4));
+        if (length < 1 || static_cast<std::size_t>(length) > left - 4) {
+          throw Error(
+              fmt::format("{}: string length {} at byte {}: expected 1 to {} (the bytes "
+                          "left, NUL included)",
+                          channel, length, pos, left - 4));
+        }
+        pos += 4 + static_cast<std::size_t>(length);
+        break;
+      }
+    }
+  }
+  if (pos != bytes.size()) {
+    throw Error(
+        fmt::format("{}: {} bytes left over after the {}", channel, bytes.size() - pos, type));
+  }
+}
+
+// Decodes a T, after checking what lcm-gen's decoder would trust blindly (checkWireShape).
+template <class T>
+T decodeLcm(std::string_view channel, std::span<const uint8_t> bytes) {
+  const std::string_view type = lcmTypeOf(channel);
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+    throw Error(fmt::format("{}: {} bytes: too large for an LCM message", channel, bytes.size()));
+  }
+  if (bytes.size() < 8) {
+    throw Error(
+        fmt::format("{}: {} bytes: too short for an LCM message (the 8-byte type "
+                    "fingerprint comes first)",
+                    channel, bytes.size()));
+  }
+  const uint64_t hash = readBigEndian(bytes, 0, 8);
+  if (hash != static_cast<uint64_t>(T::getHash())) {
+    throw Error(
+        fmt::format("{}: not a {}: fingerprint {:#018x}, expected {:#018x} (another "
+                    "message type, or another version of the types)",
+                    channel, type, hash, static_cast<uint64_t>(T::getHash())));
+  }
+  checkWireShape(channel, type, bytes, wireShape(static_cast<const T*>(nullptr)));
+  T m;
+  int used = -1;
+  try {
+    used = m.decode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  } catch (const std::exception&) {
+    used = -1;  // not expected after the shape check; never let it out
+  }
+  if (used < 0 || static_cast<std::size_t>(used) != bytes.size()) {
+    throw Error(fmt::format("{}: malformed {} ({} bytes)", channel, type, bytes.size()));
+  }
+  return m;
+}
+
+template <class Enum>
+Enum checkedEnum(std::string_view channel, std::string_view field, int8_t value, int8_t last) {
+  if (value < 0 || value > last) {
+    throw Error(fmt::format("{}: {} {}: expected 0 to {}", channel, field, value, last));
+  }
+  return static_cast<Enum>(value);
+}
+
+wire::cell_t toWire(Cell c) {
+  wire::cell_t w;
+  w.x = c.x;
+  w.y = c.y;
+  w.z = c.z;
+  return w;
+}
+
+Cell fromWire(const wire::cell_t& w) { return {w.x, w.y, w.z}; }
+
+std::vector<wire::cell_t> toWire(const std::vector<Cell>& cells) {
+  std::vector<wire::cell_t> out;
+  out.reserve(cells.size());
+  for (const Cell& c : cells) out.push_back(toWire(c));
+  return out;
+}
+
+std::vector<Cell> fromWire(const std::vector<wire::cell_t>& cells) {
+  std::vector<Cell> out;
+  out.reserve(cells.size());
+  for (const wire::cell_t& c : cells) out.push_back(fromWire(c));
+  return out;
+}
+
+// --- encoders ---
+
+std::vector<uint8_t> encode(const PlacementReport& m) {
+  wire::placement_report_t w;
+  w.utime = m.utime;
+  w.seq = m.seq;
+  w.site_epoch = m.siteEpoch;
+  w.cell = toWire(m.cell);
+  w.reporter = m.reporter;
+  return encodeLcm(w);
+}
+
+wire::time_estimate_t toWire(const TimeEstimate& e) {
+  wire::time_estimate_t w;
+  w.valid = e.valid ? 1 : 0;
+  w.expected = e.expected;
+  w.normal_low = e.normalLow;
+  w.normal_high = e.normalHigh;
+  w.gamma_low = e.gammaLow;
+  w.gamma_high = e.gammaHigh;
+  return w;
+}
+
+std::vector<uint8_t> encode(const SiteSet& m) {
+  wire::site_set_t w;
+  w.utime = m.utime;
+  w.num_sites = checkedCount(m.sites.size(), "site set");
+  w.epoch = m.epoch;
+  w.seed = static_cast<int64_t>(m.seed);
+  w.target_version = m.targetVersion;
+  w.assembled = m.assembled;
+  w.remaining = m.remaining;
+  w.status =
+      static_cast<int8_t>(m.status == PlanStatus::kOk         ? wire::site_set_t::STATUS_OK
+                          : m.status == PlanStatus::kComplete ? wire::site_set_t::STATUS_COMPLETE
+                                                              : wire::site_set_t::STATUS_STUCK);
+  w.samples = m.samples;
+  w.failed_samples = m.failedSamples;
+  w.candidates = m.candidates;
+  for (const Candidate& c : m.sites) {
+    wire::site_t s;
+    s.cell = toWire(c.cell);
+    s.configuration = static_cast<int8_t>(c.configuration);
+    s.count = c.count;
+    s.mean_cost = c.count > 0 ? c.meanCost() : 0.0;
+    s.total_cost = c.totalCost;
+    s.total_cost_squared = c.totalCostSquared;
+    w.sites.push_back(s);
+  }
+  w.estimate = toWire(m.estimate);
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const PlannerStatus& m) {
+  wire::planner_status_t w;
+  w.utime = m.utime;
+  w.state = static_cast<int8_t>(m.state);
+  w.epoch = m.epoch;
+  w.target_version = m.targetVersion;
+  w.target_cubes = m.targetCubes;
+  w.assembled = m.assembled;
+  w.remaining = m.remaining;
+  w.held = m.held;
+  w.off_target = m.offTarget;
+  w.samples = m.planner.samples;
+  w.sites = m.planner.sites;
+  w.seed = static_cast<int64_t>(m.seed);
+  for (std::size_t k = 0; k < 3; ++k) w.expected[k] = m.rates.expected[k];
+  w.changes_accepted = m.changesAccepted;
+  w.changes_refused = m.changesRefused;
+  const ReportCounters& r = m.reports;
+  w.reports.received = r.received;
+  w.reports.applied = r.applied;
+  w.reports.duplicate = r.duplicate;
+  w.reports.reordered = r.reordered;
+  w.reports.missing = r.missing;
+  w.reports.late = r.late;
+  w.reports.not_in_target = r.notInTarget;
+  w.reports.already_full = r.alreadyFull;
+  w.reports.conflict = r.conflict;
+  w.reports.unsupported = r.unsupported;
+  w.reports.off_site = r.offSite;
+  w.reports.malformed = r.malformed;
+  w.reports.undecodable = r.undecodable;
+  w.reports.census_cubes = r.censusCubes;
+  w.node = m.node;
+  w.target = m.target;
+  w.heuristic = std::string(toString(m.planner.heuristic));
+  w.rates = m.rates.name;
+  w.detail = m.detail;
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const TargetChange& m) {
+  wire::target_change_t w;
+  w.utime = m.utime;
+  w.num_cells = checkedCount(m.cells.size(), "target");
+  w.kind = static_cast<int8_t>(m.kind);
+  w.version = m.version;
+  w.cells = toWire(m.cells);
+  w.source = m.source;
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const RateUpdate& m) {
+  wire::rate_update_t w;
+  w.utime = m.utime;
+  for (std::size_t k = 0; k < 3; ++k) w.expected[k] = m.rates.expected[k];
+  w.name = m.rates.name;
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const Census& m) {
+  wire::census_t w;
+  w.utime = m.utime;
+  w.num_cells = checkedCount(m.cells.size(), "census");
+  w.cells = toWire(m.cells);
+  w.source = m.source;
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const RobotState& m) {
+  wire::robot_state_t w;
+  w.utime = m.utime;
+  w.mode = static_cast<int8_t>(m.mode);
+  w.position = toWire(m.position);
+  w.carrying = m.carrying ? 1 : 0;
+  w.goal = toWire(m.goal);
+  w.site_epoch = m.siteEpoch;
+  w.deposits = m.deposits;
+  w.robot = m.robot;
+  return encodeLcm(w);
+}
+
+std::vector<uint8_t> encode(const FaultEvent& m) {
+  wire::fault_event_t w;
+  w.utime = m.utime;
+  w.kind = static_cast<int8_t>(m.kind);
+  w.cell = toWire(m.cell);
+  w.source = m.source;
+  w.detail = m.detail;
+  return encodeLcm(w);
+}
+
+// --- decoders ---
+
+PlacementReport decodePlacement(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::placement_report_t>(channel, bytes);
+  return {w.utime, w.reporter, w.seq, fromWire(w.cell), w.site_epoch};
+}
+
+TimeEstimate fromWire(const wire::time_estimate_t& w) {
+  TimeEstimate e;
+  e.valid = w.valid != 0;
+  e.expected = w.expected;
+  e.normalLow = w.normal_low;
+  e.normalHigh = w.normal_high;
+  e.gammaLow = w.gamma_low;
+  e.gammaHigh = w.gamma_high;
+  return e;
+}
+
+SiteSet decodeSiteSet(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::site_set_t>(channel, bytes);
+  SiteSet m;
+  m.utime = w.utime;
+  m.epoch = w.epoch;
+  m.seed = static_cast<uint64_t>(w.seed);
+  m.targetVersion = w.target_version;
+  m.assembled = w.assembled;
+  m.remaining = w.remaining;
+  switch (w.status) {
+    case wire::site_set_t::STATUS_OK:
+      m.status = PlanStatus::kOk;
+      break;
+    case wire::site_set_t::STATUS_COMPLETE:
+      m.status = PlanStatus::kComplete;
+      break;
+    case wire::site_set_t::STATUS_STUCK:
+      m.status = PlanStatus::kStuck;
+      break;
+    default:
+      throw Error(fmt::format("{}: status {}: expected 0 (ok), 1 (complete) or 2 (stuck)", channel,
+                              w.status));
+  }
+  m.samples = w.samples;
+  m.failedSamples = w.failed_samples;
+  m.candidates = w.candidates;
+  for (std::size_t i = 0; i < w.sites.size(); ++i) {
+    const wire::site_t& s = w.sites[i];
+    if (s.configuration < 1 || s.configuration > 3) {
+      throw Error(fmt::format("{}: site {}: configuration {}, expected 1, 2 or 3", channel, i,
+                              s.configuration));
+    }
+    if (s.count < 1) {
+      throw Error(fmt::format("{}: site {}: count {}, expected at least 1", channel, i, s.count));
+    }
+    Candidate c;
+    c.cell = fromWire(s.cell);
+    c.configuration = s.configuration;
+    c.count = s.count;
+    c.totalCost = s.total_cost;
+    c.totalCostSquared = s.total_cost_squared;
+    m.sites.push_back(c);
+  }
+  m.estimate = fromWire(w.estimate);
+  return m;
+}
+
+PlannerStatus decodeStatus(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::planner_status_t>(channel, bytes);
+  PlannerStatus m;
+  m.utime = w.utime;
+  m.state =
+      checkedEnum<NodeState>(channel, "state", w.state, wire::planner_status_t::STATE_STOPPED);
+  m.epoch = w.epoch;
+  m.targetVersion = w.target_version;
+  m.targetCubes = w.target_cubes;
+  m.assembled = w.assembled;
+  m.remaining = w.remaining;
+  m.held = w.held;
+  m.offTarget = w.off_target;
+  m.planner.samples = w.samples;
+  m.planner.sites = w.sites;
+  try {
+    m.planner.heuristic = parseSiteHeuristic(w.heuristic);
+  } catch (const Error&) {
+    throw Error(fmt::format("{}: heuristic \"{}\": expected quickest, most or random", channel,
+                            w.heuristic));
+  }
+  m.seed = static_cast<uint64_t>(w.seed);
+  m.rates.name = w.rates;
+  for (std::size_t k = 0; k < 3; ++k) m.rates.expected[k] = w.expected[k];
+  m.changesAccepted = w.changes_accepted;
+  m.changesRefused = w.changes_refused;
+  ReportCounters& r = m.reports;
+  r.received = w.reports.received;
+  r.applied = w.reports.applied;
+  r.duplicate = w.reports.duplicate;
+  r.reordered = w.reports.reordered;
+  r.missing = w.reports.missing;
+  r.late = w.reports.late;
+  r.notInTarget = w.reports.not_in_target;
+  r.alreadyFull = w.reports.already_full;
+  r.conflict = w.reports.conflict;
+  r.unsupported = w.reports.unsupported;
+  r.offSite = w.reports.off_site;
+  r.malformed = w.reports.malformed;
+  r.undecodable = w.reports.undecodable;
+  r.censusCubes = w.reports.census_cubes;
+  m.node = w.node;
+  m.target = w.target;
+  m.detail = w.detail;
+  return m;
+}
+
+TargetChange decodeTarget(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::target_change_t>(channel, bytes);
+  TargetChange m;
+  m.utime = w.utime;
+  m.kind = checkedEnum<TargetKind>(channel, "kind", w.kind, wire::target_change_t::KIND_IN_FORCE);
+  m.version = w.version;
+  m.source = w.source;
+  m.cells = fromWire(w.cells);
+  return m;
+}
+
+RateUpdate decodeRates(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::rate_update_t>(channel, bytes);
+  RateUpdate m;
+  m.utime = w.utime;
+  m.rates.name = w.name;
+  for (std::size_t k = 0; k < 3; ++k) m.rates.expected[k] = w.expected[k];
+  return m;
+}
+
+Census decodeCensus(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::census_t>(channel, bytes);
+  return {w.utime, w.source, fromWire(w.cells)};
+}
+
+RobotState decodeRobotState(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::robot_state_t>(channel, bytes);
+  RobotState m;
+  m.utime = w.utime;
+  m.robot = w.robot;
+  m.mode = checkedEnum<RobotMode>(channel, "mode", w.mode, wire::robot_state_t::MODE_FAILED);
+  m.position = fromWire(w.position);
+  m.carrying = w.carrying != 0;
+  m.goal = fromWire(w.goal);
+  m.siteEpoch = w.site_epoch;
+  m.deposits = w.deposits;
+  return m;
+}
+
+FaultEvent decodeFault(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::fault_event_t>(channel, bytes);
+  FaultEvent m;
+  m.utime = w.utime;
+  m.kind = checkedEnum<FaultKind>(channel, "kind", w.kind, wire::fault_event_t::KIND_MODULE_FAILED);
+  m.source = w.source;
+  m.cell = fromWire(w.cell);
+  m.detail = w.detail;
+  return m;
+}
+
+}  // namespace
+
+std::string_view lcmTypeOf(std::string_view channel) {
+  for (const ChannelType& c : kChannelTypes) {
+    if (c.channel == channel) return c.type;
+  }
+  return {};
+}
+
+bool isSwarmbuildChannel(std::string_view channel) { return !lcmTypeOf(channel).empty(); }
+
+std::vector<uint8_t> encodeMessage(const Message& message) {
+  return std::visit([](const auto& m) { return encode(m); }, message);
+}
+
+Message decodeMessage(std::string_view channel, std::span<const uint8_t> bytes) {
+  if (channel == channels::kPlacement) return decodePlacement(channel, bytes);
+  if (channel == channels::kSites) return decodeSiteSet(channel, bytes);
+  if (channel == channels::kStatus) return decodeStatus(channel, bytes);
+  if (channel == channels::kTarget) return decodeTarget(channel, bytes);
+  if (channel == channels::kRates) return decodeRates(channel, bytes);
+  if (channel == channels::kCensus) return decodeCensus(channel, bytes);
+  if (channel == channels::kRobotState) return decodeRobotState(channel, bytes);
+  if (channel == channels::kFault) return decodeFault(channel, bytes);
+  std::string known;
+  for (const ChannelType& c : kChannelTypes)
+    known += (known.empty() ? "" : ", ") + std::string(c.channel);
+  throw Error(fmt::format("{}: not a swarmbuild channel (expected one of {})", channel, known));
+}
+
+}  // namespace swarmbuild

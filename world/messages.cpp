@@ -1,0 +1,55 @@
+#include "world/messages.hpp"
+
+#include <type_traits>
+
+namespace swarmbuild {
+
+std::string_view channelOf(const Message& message) {
+  return std::visit(
+      [](const auto& m) -> std::string_view {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, PlacementReport>) return channels::kPlacement;
+        if constexpr (std::is_same_v<T, SiteSet>) return channels::kSites;
+        if constexpr (std::is_same_v<T, PlannerStatus>) return channels::kStatus;
+        if constexpr (std::is_same_v<T, TargetChange>) return channels::kTarget;
+        if constexpr (std::is_same_v<T, RateUpdate>) return channels::kRates;
+        if constexpr (std::is_same_v<T, Census>) return channels::kCensus;
+        if constexpr (std::is_same_v<T, RobotState>) return channels::kRobotState;
+        if constexpr (std::is_same_v<T, FaultEvent>) return channels::kFault;
+      },
+      message);
+}
+
+SimTime utimeOf(const Message& message) {
+  return std::visit([](const auto& m) { return m.utime; }, message);
+}
+
+std::string_view toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kComplete:
+      return "complete";
+    case PlanStatus::kStuck:
+      return "stuck";
+  }
+  return "unknown";
+}
+
+std::string_view toString(NodeState state) {
+  switch (state) {
+    case NodeState::kStarting:
+      return "starting";
+    case NodeState::kRunning:
+      return "running";
+    case NodeState::kComplete:
+      return "complete";
+    case NodeState::kDead:
+      return "dead";
+    case NodeState::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+}  // namespace swarmbuild

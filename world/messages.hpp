@@ -1,0 +1,181 @@
+#pragma once
+
+#include "maps/cell.hpp"
+#include "planner/attachment_rates.hpp"
+#include "planner/sampling_planner.hpp"
+#include "planner/time_estimate.hpp"
+#include "world/sim_time.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace swarmbuild {
+
+/// The messages between robots, structure and planner, as the rest of the code sees them. On
+/// the wire they are the LCM types of lcmtypes/ (package kMessagePackage); world/message_codec
+/// is the one place that converts. Every message carries `utime`, simulated microseconds.
+
+/// The LCM package of the message types. The version is part of the name: a change to any
+/// type gets a new package, so logs written with the old one stay readable with its types.
+inline constexpr std::string_view kMessagePackage = "swarmbuild_v1";
+
+/// The channels. Each carries exactly one message type.
+namespace channels {
+inline constexpr std::string_view kPlacement = "SWARMBUILD_PLACEMENT";     ///< PlacementReport
+inline constexpr std::string_view kSites = "SWARMBUILD_SITES";             ///< SiteSet
+inline constexpr std::string_view kStatus = "SWARMBUILD_STATUS";           ///< PlannerStatus
+inline constexpr std::string_view kTarget = "SWARMBUILD_TARGET";           ///< TargetChange
+inline constexpr std::string_view kRates = "SWARMBUILD_RATES";             ///< RateUpdate
+inline constexpr std::string_view kCensus = "SWARMBUILD_CENSUS";           ///< Census
+inline constexpr std::string_view kRobotState = "SWARMBUILD_ROBOT_STATE";  ///< RobotState
+inline constexpr std::string_view kFault = "SWARMBUILD_FAULT";             ///< FaultEvent
+}  // namespace channels
+
+/// A cube was placed: who, where, when, and the reporter's sequence number.
+struct PlacementReport {
+  SimTime utime = 0;     ///< When the cube was placed.
+  std::string reporter;  ///< Who placed it; unique on the bus.
+  int64_t seq = 0;       ///< 1, 2, 3, ... per reporter; a report may be sent more than once.
+  Cell cell;
+  int64_t siteEpoch = -1;  ///< The site set the reporter acted on; -1 if none.
+
+  friend bool operator==(const PlacementReport&, const PlacementReport&) = default;
+};
+
+/// The promoted sites of one planner stage, with their statistics and the time estimate.
+struct SiteSet {
+  SimTime utime = 0;          ///< The planner's clock when it planned.
+  int64_t epoch = 0;          ///< Stage index, one per plan.
+  uint64_t seed = 0;          ///< stageSeed(master seed, epoch).
+  int32_t targetVersion = 0;  ///< 0 for the first target, +1 per accepted change.
+  int32_t assembled = 0;      ///< Cubes known to be built when planned.
+  int32_t remaining = 0;      ///< Target cubes still to build.
+  PlanStatus status = PlanStatus::kOk;
+  int32_t samples = 0;
+  int32_t failedSamples = 0;
+  int32_t candidates = 0;        ///< Distinct start cells that sampling found.
+  std::vector<Candidate> sites;  ///< In the heuristic's order.
+  TimeEstimate estimate;
+};
+
+/// What a planner node is doing.
+enum class NodeState : int8_t { kStarting, kRunning, kComplete, kDead, kStopped };
+
+/// How a planner handled what it was told; see lcmtypes/report_counters_t.lcm for each field.
+struct ReportCounters {
+  int64_t received = 0;
+  int64_t applied = 0;
+  int64_t duplicate = 0;
+  int64_t reordered = 0;
+  int64_t missing = 0;  ///< A gauge: sequence numbers not received so far.
+  int64_t late = 0;
+  int64_t notInTarget = 0;
+  int64_t alreadyFull = 0;
+  int64_t conflict = 0;
+  int64_t unsupported = 0;
+  int64_t offSite = 0;
+  int64_t malformed = 0;
+  int64_t undecodable = 0;
+  int64_t censusCubes = 0;
+
+  friend bool operator==(const ReportCounters&, const ReportCounters&) = default;
+};
+
+/// The planner's state, configuration and counters.
+struct PlannerStatus {
+  SimTime utime = 0;
+  NodeState state = NodeState::kStarting;
+  std::string node;    ///< The planner's name.
+  std::string detail;  ///< One line: the latest notable event.
+  int64_t epoch = -1;  ///< Last published epoch; -1 before the first.
+  int32_t targetVersion = 0;
+  std::string target;  ///< The target's source.
+  int32_t targetCubes = 0;
+  int32_t assembled = 0;
+  int32_t remaining = 0;
+  int32_t held = 0;       ///< Reported cubes that touch nothing yet.
+  int32_t offTarget = 0;  ///< Distinct reported cells outside the target.
+  PlannerConfig planner;  ///< samples, sites, heuristic (threads is not sent).
+  AttachmentRates rates;  ///< What the planner costs with.
+  uint64_t seed = 0;      ///< The master seed.
+  int32_t changesAccepted = 0;
+  int32_t changesRefused = 0;
+  ReportCounters reports;
+};
+
+/// Whether a target message asks for a change or announces the target in force.
+enum class TargetKind : int8_t { kRequest, kInForce };
+
+/// A target structure: a change request, or the planner announcing its target.
+struct TargetChange {
+  SimTime utime = 0;
+  TargetKind kind = TargetKind::kRequest;
+  int32_t version = -1;  ///< kInForce: its version; kRequest: -1.
+  std::string source;
+  std::vector<Cell> cells;
+};
+
+/// New expected attachment times for the planner.
+struct RateUpdate {
+  SimTime utime = 0;
+  AttachmentRates rates;  ///< Name and E[k], seconds; the planner checks them.
+};
+
+/// The cubes physically present. The planner adds those it did not know; it removes none.
+struct Census {
+  SimTime utime = 0;
+  std::string source;       ///< Who took it, or the shape map it came from.
+  std::vector<Cell> cells;  ///< Any order.
+};
+
+/// What a robot is doing (for the robot issue).
+enum class RobotMode : int8_t { kIdle, kToDepot, kCarrying, kDepositing, kFailed };
+
+/// A robot's state, as it reports it.
+struct RobotState {
+  SimTime utime = 0;
+  std::string robot;  ///< Its name (the reporter name of its placement reports).
+  RobotMode mode = RobotMode::kIdle;
+  Cell position;           ///< The cell it stands in.
+  bool carrying = false;   ///< Holds a cube.
+  Cell goal;               ///< The site it heads for, when carrying.
+  int64_t siteEpoch = -1;  ///< The cached site set it acts on; -1 if none.
+  int32_t deposits = 0;    ///< Cubes placed so far.
+};
+
+/// Something went wrong in the swarm (for the robot issue).
+enum class FaultKind : int8_t {
+  kRobotFailed,
+  kRobotRecovered,
+  kDepositFailed,
+  kMessageLost,
+  kModuleFailed
+};
+
+/// A fault, as the robot or module concerned reports it.
+struct FaultEvent {
+  SimTime utime = 0;
+  FaultKind kind = FaultKind::kRobotFailed;
+  std::string source;  ///< The robot or module.
+  Cell cell;           ///< Where, if it applies.
+  std::string detail;  ///< One line.
+};
+
+/// Any message; its type fixes its channel.
+using Message = std::variant<PlacementReport, SiteSet, PlannerStatus, TargetChange, RateUpdate,
+                             Census, RobotState, FaultEvent>;
+
+/// The channel a message travels on.
+std::string_view channelOf(const Message& message);
+/// Its utime.
+SimTime utimeOf(const Message& message);
+
+/// Short names for texts: "ok", "running", "request", ...
+std::string_view toString(PlanStatus status);
+std::string_view toString(NodeState state);
+
+}  // namespace swarmbuild

@@ -1,0 +1,442 @@
+#include "world/planner_node.hpp"
+
+#include "maps/error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+
+namespace swarmbuild {
+namespace {
+
+std::string describeReport(const PlacementReport& r) {
+  return fmt::format("report {}#{} at {}", r.reporter, r.seq, toString(r.cell));
+}
+
+}  // namespace
+
+std::string_view toString(ReportOutcome outcome) {
+  switch (outcome) {
+    case ReportOutcome::kApplied:
+      return "applied";
+    case ReportOutcome::kConflict:
+      return "conflict";
+    case ReportOutcome::kHeld:
+      return "held";
+    case ReportOutcome::kDuplicate:
+      return "duplicate";
+    case ReportOutcome::kAlreadyFull:
+      return "already full";
+    case ReportOutcome::kNotInTarget:
+      return "not in target";
+    case ReportOutcome::kMalformed:
+      return "malformed";
+  }
+  return "unknown";
+}
+
+SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
+                  const AssemblyState& state, int32_t targetVersion) {
+  SiteSet s;
+  s.utime = utime;
+  s.epoch = epoch;
+  s.seed = seed;
+  s.targetVersion = targetVersion;
+  s.assembled = static_cast<int32_t>(state.assembled().size());
+  s.remaining = static_cast<int32_t>(state.remainingCount());
+  s.status = plan.status;
+  s.samples = plan.samples;
+  s.failedSamples = plan.failedSamples;
+  s.candidates = static_cast<int32_t>(plan.candidates.size());
+  s.sites = plan.sites;
+  s.estimate = plan.estimate;
+  return s;
+}
+
+PlannerNode::PlannerNode(std::string name, AssemblyState state, SamplingPlanner planner,
+                         uint64_t seed)
+    : name_(std::move(name)), state_(std::move(state)), planner_(std::move(planner)), seed_(seed) {
+  detail_ = fmt::format("planning for {} ({} cubes, {} built)", state_.target().source(),
+                        state_.target().size(), state_.assembled().size());
+}
+
+void PlannerNode::advanceClock(SimTime t) { now_ = std::max(now_, t); }
+
+bool PlannerNode::promoted(int64_t epoch, Cell cell) const {
+  if (epoch < 0 || epoch >= static_cast<int64_t>(sitesByEpoch_.size())) return false;
+  const std::vector<Cell>& sites = sitesByEpoch_[static_cast<std::size_t>(epoch)];
+  return std::find(sites.begin(), sites.end(), cell) != sites.end();
+}
+
+ReportOutcome PlannerNode::onPlacement(const PlacementReport& r) {
+  ++counters_.received;
+  if (r.reporter.empty() || r.seq < 1 || r.utime < 0) {
+    ++counters_.malformed;
+    detail_ = fmt::format(
+        "malformed report (reporter \"{}\", seq {}, utime {}): expected a reporter name, seq >= 1 "
+        "and utime >= 0; ignored",
+        r.reporter, r.seq, r.utime);
+    return ReportOutcome::kMalformed;
+  }
+  advanceClock(r.utime);
+  ReporterSequence& seq = reporters_[r.reporter];
+  if (r.seq <= seq.contiguous || seq.beyond.count(r.seq) != 0) {
+    ++counters_.duplicate;
+    detail_ = describeReport(r) + ": a duplicate; ignored";
+    return ReportOutcome::kDuplicate;
+  }
+  if (r.seq > seq.newest) {
+    counters_.missing += r.seq - seq.newest - 1;
+    seq.newest = r.seq;
+  } else {
+    // An older report overtaken by newer ones: it fills a gap.
+    ++counters_.reordered;
+    --counters_.missing;
+  }
+  if (r.seq == seq.contiguous + 1) {
+    ++seq.contiguous;
+    while (!seq.beyond.empty() && *seq.beyond.begin() == seq.contiguous + 1) {
+      seq.beyond.erase(seq.beyond.begin());
+      ++seq.contiguous;
+    }
+  } else {
+    seq.beyond.insert(r.seq);
+  }
+  if (r.utime < newestReport_) ++counters_.late;
+  newestReport_ = std::max(newestReport_, r.utime);
+
+  if (!state_.target().contains(r.cell)) {
+    if (!offTarget_.emplace(r.cell, r).second) {
+      ++counters_.alreadyFull;
+      detail_ = describeReport(r) + ": outside the target, and already reported; ignored";
+      return ReportOutcome::kAlreadyFull;
+    }
+    ++counters_.notInTarget;
+    detail_ = describeReport(r) + ": not a cell of the target; recorded, not planned for";
+    return ReportOutcome::kNotInTarget;
+  }
+  if (state_.isAssembled(r.cell) || held_.count(r.cell) != 0) {
+    ++counters_.alreadyFull;
+    detail_ = describeReport(r) + ": the cell already holds a cube; ignored";
+    return ReportOutcome::kAlreadyFull;
+  }
+  if (!promoted(r.siteEpoch, r.cell)) ++counters_.offSite;
+  const ReportOutcome outcome = applyCube(r.cell, r);
+  releaseHeld();
+  return outcome;
+}
+
+ReportOutcome PlannerNode::applyCube(Cell cell, const PlacementReport& r) {
+  const PlacementVerdict verdict = state_.checkPlacement(cell);
+  SWARMBUILD_DEMAND(
+      verdict != PlacementVerdict::kOutsideTarget && verdict != PlacementVerdict::kOccupied,
+      fmt::format("{} reached the rules unchecked", describeReport(r)));
+  if (verdict == PlacementVerdict::kUnsupported) {
+    held_.emplace(cell, r);
+    ++counters_.unsupported;
+    detail_ = describeReport(r) +
+              ": touches neither the ground nor a known cube; held until a cube next to it is "
+              "known";
+    return ReportOutcome::kHeld;
+  }
+  const int k = state_.configuration(cell);
+  ReportOutcome outcome = ReportOutcome::kApplied;
+  if (verdict == PlacementVerdict::kLegal) {
+    state_.place(cell);
+  } else {
+    // The rules forbid it, but the cube is there: plan from the physical truth. The cell
+    // touches a known cube (it is not unsupported), so the state stays connected.
+    std::vector<Cell> cells = state_.assembled();
+    cells.push_back(cell);
+    state_ = AssemblyState(state_.target(), cells);
+    ++counters_.conflict;
+    detail_ = fmt::format("{}: {}; conflict recorded, cube applied", describeReport(r),
+                          describe(verdict));
+    outcome = ReportOutcome::kConflict;
+  }
+  // Reports carry seq >= 1; seq 0 marks a cube that a census told of.
+  ++(r.seq == 0 ? counters_.censusCubes : counters_.applied);
+  needsPlan_ = true;
+  if (k >= 1 && k <= 3) ++configurationCounts_[static_cast<std::size_t>(k - 1)];
+  const PlacementRecord record{static_cast<int>(state_.assembled().size()), r.utime, cell, k,
+                               static_cast<int>(r.siteEpoch)};
+  placements_.push_back(record);
+  if (outcome == ReportOutcome::kConflict) conflicts_.push_back(record);
+  latestPlacement_ = std::max(latestPlacement_, r.utime);
+  return outcome;
+}
+
+void PlannerNode::releaseHeld() {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (auto it = held_.begin(); it != held_.end(); ++it) {
+      if (state_.checkPlacement(it->first) == PlacementVerdict::kUnsupported) continue;
+      const auto [cell, report] = *it;
+      held_.erase(it);
+      applyCube(cell, report);
+      changed = true;
+      break;
+    }
+  }
+}
+
+void PlannerNode::addAll(std::vector<Cell> cells) {
+  if (cells.empty()) return;
+  std::vector<Cell> all = state_.assembled();
+  all.insert(all.end(), cells.begin(), cells.end());
+  state_ = AssemblyState(state_.target(), all);
+  counters_.censusCubes += static_cast<int64_t>(cells.size());
+  needsPlan_ = true;
+}
+
+void PlannerNode::onCensus(const Census& census) {
+  advanceClock(census.utime);
+  // New cubes of the target, in cell order (a census has no order of its own).
+  std::set<Cell> fresh;
+  std::size_t outside = 0;
+  for (const Cell& c : census.cells) {
+    if (!state_.target().contains(c)) {
+      if (offTarget_.emplace(c, PlacementReport{census.utime, "census:" + census.source, 0, c, -1})
+              .second) {
+        ++counters_.notInTarget;
+        ++outside;
+      }
+    } else if (!state_.isAssembled(c) && held_.count(c) == 0) {
+      fresh.insert(c);
+    }
+  }
+  // Those connected to the ground through known cubes and each other join the state at once.
+  std::vector<Cell> connected;
+  std::vector<Cell> queue;
+  std::set<Cell> reached;
+  const auto touchesKnown = [&](Cell c) {
+    if (c.z == 0) return true;
+    for (const Cell& d : kFaceOffsets) {
+      if (state_.isAssembled(c + d)) return true;
+    }
+    return false;
+  };
+  for (const Cell& c : fresh) {
+    if (touchesKnown(c)) {
+      reached.insert(c);
+      queue.push_back(c);
+    }
+  }
+  for (std::size_t h = 0; h < queue.size(); ++h) {
+    for (const Cell& d : kFaceOffsets) {
+      const Cell n = queue[h] + d;
+      if (fresh.count(n) != 0 && reached.insert(n).second) queue.push_back(n);
+    }
+  }
+  connected.assign(reached.begin(), reached.end());
+  std::size_t held = 0;
+  for (const Cell& c : fresh) {
+    if (reached.count(c) != 0) continue;
+    held_.emplace(c, PlacementReport{census.utime, "census:" + census.source, 0, c, -1});
+    ++counters_.unsupported;
+    ++held;
+  }
+  const std::size_t added = connected.size();
+  addAll(std::move(connected));
+  releaseHeld();
+  detail_ = fmt::format(
+      "census {}: {} cubes, {} new, {} held (touching nothing known), {} outside "
+      "the target",
+      census.source, census.cells.size(), added, held, outside);
+}
+
+std::optional<ChangeOutcome> PlannerNode::onTargetChange(const TargetChange& change) {
+  if (change.kind != TargetKind::kRequest) return std::nullopt;
+  advanceClock(change.utime);
+  const std::string source = change.source.empty() ? "(unnamed target)" : change.source;
+  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
+  try {
+    const ShapeMap target(change.cells, source);
+    outcome = applyTargetChange(state_, target, seed_, now_);
+  } catch (const Error& e) {
+    outcome.reason = e.what();
+  }
+  if (outcome.accepted) {
+    ++changesAccepted_;
+    ++targetVersion_;
+    needsPlan_ = true;
+    detail_ = fmt::format("target changed to {} ({} cubes)", source, state_.target().size());
+    // Cubes are where they are: held ones that left the target are outside it now, and cells
+    // reported outside the old target may be part of the new one.
+    for (auto it = held_.begin(); it != held_.end();) {
+      if (state_.target().contains(it->first)) {
+        ++it;
+      } else {
+        offTarget_.insert(*it);
+        it = held_.erase(it);
+      }
+    }
+    for (auto it = offTarget_.begin(); it != offTarget_.end();) {
+      if (!state_.target().contains(it->first)) {
+        ++it;
+        continue;
+      }
+      const auto [cell, report] = *it;
+      it = offTarget_.erase(it);
+      applyCube(cell, report);
+    }
+    releaseHeld();
+  } else {
+    ++changesRefused_;
+    detail_ = fmt::format("target change to {} refused: {}", source, outcome.reason);
+  }
+  changes_.push_back(outcome);
+  return outcome;
+}
+
+ChangeOutcome PlannerNode::onRates(const RateUpdate& update) {
+  advanceClock(update.utime);
+  ChangeOutcome outcome{state_.assembled().size(), now_, "rates", update.rates.name, false, ""};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double e = update.rates.expected[k];
+    if (!(std::isfinite(e) && e > 0)) {
+      outcome.reason = fmt::format("rates \"{}\": E{} = {}: expected a positive number of seconds",
+                                   update.rates.name, k + 1, e);
+      break;
+    }
+  }
+  if (outcome.reason.empty()) {
+    planner_.setRates(update.rates);
+    outcome.accepted = true;
+    ++changesAccepted_;
+    needsPlan_ = true;
+    detail_ =
+        fmt::format("rates changed to {} ({:g}/{:g}/{:g} s)", update.rates.name,
+                    update.rates.expected[0], update.rates.expected[1], update.rates.expected[2]);
+  } else {
+    ++changesRefused_;
+    detail_ = "rate update refused: " + outcome.reason;
+  }
+  changes_.push_back(outcome);
+  return outcome;
+}
+
+void PlannerNode::onUndecodable(std::string_view channel, std::string_view error) {
+  ++counters_.undecodable;
+  detail_ = fmt::format("undecodable message on {}: {}; ignored", channel, error);
+}
+
+bool PlannerNode::receive(const Message& message) {
+  return std::visit(
+      [this](const auto& m) {
+        using T = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<T, PlacementReport>) {
+          onPlacement(m);
+          return true;
+        } else if constexpr (std::is_same_v<T, TargetChange>) {
+          return onTargetChange(m).has_value();
+        } else if constexpr (std::is_same_v<T, RateUpdate>) {
+          onRates(m);
+          return true;
+        } else if constexpr (std::is_same_v<T, Census>) {
+          onCensus(m);
+          return true;
+        } else {
+          return false;
+        }
+      },
+      message);
+}
+
+void PlannerNode::record(const SiteSet& sites) {
+  advanceClock(sites.utime);
+  std::vector<Cell> cells;
+  for (const Candidate& c : sites.sites) cells.push_back(c.cell);
+  sitesByEpoch_.push_back(std::move(cells));
+  // A stage is a plan with something left to build (as OnlineAssembly counts them); the
+  // final "complete" site set only tells reporters to stop.
+  if (sites.status != PlanStatus::kComplete) {
+    stages_.push_back({static_cast<int>(sites.epoch), sites.utime,
+                       static_cast<std::size_t>(std::max(sites.remaining, 0)), sites.samples,
+                       sites.failedSamples, sites.candidates, static_cast<int>(sites.sites.size()),
+                       sites.estimate});
+  }
+  dead_ = sites.status == PlanStatus::kStuck;
+  if (dead_) {
+    detail_ = fmt::format(
+        "dead state: all {} samples got stuck at epoch {}: no assembly sequence from the {} known "
+        "cubes",
+        sites.samples, sites.epoch, sites.assembled);
+  }
+  lastSiteSet_ = sites;
+  ++nextEpoch_;
+  needsPlan_ = false;
+}
+
+SiteSet PlannerNode::plan() {
+  const int64_t epoch = nextEpoch_;
+  const uint64_t seed = stageSeed(seed_, epoch);
+  const StagePlan plan = planner_.plan(state_, seed);
+  SiteSet sites = toSiteSet(plan, epoch, seed, now_, state_, targetVersion_);
+  record(sites);
+  return sites;
+}
+
+void PlannerNode::adopt(const SiteSet& logged) {
+  if (logged.epoch != nextEpoch_) {
+    throw Error(
+        fmt::format("site set of epoch {}, expected epoch {} next", logged.epoch, nextEpoch_));
+  }
+  record(logged);
+}
+
+PlannerStatus PlannerNode::status() const {
+  PlannerStatus s;
+  s.utime = now_;
+  s.state = state_.complete() ? NodeState::kComplete
+            : dead_           ? NodeState::kDead
+                              : NodeState::kRunning;
+  s.node = name_;
+  s.detail = detail_;
+  s.epoch = nextEpoch_ - 1;
+  s.targetVersion = targetVersion_;
+  s.target = state_.target().source();
+  s.targetCubes = static_cast<int32_t>(state_.target().size());
+  s.assembled = static_cast<int32_t>(state_.assembled().size());
+  s.remaining = static_cast<int32_t>(state_.remainingCount());
+  s.held = static_cast<int32_t>(held_.size());
+  s.offTarget = static_cast<int32_t>(offTarget_.size());
+  s.planner = planner_.config();
+  s.rates = planner_.rates();
+  s.seed = seed_;
+  s.changesAccepted = changesAccepted_;
+  s.changesRefused = changesRefused_;
+  s.reports = counters_;
+  return s;
+}
+
+std::vector<Cell> PlannerNode::heldCells() const {
+  std::vector<Cell> cells;
+  for (const auto& [cell, report] : held_) cells.push_back(cell);
+  return cells;
+}
+
+std::vector<Cell> PlannerNode::offTargetCells() const {
+  std::vector<Cell> cells;
+  for (const auto& [cell, report] : offTarget_) cells.push_back(cell);
+  return cells;
+}
+
+AssemblyRun PlannerNode::history() const {
+  AssemblyRun run;
+  run.placements = placements_;
+  run.stages = stages_;
+  run.changes = changes_;
+  run.complete = state_.complete();
+  run.stuck = dead_;
+  run.totalTime = latestPlacement_;
+  run.configurationCounts = configurationCounts_;
+  run.finalTarget = state_.target().source();
+  run.finalTargetCubes = state_.target().size();
+  return run;
+}
+
+}  // namespace swarmbuild

@@ -1,0 +1,163 @@
+#pragma once
+
+#include "maps/cell.hpp"
+#include "planner/assembly_state.hpp"
+#include "planner/sampling_planner.hpp"
+#include "world/messages.hpp"
+#include "world/online_assembly.hpp"
+#include "world/sim_time.hpp"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swarmbuild {
+
+/// What became of one placement report.
+enum class ReportOutcome {
+  kApplied,      ///< Legal: the cube is now part of the state.
+  kConflict,     ///< The rules forbid it: recorded, and the cube applied anyway (it is there).
+  kHeld,         ///< Touches neither the ground nor a known cube: held until one is known.
+  kDuplicate,    ///< (reporter, seq) seen before: ignored.
+  kAlreadyFull,  ///< The cell already holds a cube: ignored.
+  kNotInTarget,  ///< Outside the target: recorded, not part of the state.
+  kMalformed,    ///< Empty reporter, seq < 1 or utime < 0: ignored.
+};
+
+std::string_view toString(ReportOutcome outcome);
+
+/// The site set of a plan: `plan` of stage `epoch` (seed `seed`) made at `utime` on `state`.
+/// The one conversion used by every planner of a run (OnlineAssembly's log, PlannerNode).
+SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
+                  const AssemblyState& state, int32_t targetVersion);
+
+/// The central planner as a service, without any transport: placement reports, target
+/// changes, rate updates and censuses go in; site sets and statuses come out. It keeps the
+/// assembled state as it is told, plans stage `epoch` with stageSeed(seed, epoch) and the same
+/// SamplingPlanner as OnlineAssembly, so that a log of its inputs and outputs can be replayed
+/// and each site set reproduced exactly.
+///
+/// Bad reports are handled, counted (ReportCounters) and never crash it:
+/// - duplicate (reporter, seq): ignored; an older seq than the newest from that reporter is
+///   counted as reordered and handled normally; gaps in seq are counted as missing until filled;
+/// - late (placed before a placement already applied): counted, handled normally;
+/// - outside the target: recorded (status.offTarget), not part of the state;
+/// - already full: ignored;
+/// - forbidden by the rules (not insertable, unreachable): a conflict, recorded; the cube is
+///   applied anyway, since it is physically there, and planning carries on from that truth (if
+///   no sequence is found any more, the node is dead and its status says so);
+/// - touching nothing known (a report overtaken by a later one resting on it): held, and
+///   applied as soon as a cube next to it is known.
+/// Deterministic: the same inputs in the same order give the same outputs. Not thread safe.
+class PlannerNode {
+ public:
+  /// A node called `name` planning for `state` (whose assembled cubes are those built at its
+  /// start), with `planner`, and stage seeds from the master `seed`.
+  PlannerNode(std::string name, AssemblyState state, SamplingPlanner planner, uint64_t seed);
+
+  // --- Inputs. None throws for bad content: it is counted and described in the status. ---
+  ReportOutcome onPlacement(const PlacementReport& report);
+  /// A kRequest is applied or refused at once (applyTargetChange); kInForce (another planner's
+  /// announcement) is ignored: nullopt.
+  std::optional<ChangeOutcome> onTargetChange(const TargetChange& change);
+  /// New planner rates (refused, and counted, unless each E[k] is positive and finite).
+  ChangeOutcome onRates(const RateUpdate& update);
+  /// Adds every cube of the census that the node did not know (all at once: a census has no
+  /// order, so no rule conflict is defined); cubes outside the target are recorded, cubes not
+  /// connected to the ground through known cubes are held.
+  void onCensus(const Census& census);
+  /// Bytes on an input channel that did not decode.
+  void onUndecodable(std::string_view channel, std::string_view error);
+  /// Dispatches an input by type. Returns false for a message the node does not act on
+  /// (site sets, statuses, target announcements, robot states, faults): it is ignored.
+  bool receive(const Message& message);
+
+  // --- Outputs. ---
+  /// True when the state, target or rates changed since the last plan (and before the first).
+  bool needsPlan() const { return needsPlan_; }
+  /// Plans stage nextEpoch() now and returns its site set.
+  SiteSet plan();
+  /// Takes a logged site set as this node's next plan without sampling (restoring from a log).
+  /// Throws Error unless its epoch is nextEpoch().
+  void adopt(const SiteSet& logged);
+  /// The status now. `state` is derived (complete, dead, else running).
+  PlannerStatus status() const;
+
+  /// The name in its status messages.
+  const std::string& name() const { return name_; }
+  /// What it knows to be built, and the target in force.
+  const AssemblyState& state() const { return state_; }
+  /// Its planner (configuration, and the rates it costs with now).
+  const SamplingPlanner& planner() const { return planner_; }
+  /// The master seed of its stage seeds.
+  uint64_t seed() const { return seed_; }
+  /// The node's simulated clock: the latest utime it has been told.
+  SimTime now() const { return now_; }
+  /// The epoch the next plan gets (0 before the first).
+  int64_t nextEpoch() const { return nextEpoch_; }
+  /// 0 for the first target, +1 per accepted target change.
+  int32_t targetVersion() const { return targetVersion_; }
+  /// True when the last plan found no sequence (every sample stuck): a dead state.
+  bool dead() const { return dead_; }
+  /// How every input was handled so far.
+  const ReportCounters& counters() const { return counters_; }
+  /// The last site set planned or adopted, if any.
+  const std::optional<SiteSet>& lastSiteSet() const { return lastSiteSet_; }
+  /// Reported cubes held back (touching nothing yet), in cell order.
+  std::vector<Cell> heldCells() const;
+  /// Reported cells outside the target, in cell order.
+  std::vector<Cell> offTargetCells() const;
+  /// Conflicting placements so far (the rules forbade them), in the order received.
+  const std::vector<PlacementRecord>& conflicts() const { return conflicts_; }
+  /// The run so far as OnlineAssembly reports one: placements applied (stage = the site-set
+  /// epoch they named), stages planned or adopted, changes; complete, dead, times.
+  AssemblyRun history() const;
+
+ private:
+  struct ReporterSequence {
+    int64_t contiguous = 0;    // every seq <= contiguous was received
+    int64_t newest = 0;        // the highest seq received
+    std::set<int64_t> beyond;  // received seqs above contiguous
+  };
+
+  void advanceClock(SimTime t);
+  bool promoted(int64_t epoch, Cell cell) const;
+  // Places a reported cube by the rules' verdict; does not release held cubes.
+  ReportOutcome applyCube(Cell cell, const PlacementReport& report);
+  void releaseHeld();
+  void addAll(std::vector<Cell> cells);  // known, connected cubes, no rule check
+  void record(const SiteSet& sites);
+
+  std::string name_;
+  AssemblyState state_;
+  SamplingPlanner planner_;
+  uint64_t seed_;
+  SimTime now_ = 0;
+  SimTime newestReport_ = 0;  // latest utime of a report handled (for `late`)
+  int64_t nextEpoch_ = 0;
+  int32_t targetVersion_ = 0;
+  bool needsPlan_ = true;
+  bool dead_ = false;
+  int32_t changesAccepted_ = 0;
+  int32_t changesRefused_ = 0;
+  ReportCounters counters_;
+  std::string detail_;
+  std::map<std::string, ReporterSequence> reporters_;
+  std::map<Cell, PlacementReport> held_;
+  std::map<Cell, PlacementReport> offTarget_;  // the first report of each
+  std::vector<std::vector<Cell>> sitesByEpoch_;
+  std::optional<SiteSet> lastSiteSet_;
+  std::vector<PlacementRecord> placements_;
+  std::vector<PlacementRecord> conflicts_;
+  std::vector<StageRecord> stages_;
+  std::vector<ChangeOutcome> changes_;
+  std::array<int, 3> configurationCounts_{};
+  SimTime latestPlacement_ = 0;  // latest utime of a cube applied
+};
+
+}  // namespace swarmbuild

@@ -1,0 +1,108 @@
+#include "world/planner_service.hpp"
+
+#include "world/message_codec.hpp"
+
+#include <string_view>
+
+namespace swarmbuild {
+
+PlannerService::PlannerService(PlannerNode& node, MessageBus& bus, EventLogWriter* log)
+    : node_(&node), bus_(&bus), log_(log) {
+  for (std::string_view channel :
+       {channels::kPlacement, channels::kTarget, channels::kRates, channels::kCensus}) {
+    bus_->subscribe(channel, [this](const Delivery& d) { onDelivery(d); });
+  }
+}
+
+void PlannerService::onDelivery(const Delivery& d) {
+  const int32_t version = node_->targetVersion();
+  if (d.message == nullptr) {
+    node_->onUndecodable(d.channel, d.error);
+  } else if (!node_->receive(*d.message)) {
+    ++ignored_;  // e.g. a target announcement, our own included: nothing to act on or log
+    return;
+  }
+  ++inputs_;
+  if (log_ != nullptr) log_->write(node_->now(), d.channel, d.bytes);
+  if (node_->targetVersion() != version) {
+    const ShapeMap& target = node_->state().target();
+    emit(TargetChange{node_->now(), TargetKind::kInForce, node_->targetVersion(), target.source(),
+                      target.cells()});
+  }
+}
+
+void PlannerService::inject(const Message& message) {
+  const std::vector<uint8_t> bytes = encodeMessage(message);
+  onDelivery({channelOf(message), bytes, &message, {}});
+}
+
+void PlannerService::emit(const Message& message) {
+  bus_->publish(message);
+  if (log_ != nullptr) log_->write(node_->now(), message);
+}
+
+void PlannerService::flush() {
+  if (log_ != nullptr) log_->flush();
+}
+
+void PlannerService::announceStart(const std::string& startCensusSource) {
+  PlannerStatus status = node_->status();
+  status.state = NodeState::kStarting;
+  emitStatus(status);
+  const AssemblyState& state = node_->state();
+  emit(TargetChange{node_->now(), TargetKind::kInForce, node_->targetVersion(),
+                    state.target().source(), state.target().cells()});
+  emit(Census{node_->now(), startCensusSource, state.assembled()});
+  flush();
+}
+
+bool PlannerService::update() {
+  if (node_->needsPlan()) {
+    // The status of the new plan goes out first: a reporter answers the site set at once, and
+    // a recording of the bus (lcm-logger) should not find its report before this status.
+    const SiteSet sites = node_->plan();
+    emitStatus(node_->status());
+    emit(sites);
+    flush();
+    return true;
+  }
+  // A report counted without changing the state (a duplicate, a cell outside the target, ...)
+  // shows on the bus at once, too.
+  const PlannerStatus status = node_->status();
+  if (status.reports != published_.reports ||
+      status.changesAccepted != published_.changesAccepted ||
+      status.changesRefused != published_.changesRefused) {
+    emitStatus(status);
+  }
+  flush();
+  return false;
+}
+
+void PlannerService::emitStatus(const PlannerStatus& status) {
+  emit(status);
+  published_ = status;
+}
+
+void PlannerService::publishStatus(const std::string& detail) {
+  PlannerStatus status = node_->status();
+  if (!detail.empty()) status.detail = detail;
+  emitStatus(status);
+  flush();
+}
+
+void PlannerService::republish() {
+  if (node_->lastSiteSet()) bus_->publish(*node_->lastSiteSet());
+  bus_->publish(node_->status());
+}
+
+void PlannerService::finish(const std::string& detail) {
+  PlannerStatus status = node_->status();
+  if (status.state == NodeState::kRunning) {
+    status.state = NodeState::kStopped;
+    status.detail = detail;
+  }
+  emitStatus(status);
+  flush();
+}
+
+}  // namespace swarmbuild
