@@ -68,12 +68,12 @@ void SequenceGenerator::afterRemoval(int32_t i) {
                      [&](int32_t d) { return reachable_[i + d] != 0; }));
   reachable_[i] = 1;
   opened_.push_back(i);
-  // Usually no empty unreachable cell touches i (no cavity opens): then only i's remaining
-  // neighbours need a look, and no flood.
+  // A remaining neighbour of a reachable cell becomes a candidate once insertable; an empty
+  // unreachable one opens a cavity, to be flooded. Usually none opens, and the flood list
+  // stays empty.
   const std::array<int32_t, 6>& face = layout_.faceStrides();
-  bool opens = false;
-  for (int32_t d : face) {
-    const int32_t n = i + d;
+  flood_.clear();
+  auto visit = [&](int32_t n) {
     const CellState st = states_[n];
     if (st == CellState::kRemaining) {
       if (candidatePos_[n] < 0 && isInsertableMask(faceMasks_[n])) {
@@ -81,27 +81,14 @@ void SequenceGenerator::afterRemoval(int32_t i) {
         candidates_.push_back(n);
       }
     } else if (st == CellState::kEmpty && !reachable_[n]) {
-      opens = true;
+      reachable_[n] = 1;
+      opened_.push_back(n);
+      flood_.push_back(n);
     }
-  }
-  if (!opens) return;
-  flood_.clear();
-  flood_.push_back(i);
+  };
+  for (int32_t d : face) visit(i + d);
   for (std::size_t h = 0; h < flood_.size(); ++h) {
-    for (int32_t d : face) {
-      const int32_t n = flood_[h] + d;
-      const CellState st = states_[n];
-      if (st == CellState::kRemaining) {
-        if (candidatePos_[n] < 0 && isInsertableMask(faceMasks_[n])) {
-          candidatePos_[n] = static_cast<int32_t>(candidates_.size());
-          candidates_.push_back(n);
-        }
-      } else if (st == CellState::kEmpty && !reachable_[n]) {
-        reachable_[n] = 1;
-        opened_.push_back(n);
-        flood_.push_back(n);
-      }
-    }
+    for (int32_t d : face) visit(flood_[h] + d);
   }
 }
 
