@@ -176,9 +176,7 @@ int runPlan(const PlanningOptions& o) {
   out["cubes"] = state.target().size();
   out["assembled"] = state.assembled().size();
   out["remaining"] = state.remainingCount();
-  out["status"] = plan.status == PlanStatus::kOk         ? "ok"
-                  : plan.status == PlanStatus::kComplete ? "complete"
-                                                         : "stuck";
+  out["status"] = toString(plan.status);
   out["samples"] = o.planner.samples;
   out["failed_samples"] = plan.failedSamples;
   out["sites_requested"] = o.planner.sites;

@@ -9,6 +9,18 @@
 
 namespace swarmbuild {
 
+std::string_view toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kComplete:
+      return "complete";
+    case PlanStatus::kStuck:
+      return "stuck";
+  }
+  return "unknown";
+}
+
 StageSnapshot::StageSnapshot(const AssemblyState& state)
     : layout_(&state.layout()),
       states_(&state.states()),

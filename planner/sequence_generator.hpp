@@ -8,6 +8,7 @@
 #include "planner/rules.hpp"
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace swarmbuild {
@@ -18,6 +19,9 @@ enum class PlanStatus {
   kComplete,  ///< Nothing left to assemble.
   kStuck,     ///< No removable cube at some step: no sequence found (a failed sample).
 };
+
+/// "ok", "complete" or "stuck", for texts and JSON.
+std::string_view toString(PlanStatus status);
 
 /// One run of Algorithm 1: a random disassembly of what remains, read backwards.
 struct SequenceSample {

@@ -24,18 +24,6 @@ SimTime utimeOf(const Message& message) {
   return std::visit([](const auto& m) { return m.utime; }, message);
 }
 
-std::string_view toString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kOk:
-      return "ok";
-    case PlanStatus::kComplete:
-      return "complete";
-    case PlanStatus::kStuck:
-      return "stuck";
-  }
-  return "unknown";
-}
-
 std::string_view toString(NodeState state) {
   switch (state) {
     case NodeState::kStarting:

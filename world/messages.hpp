@@ -174,8 +174,7 @@ std::string_view channelOf(const Message& message);
 /// Its utime.
 SimTime utimeOf(const Message& message);
 
-/// Short names for texts: "ok", "running", "request", ...
-std::string_view toString(PlanStatus status);
+/// Short names for texts: "running", "dead", ... (PlanStatus: see sequence_generator.hpp).
 std::string_view toString(NodeState state);
 
 }  // namespace swarmbuild
