@@ -181,6 +181,9 @@ int runPlan(const PlanningOptions& o) {
   out["failed_samples"] = plan.failedSamples;
   out["sites_requested"] = o.planner.sites;
   out["heuristic"] = toString(o.planner.heuristic);
+  out["site_safety"] = toString(o.planner.siteSafety);
+  out["unsafe_candidates"] = plan.unsafeCandidates;
+  out["withdrawn_sites"] = plan.withdrawnSites;
   out["rates"] = ratesJson(rates);
   out["seed"] = o.seed;
   Json candidates = Json::array();

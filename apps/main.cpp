@@ -29,6 +29,12 @@ void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
          [&o](const std::string& v) { o.planner.heuristic = swarmbuild::parseSiteHeuristic(v); },
          "Site selection: quickest, most or random")
       ->default_str("quickest");
+  cmd.add_option_function<std::string>(
+         "--site-safety",
+         [&o](const std::string& v) { o.planner.siteSafety = swarmbuild::parseSiteSafety(v); },
+         "joint: the sites and every outstanding site are safe together, in any subset and "
+         "order; none: the paper, each site safe on its own")
+      ->default_str("joint");
   cmd.add_option("--rates", o.rates,
                  "Expected attachment times by configuration k=1,2,3: experimental, case1, "
                  "case2, case3 or E1,E2,E3 in seconds")

@@ -73,12 +73,17 @@ Json summaryJson(const RunDescription& d, const AssemblyRun& run) {
   summary["samples"] = d.planner.samples;
   summary["sites"] = d.planner.sites;
   summary["heuristic"] = toString(d.planner.heuristic);
+  summary["site_safety"] = toString(d.planner.siteSafety);
   summary["rates"] = ratesJson(d.rates);
   summary["seed"] = d.seed;
   summary["assembled_map"] = d.assembledMap.empty() ? Json(nullptr) : Json(d.assembledMap);
   summary["stages"] = run.stages.size();
   summary["samples_drawn"] = static_cast<int64_t>(run.stages.size()) * d.planner.samples;
   summary["failed_samples"] = failedSamples;
+  double sitesChosen = 0;
+  for (const StageRecord& s : run.stages) sitesChosen += s.sitesChosen;
+  summary["mean_sites_per_stage"] =
+      run.stages.empty() ? 0.0 : sitesChosen / static_cast<double>(run.stages.size());
   summary["configuration_counts"] = {{"k1", run.configurationCounts[0]},
                                      {"k2", run.configurationCounts[1]},
                                      {"k3", run.configurationCounts[2]}};

@@ -6,6 +6,7 @@ add_library(swarmbuild_planner
   lattice_grid.cpp
   rules.cpp
   sampling_planner.cpp
+  site_safety.cpp
   sequence_generator.cpp
   time_estimate.cpp
   worker_pool.cpp)

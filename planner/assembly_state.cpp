@@ -157,6 +157,20 @@ void AssemblyState::place(Cell c) {
   assembled_.push_back(c);
 }
 
+AssemblyState AssemblyState::withFilled(const std::vector<Cell>& cells) const {
+  AssemblyState out = *this;
+  for (const Cell& c : cells) {
+    const int32_t i = layout_.index(c);
+    SWARMBUILD_DEMAND(
+        layout_.inBox(c) && out.states_[i] == CellState::kRemaining &&
+            occupiedFaces(layout_, out.states_.data(), i) > 0,
+        fmt::format("withFilled: {} is not an empty target cell touching a cube", toString(c)));
+    out.states_[i] = CellState::kFixed;
+    out.assembled_.push_back(c);
+  }
+  return out;
+}
+
 void AssemblyState::setTarget(ShapeMap target) {
   for (const Cell& c : assembled_) {
     if (!target.contains(c)) {

@@ -64,6 +64,12 @@ class AssemblyState {
   /// Placing cubes does not change it.
   const std::vector<uint8_t>& targetFaceMasks() const { return targetFaceMasks_; }
 
+  /// A copy with `cells` built too, in that order, each an empty target cell touching the
+  /// ground, a built cube or an earlier cell of `cells` (aborts otherwise: the caller's
+  /// invariant). The rules are not checked: this is a hypothetical state (the worst case of
+  /// joint site safety), O(grid cells) to copy, with the target's caches kept.
+  AssemblyState withFilled(const std::vector<Cell>& cells) const;
+
   /// Replaces the target, keeping what is built. Throws Error naming a built cube that is not
   /// in `target`. Whether the new target can still be completed is the planner's question
   /// (findCompletion).

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <thread>
 
 namespace swarmbuild {
@@ -77,14 +78,60 @@ PlannerStatistics SamplingPlanner::statistics() const {
   return total;
 }
 
-StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) const {
+namespace {
+
+// Runs of Algorithm 1 that look for a completion with every site filled (condition 5).
+constexpr int kCertifyAttempts = 4;
+
+// The heuristic's order, passing over the candidates that would break joint safety, then
+// withdrawing the last chosen until a completion with all of them filled is found. A single
+// new site on top of the outstanding ones needs no search: the sample that found it is the
+// completion.
+std::vector<Candidate> chooseJointlySafe(const AssemblyState& state,
+                                         const std::vector<Cell>& outstanding,
+                                         const std::vector<Candidate>& ranked, std::size_t n,
+                                         uint64_t stageSeed, SequenceGenerator& generator,
+                                         StagePlan& out) {
+  JointSiteSet set(state, outstanding);
+  std::vector<Candidate> chosen;
+  for (const Candidate& c : ranked) {
+    if (chosen.size() == n) break;
+    if (set.tryAdd(c.cell)) {
+      ++out.unsafeCandidates;
+      continue;
+    }
+    chosen.push_back(c);
+  }
+  while (chosen.size() > 1 && !findCompletion(set.worstCase(), deriveSeed(stageSeed, "certify"),
+                                              kCertifyAttempts, generator)) {
+    set.removeLast();
+    chosen.pop_back();
+    ++out.withdrawnSites;
+  }
+  return chosen;
+}
+
+}  // namespace
+
+StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
+                                const std::vector<Cell>& outstanding) const {
+  const bool joint = config_.siteSafety == SiteSafety::kJoint;
   StagePlan out;
   out.samples = config_.samples;
   if (state.complete()) {
     out.status = PlanStatus::kComplete;
     return out;
   }
-  const StageSnapshot snapshot(state);
+  // Jointly safe sites are planned from the worst case: every outstanding site filled.
+  std::optional<AssemblyState> worstCase;
+  if (joint && !outstanding.empty()) {
+    worstCase.emplace(state.withFilled(outstanding));
+    out.outstanding = static_cast<int>(outstanding.size());
+  }
+  const AssemblyState& from = worstCase ? *worstCase : state;
+  if (from.complete()) return out;  // every cube left is an outstanding site: nothing new
+
+  const StageSnapshot snapshot(from);
   Workspace& ws = *workspace_;
   for (auto& g : ws.generators) {
     if (!g) {
@@ -138,16 +185,22 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) 
       });
       break;
     case SiteHeuristic::kRandom: {
-      // A partial Fisher-Yates shuffle: the first n are a uniform random subset, in draw order.
+      // A partial Fisher-Yates shuffle: the first m are a uniform random subset, in draw order.
+      // Joint safety may pass over some, so it shuffles all; the first n draws are the same.
       Rng rng(deriveSeed(stageSeed, "sites"));
-      for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t m = joint ? ranked.size() : n;
+      for (std::size_t i = 0; i < m; ++i) {
         std::swap(ranked[i], ranked[i + rng.uniformBelow(ranked.size() - i)]);
       }
       break;
     }
   }
-  ranked.resize(n);
-  out.sites = std::move(ranked);
+  if (!joint) {
+    ranked.resize(n);
+    out.sites = std::move(ranked);
+  } else {
+    out.sites = chooseJointlySafe(state, outstanding, ranked, n, stageSeed, *ws.generators[0], out);
+  }
 
   // The within-site variance pooled over every candidate with two or more samples.
   double pooledSquares = 0;
@@ -173,9 +226,15 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed) 
 
 std::optional<std::vector<Cell>> findCompletion(const AssemblyState& state, uint64_t seed,
                                                 int attempts) {
+  SequenceGenerator generator(state.layout());
+  return findCompletion(state, seed, attempts, generator);
+}
+
+std::optional<std::vector<Cell>> findCompletion(const AssemblyState& state, uint64_t seed,
+                                                int attempts, SequenceGenerator& generator) {
   if (state.complete()) return std::vector<Cell>{};
   const StageSnapshot snapshot(state);
-  SequenceGenerator generator(snapshot);
+  generator.reset(snapshot);
   const AttachmentRates unit{"unit", {1, 1, 1}};
   for (int j = 0; j < attempts; ++j) {
     Rng rng(deriveSeed(seed, static_cast<uint64_t>(j)));

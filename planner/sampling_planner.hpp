@@ -4,6 +4,7 @@
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/sequence_generator.hpp"
+#include "planner/site_safety.hpp"
 #include "planner/time_estimate.hpp"
 
 #include <cstdint>
@@ -33,6 +34,9 @@ struct PlannerConfig {
   /// Threads that sample in parallel, the caller included; 0: one per core. The results do
   /// not depend on it.
   int threads = 0;
+  /// kJoint: the sites, with the outstanding ones, are jointly safe (DESIGN.md section 3);
+  /// kNone: the paper's choice, each site safe on its own.
+  SiteSafety siteSafety = SiteSafety::kJoint;
 
   /// Throws Error naming the flag and value when out of range.
   void validate() const;
@@ -55,6 +59,9 @@ struct StagePlan {
   int failedSamples = 0;              ///< Samples that got stuck.
   std::vector<Candidate> candidates;  ///< In cell order.
   std::vector<Candidate> sites;       ///< The promoted ones, in the heuristic's order.
+  int outstanding = 0;                ///< Outstanding sites planned around (kJoint).
+  int unsafeCandidates = 0;  ///< Candidates passed over because they were not jointly safe.
+  int withdrawnSites = 0;    ///< Sites dropped because no completion was found with them.
   TimeEstimate estimate;
 };
 
@@ -85,7 +92,14 @@ class SamplingPlanner {
 
   /// Plans one stage. kComplete when nothing remains; kStuck when every sample got stuck
   /// (a dead state: must never happen on a state the planner itself led to).
-  StagePlan plan(const AssemblyState& state, uint64_t stageSeed) const;
+  ///
+  /// With kJoint, `outstanding` are the sites published earlier and not yet confirmed, in a
+  /// support order (they may be filled, or not, whatever is decided now): sampling starts
+  /// from the state with them filled, and the new sites are chosen in the heuristic's order
+  /// among the candidates that keep the whole set jointly safe (JointSiteSet), then
+  /// certified by a completion with all of them filled. kNone ignores `outstanding`.
+  StagePlan plan(const AssemblyState& state, uint64_t stageSeed,
+                 const std::vector<Cell>& outstanding = {}) const;
 
   /// Threads plan() samples with.
   int threads() const;
@@ -103,5 +117,8 @@ class SamplingPlanner {
 /// prove, that the state is dead).
 std::optional<std::vector<Cell>> findCompletion(const AssemblyState& state, uint64_t seed,
                                                 int attempts);
+/// The same with a generator of the caller's (reset to `state`; saves its allocation).
+std::optional<std::vector<Cell>> findCompletion(const AssemblyState& state, uint64_t seed,
+                                                int attempts, SequenceGenerator& generator);
 
 }  // namespace swarmbuild

@@ -20,6 +20,7 @@ swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
                 swarmbuild::planner Boost::headers)
+swarmbuild_test(site_safety_test planner/site_safety_test.cpp unit swarmbuild::planner)
 swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
