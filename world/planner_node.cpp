@@ -144,6 +144,7 @@ ReportOutcome PlannerNode::applyCube(Cell cell, const PlacementReport& r) {
   }
   const int k = state_.configuration(cell);
   ReportOutcome outcome = ReportOutcome::kApplied;
+  dropOutstanding(cell);
   if (verdict == PlacementVerdict::kLegal) {
     state_.place(cell);
   } else {
@@ -188,6 +189,7 @@ void PlannerNode::addAll(std::vector<Cell> cells) {
   std::vector<Cell> all = state_.assembled();
   all.insert(all.end(), cells.begin(), cells.end());
   state_ = AssemblyState(state_.target(), all);
+  for (const Cell& c : cells) dropOutstanding(c);
   counters_.censusCubes += static_cast<int64_t>(cells.size());
   needsPlan_ = true;
 }
@@ -255,6 +257,7 @@ std::optional<ChangeOutcome> PlannerNode::onTargetChange(const TargetChange& cha
   ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
   try {
     const ShapeMap target(change.cells, source);
+    refuseIfOutstandingUnsafe(target);
     outcome = applyTargetChange(state_, target, seed_, now_);
   } catch (const Error& e) {
     outcome.reason = e.what();
@@ -346,10 +349,47 @@ bool PlannerNode::receive(const Message& message) {
       message);
 }
 
+void PlannerNode::refuseIfOutstandingUnsafe(const ShapeMap& target) const {
+  if (planner_.config().siteSafety != SiteSafety::kJoint || lease_ == 0) return;
+  std::vector<Cell> pending;
+  for (const Cell& c : outstanding_) {
+    if (state_.isAssembled(c)) continue;
+    if (!target.contains(c)) {
+      throw Error(fmt::format(
+          "the outstanding site {} is not in the new target: it may be filled at any time; "
+          "retry once it is reported",
+          toString(c)));
+    }
+    pending.push_back(c);
+  }
+  if (pending.empty()) return;
+  AssemblyState next = state_;
+  next.setTarget(target);
+  const SafetyCertificate cert =
+      certifyJointlySafe(next, pending, deriveSeed(seed_, "retarget-outstanding"));
+  if (!cert.safe) {
+    throw Error(
+        fmt::format("the outstanding sites are not safe in the new target ({}); retry "
+                    "once they are reported",
+                    cert.reason));
+  }
+}
+
+void PlannerNode::dropOutstanding(Cell cell) {
+  const auto it = std::find(outstanding_.begin(), outstanding_.end(), cell);
+  if (it != outstanding_.end()) outstanding_.erase(it);
+}
+
 void PlannerNode::record(const SiteSet& sites) {
   advanceClock(sites.utime);
   std::vector<Cell> cells;
-  for (const Candidate& c : sites.sites) cells.push_back(c.cell);
+  if (lease_ == 0) outstanding_.clear();  // sequential: the new set replaces the last
+  for (const Candidate& c : sites.sites) {
+    cells.push_back(c.cell);
+    if (std::find(outstanding_.begin(), outstanding_.end(), c.cell) == outstanding_.end()) {
+      outstanding_.push_back(c.cell);
+    }
+  }
   sitesByEpoch_.push_back(std::move(cells));
   // A stage is a plan with something left to build (as OnlineAssembly counts them); the
   // final "complete" site set only tells reporters to stop.
@@ -374,8 +414,25 @@ void PlannerNode::record(const SiteSet& sites) {
 SiteSet PlannerNode::plan() {
   const int64_t epoch = nextEpoch_;
   const uint64_t seed = stageSeed(seed_, epoch);
-  const StagePlan plan = planner_.plan(state_, seed);
+  const bool joint = planner_.config().siteSafety == SiteSafety::kJoint;
+  // Held cubes are physically there but not in the state: they stay outstanding.
+  std::vector<Cell> outstanding;
+  if (lease_ > 0) {
+    for (const Cell& c : outstanding_) {
+      if (!state_.isAssembled(c) && state_.target().contains(c)) outstanding.push_back(c);
+    }
+  }
+  const StagePlan plan = planner_.plan(state_, seed, joint ? outstanding : std::vector<Cell>{});
   SiteSet sites = toSiteSet(plan, epoch, seed, now_, state_, targetVersion_);
+  if (joint && plan.status == PlanStatus::kOk) {
+    // Renewed: still promoted (their leases run on), and still safe with the new ones.
+    for (const Cell& c : outstanding) {
+      Candidate renewed;
+      renewed.cell = c;
+      renewed.configuration = state_.configuration(c);
+      sites.sites.push_back(renewed);
+    }
+  }
   record(sites);
   return sites;
 }

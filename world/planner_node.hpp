@@ -60,6 +60,15 @@ class PlannerNode {
   /// start), with `planner`, and stage seeds from the master `seed`.
   PlannerNode(std::string name, AssemblyState state, SamplingPlanner planner, uint64_t seed);
 
+  /// How long a published site stays valid, simulated microseconds. 0 (the default): the
+  /// paper's sequential protocol, each site set replaces the last at once and nothing is
+  /// outstanding (reporters act on the newest set only, one placement at a time). Positive:
+  /// the asynchronous protocol of DESIGN.md section 3: a site stays outstanding until it is
+  /// reported built, every site set renews the outstanding sites (expiry = utime + lease), and
+  /// with joint site safety new sites are safe together with them.
+  void setLease(SimTime lease) { lease_ = lease; }
+  SimTime lease() const { return lease_; }
+
   // --- Inputs. None throws for bad content: it is counted and described in the status. ---
   ReportOutcome onPlacement(const PlacementReport& report);
   /// A kRequest is applied or refused at once (applyTargetChange); kInForce (another planner's
@@ -80,7 +89,9 @@ class PlannerNode {
   // --- Outputs. ---
   /// True when the state, target or rates changed since the last plan (and before the first).
   bool needsPlan() const { return needsPlan_; }
-  /// Plans stage nextEpoch() now and returns its site set.
+  /// Plans stage nextEpoch() now and returns its site set. With joint site safety the set
+  /// holds the new sites, then every outstanding one again (renewed: count 0), and the new
+  /// ones are jointly safe with them (SamplingPlanner::plan); with kNone, the new ones only.
   SiteSet plan();
   /// Takes a logged site set as this node's next plan without sampling (restoring from a log).
   /// Throws Error unless its epoch is nextEpoch().
@@ -108,6 +119,9 @@ class PlannerNode {
   const ReportCounters& counters() const { return counters_; }
   /// The last site set planned or adopted, if any.
   const std::optional<SiteSet>& lastSiteSet() const { return lastSiteSet_; }
+  /// Sites published and not yet known to be built, in publication order (a support order):
+  /// the cells that robots may still fill, whatever the node decides next.
+  const std::vector<Cell>& outstanding() const { return outstanding_; }
   /// Reported cubes held back (touching nothing yet), in cell order.
   std::vector<Cell> heldCells() const;
   /// Reported cells outside the target, in cell order.
@@ -131,6 +145,9 @@ class PlannerNode {
   ReportOutcome applyCube(Cell cell, const PlacementReport& report);
   void releaseHeld();
   void addAll(std::vector<Cell> cells);  // known, connected cubes, no rule check
+  void dropOutstanding(Cell cell);       // the cell joined the state
+  // Throws Error when an outstanding site is outside `target` or not safe in it (kJoint).
+  void refuseIfOutstandingUnsafe(const ShapeMap& target) const;
   void record(const SiteSet& sites);
 
   std::string name_;
@@ -152,6 +169,8 @@ class PlannerNode {
   std::map<Cell, PlacementReport> offTarget_;  // the first report of each
   std::vector<std::vector<Cell>> sitesByEpoch_;
   std::optional<SiteSet> lastSiteSet_;
+  std::vector<Cell> outstanding_;  // published, not yet in state_, in publication order
+  SimTime lease_ = 0;
   std::vector<PlacementRecord> placements_;
   std::vector<PlacementRecord> conflicts_;
   std::vector<StageRecord> stages_;

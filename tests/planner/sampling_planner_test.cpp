@@ -29,7 +29,9 @@ TEST(SamplingPlannerTest, CountsEverySampleOnce) {
 }
 
 TEST(SamplingPlannerTest, QuickestTakesTheLowestMeanCosts) {
-  const SamplingPlanner dut({60, 3, SiteHeuristic::kQuickest}, AttachmentRates::testCase(1));
+  // The paper's heuristic alone (joint safety may pass over a cheap candidate).
+  const SamplingPlanner dut({60, 3, SiteHeuristic::kQuickest, 0, SiteSafety::kNone},
+                            AttachmentRates::testCase(1));
   const StagePlan plan = dut.plan(AssemblyState(builtin("wall")), 5);
   ASSERT_GE(plan.candidates.size(), 4u);
   double worstChosen = 0;
@@ -44,7 +46,8 @@ TEST(SamplingPlannerTest, QuickestTakesTheLowestMeanCosts) {
 }
 
 TEST(SamplingPlannerTest, MostTakesTheMostSampled) {
-  const SamplingPlanner dut({60, 3, SiteHeuristic::kMost}, AttachmentRates::experimental());
+  const SamplingPlanner dut({60, 3, SiteHeuristic::kMost, 0, SiteSafety::kNone},
+                            AttachmentRates::experimental());
   const StagePlan plan = dut.plan(AssemblyState(builtin("wall")), 5);
   ASSERT_GE(plan.candidates.size(), 4u);
   int fewestChosen = 1 << 30;
