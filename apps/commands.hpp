@@ -2,6 +2,7 @@
 
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
+#include "world/async_assembly.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -25,6 +26,14 @@ struct AssembleOptions {
   std::string out = "out/assemble";
   std::vector<std::string> retargets;    ///< "STEP:MAP"
   std::vector<std::string> rateChanges;  ///< "STEP:RATES"
+  bool quiet = false;
+};
+
+/// `swarmbuild async`: many depositors and lossy, delayed links (DESIGN.md section 3).
+struct AsyncOptions {
+  PlanningOptions planning;
+  AsyncConfig config;
+  std::string out = "out/async";
   bool quiet = false;
 };
 
@@ -69,6 +78,7 @@ AssemblyState loadState(const PlanningOptions& o);
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);
 int runPlan(const PlanningOptions& options);
+int runAsync(const AsyncOptions& options);
 int runCheck(const std::string& shape, bool json, uint64_t seed);
 int runShapes(bool json);
 int runPlanner(const PlannerOptions& options);

@@ -65,6 +65,47 @@ int main(int argc, char** argv) {
                           "Change the rates after STEP placements: STEP:RATES (repeatable)");
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
 
+  swarmbuild::AsyncOptions async;
+  CLI::App* asyncCmd = app.add_subcommand(
+      "async",
+      "Many uncoordinated depositors on lossy, delayed links: the asynchronous protocol of "
+      "joint site safety (no motion)");
+  addPlanningFlags(*asyncCmd, async.planning);
+  {
+    swarmbuild::AsyncConfig& c = async.config;
+    asyncCmd->add_option("--robots,-R", c.robots, "Depositors")->capture_default_str();
+    asyncCmd->add_option("--trip-time", c.tripSeconds, "Mean seconds between a robot's visits")
+        ->capture_default_str();
+    asyncCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
+        ->capture_default_str();
+    asyncCmd->add_option("--message-delay", c.messageDelay, "Mean one-way delay, seconds")
+        ->capture_default_str();
+    asyncCmd->add_option("--message-loss", c.messageLoss, "Probability a message is lost")
+        ->capture_default_str();
+    asyncCmd
+        ->add_option("--duplication", c.duplication,
+                     "Probability a delivered message arrives twice")
+        ->capture_default_str();
+    asyncCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent deposit reports")
+        ->capture_default_str();
+    asyncCmd
+        ->add_option("--republish", c.republishSeconds,
+                     "Seconds between re-sent site sets when nothing is reported")
+        ->capture_default_str();
+    asyncCmd
+        ->add_option("--robot-failure-rate", c.robotFailureRate,
+                     "Failures per robot-hour (a failed robot vanishes with its cube)")
+        ->capture_default_str();
+    asyncCmd
+        ->add_option("--replace-after", c.replaceAfterSeconds,
+                     "Seconds until a failed robot is replaced; negative: never")
+        ->capture_default_str();
+    asyncCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
+        ->capture_default_str();
+  }
+  asyncCmd->add_option("--out", async.out, "Output directory")->capture_default_str();
+  asyncCmd->add_flag("--quiet,-q", async.quiet, "No progress bar");
+
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
       "plan",
@@ -184,6 +225,7 @@ int main(int argc, char** argv) {
   try {
     if (*assembleCmd) return swarmbuild::runAssemble(assemble);
     if (*planCmd) return swarmbuild::runPlan(plan);
+    if (*asyncCmd) return swarmbuild::runAsync(async);
     if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed);
     if (*shapesCmd) return swarmbuild::runShapes(shapesJson);
     if (*plannerCmd) return swarmbuild::runPlanner(planner);

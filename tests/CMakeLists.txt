@@ -21,6 +21,9 @@ swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(site_safety_test planner/site_safety_test.cpp unit swarmbuild::planner)
+swarmbuild_test(async_assembly_test world/async_assembly_test.cpp scenario swarmbuild::world)
+swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scenario
+                swarmbuild::planner)
 swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
@@ -37,3 +40,7 @@ swarmbuild_test(planner_process_test apps/planner_process_test.cpp scenario
 add_dependencies(planner_process_test swarmbuild)
 swarmbuild_test(worker_pool_test planner/worker_pool_test.cpp unit swarmbuild::planner)
 swarmbuild_test(shape_generators_test maps/shape_generators_test.cpp unit swarmbuild::maps)
+# The robots' motion layer: work area, climbable space, exact motion checks, OMPL plans.
+swarmbuild_test(climbable_space_test agents/climbable_space_test.cpp unit swarmbuild::agents)
+swarmbuild_test(cell_traversal_test agents/cell_traversal_test.cpp unit swarmbuild::agents)
+swarmbuild_test(motion_planner_test agents/motion_planner_test.cpp unit swarmbuild::agents)

@@ -5,6 +5,7 @@
 # generated types; message_bus.cpp and event_log.cpp the only ones that include LCM itself.
 add_library(swarmbuild_world
   arrival_model.cpp
+  async_assembly.cpp
   assembly_logger.cpp
   event_log.cpp
   gillespie_reporter.cpp

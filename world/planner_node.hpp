@@ -82,6 +82,9 @@ class PlannerNode {
   void onCensus(const Census& census);
   /// Bytes on an input channel that did not decode.
   void onUndecodable(std::string_view channel, std::string_view error);
+  /// Moves the node's clock on to `t` (never back): a time source telling it the time when
+  /// no message does (for instance before re-publishing its sites with fresh leases).
+  void tick(SimTime t) { advanceClock(t); }
   /// Dispatches an input by type. Returns false for a message the node does not act on
   /// (site sets, statuses, target announcements, robot states, faults): it is ignored.
   bool receive(const Message& message);

@@ -1,0 +1,148 @@
+// `swarmbuild async`: the asynchronous deposit model (world/async_assembly), with its outputs.
+#include "apps/commands.hpp"
+#include "apps/progress_bar.hpp"
+#include "apps/run_outputs.hpp"
+#include "maps/error.hpp"
+#include "world/async_assembly.hpp"
+#include "world/event_log.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+namespace swarmbuild {
+
+namespace {
+
+Json asyncConfigJson(const AsyncConfig& c) {
+  return {{"robots", c.robots},
+          {"trip_time", c.tripSeconds},
+          {"lease", c.leaseSeconds},
+          {"message_delay", c.messageDelay},
+          {"message_loss", c.messageLoss},
+          {"duplication", c.duplication},
+          {"retry", c.retrySeconds},
+          {"republish", c.republishSeconds},
+          {"robot_failure_rate", c.robotFailureRate},
+          {"replace_after", c.replaceAfterSeconds},
+          {"max_time", c.maxSeconds}};
+}
+
+Json millisJson(std::vector<double> ms) {
+  if (ms.empty()) return nullptr;
+  std::sort(ms.begin(), ms.end());
+  const double sum = std::accumulate(ms.begin(), ms.end(), 0.0);
+  return {{"count", ms.size()},
+          {"mean", sum / static_cast<double>(ms.size())},
+          {"median", ms[ms.size() / 2]},
+          {"p95", ms[std::min(ms.size() - 1, ms.size() * 95 / 100)]},
+          {"max", ms.back()}};
+}
+
+}  // namespace
+
+int runAsync(const AsyncOptions& options) {
+  const PlanningOptions& o = options.planning;
+  o.planner.validate();
+  options.config.validate();
+  const AttachmentRates rates = AttachmentRates::parse(o.rates);
+  const AssemblyState state = loadState(o);
+  const std::size_t initiallyBuilt = state.assembled().size();
+
+  createOutputDirectory(options.out);
+  const std::filesystem::path out(options.out);
+  EventLogWriter log((out / "events.lcm").string());
+  ProgressBar bar("async " + state.target().source(), state.target().size() - initiallyBuilt,
+                  !options.quiet);
+  const auto wallStart = std::chrono::steady_clock::now();
+  const AsyncRun run = runAsyncAssembly(
+      state, SamplingPlanner(o.planner, rates), options.config, o.seed,
+      [&log](SimTime t, const Message& m) { log.write(t, m); },
+      [&bar, initiallyBuilt](std::size_t placed, std::size_t) {
+        bar.update(placed - initiallyBuilt);
+      });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  bar.finish();
+  log.flush();
+
+  std::string placements = "step,t,x,y,z,robot,site_epoch\n";
+  for (const AsyncPlacement& p : run.placements) {
+    placements += fmt::format("{},{},{},{},{},{},{}\n", p.step, formatTime(p.t), p.cell.x, p.cell.y,
+                              p.cell.z, p.robot, p.siteEpoch);
+  }
+  writeFile(out / "placements.csv", placements);
+  std::string robots = "robot,trips,deposits,give_ups,failed_at\n";
+  for (std::size_t r = 0; r < run.robots.size(); ++r) {
+    const RobotRecord& rec = run.robots[r];
+    robots += fmt::format("{},{},{},{},{}\n", r, rec.trips, rec.deposits, rec.giveUps,
+                          rec.failedAt < 0 ? std::string() : formatTime(rec.failedAt));
+  }
+  writeFile(out / "robots.csv", robots);
+
+  const std::size_t placed = run.placements.size();
+  Json summary;
+  summary["swarmbuild"] = SWARMBUILD_VERSION;
+  summary["command"] = "async";
+  summary["shape"] = state.target().source();
+  summary["cubes"] = state.target().size();
+  summary["initially_assembled"] = initiallyBuilt;
+  summary["placed"] = placed;
+  summary["complete"] = run.complete;
+  summary["stop_reason"] = run.stopReason;
+  summary["dead_states"] = run.deadStates;
+  summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
+  summary["dead_witness"] = run.deadWitness;
+  summary["final_state_live"] = run.finalLive;
+  summary["invalid_placements"] = run.invalidPlacements;
+  summary["total_time"] = toSeconds(run.totalTime);
+  summary["time_per_cube"] =
+      placed > 0 ? toSeconds(run.totalTime) / static_cast<double>(placed) : 0.0;
+  summary["wall_seconds"] = wall;
+  summary["plans"] = run.plans;
+  summary["mean_new_sites_per_plan"] = run.meanNewSitesPerPlan;
+  summary["mean_published_sites"] = run.meanPublishedSites;
+  summary["max_outstanding"] = run.maxOutstanding;
+  summary["plan_time_ms"] = millisJson(run.planMillis);
+  summary["messages_sent"] = run.messagesSent;
+  summary["messages_lost"] = run.messagesLost;
+  summary["messages_duplicated"] = run.messagesDuplicated;
+  summary["reports"] = {{"received", run.counters.received},
+                        {"applied", run.counters.applied},
+                        {"duplicate", run.counters.duplicate},
+                        {"conflict", run.counters.conflict},
+                        {"unsupported", run.counters.unsupported}};
+  summary["samples"] = o.planner.samples;
+  summary["sites"] = o.planner.sites;
+  summary["heuristic"] = toString(o.planner.heuristic);
+  summary["site_safety"] = toString(o.planner.siteSafety);
+  summary["rates"] = ratesJson(rates);
+  summary["seed"] = o.seed;
+  summary["async"] = asyncConfigJson(options.config);
+  writeFile(out / "summary.json", summary.dump(2) + "\n");
+
+  fmt::print(
+      "swarmbuild async: {} ({} cubes), {} robots, site safety {}, loss {:g}, delay {:g} s, "
+      "seed {}\n",
+      state.target().source(), state.target().size(), options.config.robots,
+      toString(o.planner.siteSafety), options.config.messageLoss, options.config.messageDelay,
+      o.seed);
+  fmt::print("{}: {} of {} cubes placed in {:.1f} s simulated, {} plans, {:.2f} s wall\n",
+             run.stopReason, initiallyBuilt + placed, state.target().size(),
+             toSeconds(run.totalTime), run.plans, wall);
+  fmt::print("dead states: {}{}\n", run.deadStates,
+             run.deadWitness.empty() ? "" : " (" + run.deadWitness + ")");
+  fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm}}\n", out.string());
+  if (run.deadStates > 0) {
+    std::fprintf(stderr, "swarmbuild: dead state after %d placements: %s\n",
+                 run.deadAt ? *run.deadAt : static_cast<int>(placed), run.deadWitness.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace swarmbuild
