@@ -62,6 +62,7 @@ endfunction()
 add_subdirectory(maps)
 add_subdirectory(planner)
 add_subdirectory(world)
+add_subdirectory(agents)
 add_subdirectory(apps)
 
 if(SWARMBUILD_BUILD_TESTS)
