@@ -1,9 +1,11 @@
 # swarmbuild::agents — the robots' side: the work area they move in, the climbable space they
-# plan against and their motion planner. OMPL is wrapped here, in one place: motion_planner.cpp
+# plan against, their motion planner, the structure's site caches, and the swarm that puts them
+# to work with the planner node over the message bus (swarm.cpp). OMPL is wrapped here, in one place: motion_planner.cpp
 # is the only file that includes it; the rest of the code sees cells, routes and seconds.
 add_library(swarmbuild_agents
   climbable_space.cpp
   motion_planner.cpp
+  swarm.cpp
   work_area.cpp)
 add_library(swarmbuild::agents ALIAS swarmbuild_agents)
 # OMPL 1.5.2 from Debian has no imported target. Its headers are SYSTEM: they are not
@@ -12,6 +14,6 @@ target_include_directories(swarmbuild_agents SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS}
 # Debian's omplConfig.cmake appends Boost's and ODE's development libraries to OMPL_LIBRARIES;
 # libompl.so links them itself, and their -dev packages need not be installed: libompl alone.
 list(GET OMPL_LIBRARIES 0 SWARMBUILD_OMPL_LIBRARY)
-target_link_libraries(swarmbuild_agents PUBLIC swarmbuild::planner
+target_link_libraries(swarmbuild_agents PUBLIC swarmbuild::planner swarmbuild::world
                       PRIVATE ${SWARMBUILD_OMPL_LIBRARY} Boost::headers fmt::fmt)
 swarmbuild_warnings(swarmbuild_agents)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "agents/swarm.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
@@ -34,6 +35,14 @@ struct AsyncOptions {
   PlanningOptions planning;
   AsyncConfig config;
   std::string out = "out/async";
+  bool quiet = false;
+};
+
+/// `swarmbuild swarm`: climbing robots with OMPL routes and structure caches (DESIGN.md 4).
+struct SwarmOptions {
+  PlanningOptions planning;
+  SwarmConfig config;
+  std::string out = "out/swarm";
   bool quiet = false;
 };
 
@@ -79,6 +88,7 @@ AssemblyState loadState(const PlanningOptions& o);
 int runAssemble(const AssembleOptions& options);
 int runPlan(const PlanningOptions& options);
 int runAsync(const AsyncOptions& options);
+int runSwarmCommand(const SwarmOptions& options);
 int runCheck(const std::string& shape, bool json, uint64_t seed);
 int runShapes(bool json);
 int runPlanner(const PlannerOptions& options);

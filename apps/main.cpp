@@ -106,6 +106,60 @@ int main(int argc, char** argv) {
   asyncCmd->add_option("--out", async.out, "Output directory")->capture_default_str();
   asyncCmd->add_flag("--quiet,-q", async.quiet, "No progress bar");
 
+  swarmbuild::SwarmOptions swarm;
+  CLI::App* swarmCmd = app.add_subcommand(
+      "swarm",
+      "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
+      "structure's caches and deposit them; reports and site sets go over LCM");
+  addPlanningFlags(*swarmCmd, swarm.planning);
+  {
+    swarmbuild::SwarmConfig& c = swarm.config;
+    swarmCmd->add_option("--robots,-R", c.robots, "Robots at the start")->capture_default_str();
+    swarmCmd->add_option("--depots", c.depots, "Cube depots on the work area's rim")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--cache-radius", c.cacheRadius,
+                     "Sites each cube's cache holds: within this many cells; -1: all")
+        ->capture_default_str();
+    swarmCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--message-delay", c.messageDelay,
+                     "Mean delay of a site set to each cache, seconds")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--message-loss", c.messageLoss, "Probability that a cache misses a site set")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--report-delay", c.reportDelay,
+                     "Mean delay of a deposit report or acknowledgement, seconds")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--report-loss", c.reportLoss,
+                     "Probability that a report or acknowledgement is lost")
+        ->capture_default_str();
+    swarmCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent reports")
+        ->capture_default_str();
+    swarmCmd->add_option("--robot-failure-rate", c.robotFailureRate, "Failures per robot-hour")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option_function<std::string>(
+            "--failure-mode",
+            [&c](const std::string& v) { c.failureMode = swarmbuild::parseFailureMode(v); },
+            "stall (stays as an obstacle, its cube lost) or vanish")
+        ->default_str("stall");
+    swarmCmd
+        ->add_option("--replace-after", c.replaceAfterSeconds,
+                     "Seconds until a failed robot is replaced from a depot; negative: never")
+        ->capture_default_str();
+    swarmCmd->add_option("--margin", c.area.margin, "Work area: cells around the footprint")
+        ->capture_default_str();
+    swarmCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
+        ->capture_default_str();
+  }
+  swarmCmd->add_option("--out", swarm.out, "Output directory")->capture_default_str();
+  swarmCmd->add_flag("--quiet,-q", swarm.quiet, "No progress bar");
+
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
       "plan",
@@ -226,6 +280,7 @@ int main(int argc, char** argv) {
     if (*assembleCmd) return swarmbuild::runAssemble(assemble);
     if (*planCmd) return swarmbuild::runPlan(plan);
     if (*asyncCmd) return swarmbuild::runAsync(async);
+    if (*swarmCmd) return swarmbuild::runSwarmCommand(swarm);
     if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed);
     if (*shapesCmd) return swarmbuild::runShapes(shapesJson);
     if (*plannerCmd) return swarmbuild::runPlanner(planner);

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # scripts (study tables and plots)
   python3
+  python3-matplotlib
 )
 
 missing=()

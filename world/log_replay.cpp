@@ -213,6 +213,7 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
   out.initialTarget = targetMessage.source;
   out.node = std::make_unique<PlannerNode>(start->node, std::move(*state),
                                            SamplingPlanner(config, start->rates), start->seed);
+  out.node->setLease(start->lease);
   PlannerNode& node = *out.node;
 
   // --- Everything after: inputs in order, planner outputs adopted or checked. ---
@@ -270,6 +271,8 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
                         where(logName, e), logged.epoch, node.nextEpoch()));
       }
       if (options.check) {
+        // The log says when the node planned (a plan may come from a clock, not an input).
+        node.tick(logged.utime);
         const SiteSet mine = node.plan();
         ++out.checkedSiteSets;
         const std::string diff = compareSiteSets(logged, mine);

@@ -8,6 +8,7 @@
 
 #include <swarmbuild_v1/census_t.hpp>
 #include <swarmbuild_v1/fault_event_t.hpp>
+#include <swarmbuild_v1/placement_ack_t.hpp>
 #include <swarmbuild_v1/placement_report_t.hpp>
 #include <swarmbuild_v1/planner_status_t.hpp>
 #include <swarmbuild_v1/rate_update_t.hpp>
@@ -25,12 +26,27 @@ namespace {
 
 namespace wire = swarmbuild_v1;
 
+// ReportOutcome travels as its value: the wire constants must mirror it.
+static_assert(static_cast<int8_t>(ReportOutcome::kApplied) ==
+              wire::placement_ack_t::OUTCOME_APPLIED);
+static_assert(static_cast<int8_t>(ReportOutcome::kConflict) ==
+              wire::placement_ack_t::OUTCOME_CONFLICT);
+static_assert(static_cast<int8_t>(ReportOutcome::kHeld) == wire::placement_ack_t::OUTCOME_HELD);
+static_assert(static_cast<int8_t>(ReportOutcome::kDuplicate) ==
+              wire::placement_ack_t::OUTCOME_DUPLICATE);
+static_assert(static_cast<int8_t>(ReportOutcome::kAlreadyFull) ==
+              wire::placement_ack_t::OUTCOME_ALREADY_FULL);
+static_assert(static_cast<int8_t>(ReportOutcome::kNotInTarget) ==
+              wire::placement_ack_t::OUTCOME_NOT_IN_TARGET);
+static_assert(static_cast<int8_t>(ReportOutcome::kMalformed) ==
+              wire::placement_ack_t::OUTCOME_MALFORMED);
+
 struct ChannelType {
   std::string_view channel;
   std::string_view type;
 };
 
-constexpr std::array<ChannelType, 8> kChannelTypes = {{
+constexpr std::array<ChannelType, 9> kChannelTypes = {{
     {channels::kPlacement, "swarmbuild_v1.placement_report_t"},
     {channels::kSites, "swarmbuild_v1.site_set_t"},
     {channels::kStatus, "swarmbuild_v1.planner_status_t"},
@@ -39,6 +55,7 @@ constexpr std::array<ChannelType, 8> kChannelTypes = {{
     {channels::kCensus, "swarmbuild_v1.census_t"},
     {channels::kRobotState, "swarmbuild_v1.robot_state_t"},
     {channels::kFault, "swarmbuild_v1.fault_event_t"},
+    {channels::kPlacementAck, "swarmbuild_v1.placement_ack_t"},
 }};
 
 uint64_t readBigEndian(std::span<const uint8_t> bytes, std::size_t offset, int width) {
@@ -108,14 +125,16 @@ std::vector<WireField> wireShape(const wire::site_set_t*) {
 std::vector<WireField> wireShape(const wire::planner_status_t*) {
   // utime, state, epoch, target_version, target_cubes, assembled, remaining, held, off_target,
   // samples, sites, seed, expected[3], changes_accepted, changes_refused, reports; node,
-  // target, heuristic, rates, detail
+  // target, heuristic, rates, detail, site_safety; lease
   return {fixedBytes(8 + 1 + 8 + 4 * 8 + 8 + 3 * 8 + 4 + 4),
           fixedBytes(wireSize(wire::report_counters_t{})),
           stringField(),
           stringField(),
           stringField(),
           stringField(),
-          stringField()};
+          stringField(),
+          stringField(),
+          fixedBytes(8)};
 }
 std::vector<WireField> wireShape(const wire::target_change_t*) {
   // utime, num_cells, kind, version, cells, source
@@ -139,6 +158,11 @@ std::vector<WireField> wireShape(const wire::robot_state_t*) {
 std::vector<WireField> wireShape(const wire::fault_event_t*) {
   // utime, kind, cell, source, detail
   return {fixedBytes(8 + 1), fixedBytes(wireSize(wire::cell_t{})), stringField(), stringField()};
+}
+std::vector<WireField> wireShape(const wire::placement_ack_t*) {
+  // utime, reporter, seq, cell, outcome
+  return {fixedBytes(8), stringField(), fixedBytes(8), fixedBytes(wireSize(wire::cell_t{})),
+          fixedBytes(1)};
 }
 
 // Walks the bytes by the type's shape; throws Error at the first field that cannot be right.
@@ -344,6 +368,8 @@ std::vector<uint8_t> encode(const PlannerStatus& m) {
   w.heuristic = std::string(toString(m.planner.heuristic));
   w.rates = m.rates.name;
   w.detail = m.detail;
+  w.site_safety = std::string(toString(m.planner.siteSafety));
+  w.lease = m.lease;
   return encodeLcm(w);
 }
 
@@ -398,6 +424,16 @@ std::vector<uint8_t> encode(const FaultEvent& m) {
   return encodeLcm(w);
 }
 
+std::vector<uint8_t> encode(const PlacementAck& m) {
+  wire::placement_ack_t w;
+  w.utime = m.utime;
+  w.reporter = m.reporter;
+  w.seq = m.seq;
+  w.cell = toWire(m.cell);
+  w.outcome = static_cast<int8_t>(m.outcome);
+  return encodeLcm(w);
+}
+
 // --- decoders ---
 
 PlacementReport decodePlacement(std::string_view channel, std::span<const uint8_t> bytes) {
@@ -448,8 +484,10 @@ SiteSet decodeSiteSet(std::string_view channel, std::span<const uint8_t> bytes) 
       throw Error(fmt::format("{}: site {}: configuration {}, expected 1, 2 or 3", channel, i,
                               s.configuration));
     }
-    if (s.count < 1) {
-      throw Error(fmt::format("{}: site {}: count {}, expected at least 1", channel, i, s.count));
+    if (s.count < 0) {
+      throw Error(
+          fmt::format("{}: site {}: count {}, expected at least 0 (0: a renewed outstanding site)",
+                      channel, i, s.count));
     }
     Candidate c;
     c.cell = fromWire(s.cell);
@@ -507,6 +545,16 @@ PlannerStatus decodeStatus(std::string_view channel, std::span<const uint8_t> by
   m.node = w.node;
   m.target = w.target;
   m.detail = w.detail;
+  try {
+    m.planner.siteSafety = parseSiteSafety(w.site_safety);
+  } catch (const Error&) {
+    throw Error(
+        fmt::format("{}: site_safety \"{}\": expected joint or none", channel, w.site_safety));
+  }
+  if (w.lease < 0) {
+    throw Error(fmt::format("{}: lease {}: expected microseconds >= 0", channel, w.lease));
+  }
+  m.lease = w.lease;
   return m;
 }
 
@@ -560,6 +608,18 @@ FaultEvent decodeFault(std::string_view channel, std::span<const uint8_t> bytes)
   return m;
 }
 
+PlacementAck decodePlacementAck(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::placement_ack_t>(channel, bytes);
+  PlacementAck m;
+  m.utime = w.utime;
+  m.reporter = w.reporter;
+  m.seq = w.seq;
+  m.cell = fromWire(w.cell);
+  m.outcome = checkedEnum<ReportOutcome>(channel, "outcome", w.outcome,
+                                         wire::placement_ack_t::OUTCOME_MALFORMED);
+  return m;
+}
+
 }  // namespace
 
 std::string_view lcmTypeOf(std::string_view channel) {
@@ -584,6 +644,7 @@ Message decodeMessage(std::string_view channel, std::span<const uint8_t> bytes) 
   if (channel == channels::kCensus) return decodeCensus(channel, bytes);
   if (channel == channels::kRobotState) return decodeRobotState(channel, bytes);
   if (channel == channels::kFault) return decodeFault(channel, bytes);
+  if (channel == channels::kPlacementAck) return decodePlacementAck(channel, bytes);
   std::string known;
   for (const ChannelType& c : kChannelTypes)
     known += (known.empty() ? "" : ", ") + std::string(c.channel);

@@ -16,6 +16,7 @@ std::string_view channelOf(const Message& message) {
         if constexpr (std::is_same_v<T, Census>) return channels::kCensus;
         if constexpr (std::is_same_v<T, RobotState>) return channels::kRobotState;
         if constexpr (std::is_same_v<T, FaultEvent>) return channels::kFault;
+        if constexpr (std::is_same_v<T, PlacementAck>) return channels::kPlacementAck;
       },
       message);
 }

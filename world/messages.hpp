@@ -33,6 +33,9 @@ inline constexpr std::string_view kRates = "SWARMBUILD_RATES";             ///< 
 inline constexpr std::string_view kCensus = "SWARMBUILD_CENSUS";           ///< Census
 inline constexpr std::string_view kRobotState = "SWARMBUILD_ROBOT_STATE";  ///< RobotState
 inline constexpr std::string_view kFault = "SWARMBUILD_FAULT";             ///< FaultEvent
+
+/// The planner's answer to each placement report it handled.
+inline constexpr std::string_view kPlacementAck = "SWARMBUILD_PLACEMENT_ACK";  ///< PlacementAck
 }  // namespace channels
 
 /// A cube was placed: who, where, when, and the reporter's sequence number.
@@ -44,6 +47,29 @@ struct PlacementReport {
   int64_t siteEpoch = -1;  ///< The site set the reporter acted on; -1 if none.
 
   friend bool operator==(const PlacementReport&, const PlacementReport&) = default;
+};
+
+/// What became of one placement report (PlannerNode::onPlacement, PlacementAck).
+enum class ReportOutcome : int8_t {
+  kApplied,      ///< Legal: the cube is now part of the state.
+  kConflict,     ///< The rules forbid it: recorded, and the cube applied anyway (it is there).
+  kHeld,         ///< Touches neither the ground nor a known cube: held until one is known.
+  kDuplicate,    ///< (reporter, seq) seen before: ignored.
+  kAlreadyFull,  ///< The cell already holds a cube: ignored.
+  kNotInTarget,  ///< Outside the target: recorded, not part of the state.
+  kMalformed,    ///< Empty reporter, seq < 1 or utime < 0: ignored.
+};
+
+/// The planner's answer to one placement report it handled (duplicates included), so that a
+/// reporter can resend a report until it is acknowledged. Not written to the event log.
+struct PlacementAck {
+  SimTime utime = 0;     ///< The planner's clock after handling the report.
+  std::string reporter;  ///< The report's reporter.
+  int64_t seq = 0;       ///< The report's sequence number.
+  Cell cell;             ///< The report's cell.
+  ReportOutcome outcome = ReportOutcome::kApplied;
+
+  friend bool operator==(const PlacementAck&, const PlacementAck&) = default;
 };
 
 /// The promoted sites of one planner stage, with their statistics and the time estimate.
@@ -105,6 +131,7 @@ struct PlannerStatus {
   int32_t changesAccepted = 0;
   int32_t changesRefused = 0;
   ReportCounters reports;
+  SimTime lease = 0;  ///< Lease of a published site; 0: the sequential protocol.
 };
 
 /// Whether a target message asks for a change or announces the target in force.
@@ -167,7 +194,7 @@ struct FaultEvent {
 
 /// Any message; its type fixes its channel.
 using Message = std::variant<PlacementReport, SiteSet, PlannerStatus, TargetChange, RateUpdate,
-                             Census, RobotState, FaultEvent>;
+                             Census, RobotState, FaultEvent, PlacementAck>;
 
 /// The channel a message travels on.
 std::string_view channelOf(const Message& message);
@@ -176,5 +203,7 @@ SimTime utimeOf(const Message& message);
 
 /// Short names for texts: "running", "dead", ... (PlanStatus: see sequence_generator.hpp).
 std::string_view toString(NodeState state);
+/// "applied", "duplicate", "not in target", ...
+std::string_view toString(ReportOutcome outcome);
 
 }  // namespace swarmbuild

@@ -425,11 +425,14 @@ SiteSet PlannerNode::plan() {
   const StagePlan plan = planner_.plan(state_, seed, joint ? outstanding : std::vector<Cell>{});
   SiteSet sites = toSiteSet(plan, epoch, seed, now_, state_, targetVersion_);
   if (joint && plan.status == PlanStatus::kOk) {
-    // Renewed: still promoted (their leases run on), and still safe with the new ones.
+    // Renewed: still promoted (their leases run on), and still safe with the new ones. Their
+    // configuration is counted with every outstanding site filled (at least 1: each rests on
+    // the state or on an earlier one).
+    const AssemblyState worst = state_.withFilled(outstanding);
     for (const Cell& c : outstanding) {
       Candidate renewed;
       renewed.cell = c;
-      renewed.configuration = state_.configuration(c);
+      renewed.configuration = worst.configuration(c);
       sites.sites.push_back(renewed);
     }
   }
@@ -453,6 +456,7 @@ PlannerStatus PlannerNode::status() const {
                               : NodeState::kRunning;
   s.node = name_;
   s.detail = detail_;
+  s.lease = lease_;
   s.epoch = nextEpoch_ - 1;
   s.targetVersion = targetVersion_;
   s.target = state_.target().source();

@@ -18,19 +18,6 @@
 
 namespace swarmbuild {
 
-/// What became of one placement report.
-enum class ReportOutcome {
-  kApplied,      ///< Legal: the cube is now part of the state.
-  kConflict,     ///< The rules forbid it: recorded, and the cube applied anyway (it is there).
-  kHeld,         ///< Touches neither the ground nor a known cube: held until one is known.
-  kDuplicate,    ///< (reporter, seq) seen before: ignored.
-  kAlreadyFull,  ///< The cell already holds a cube: ignored.
-  kNotInTarget,  ///< Outside the target: recorded, not part of the state.
-  kMalformed,    ///< Empty reporter, seq < 1 or utime < 0: ignored.
-};
-
-std::string_view toString(ReportOutcome outcome);
-
 /// The site set of a plan: `plan` of stage `epoch` (seed `seed`) made at `utime` on `state`.
 /// The one conversion used by every planner of a run (OnlineAssembly's log, PlannerNode).
 SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
@@ -90,8 +77,13 @@ class PlannerNode {
   bool receive(const Message& message);
 
   // --- Outputs. ---
-  /// True when the state, target or rates changed since the last plan (and before the first).
+  /// True when the state, target or rates changed since the last plan (and before the first),
+  /// or a plan was requested.
   bool needsPlan() const { return needsPlan_; }
+  /// Asks for a plan at the next opportunity although nothing changed: a time source renewing
+  /// the leases of the outstanding sites after a quiet spell. The plan is an ordinary stage
+  /// (logged, reproduced by a replay).
+  void requestPlan() { needsPlan_ = true; }
   /// Plans stage nextEpoch() now and returns its site set. With joint site safety the set
   /// holds the new sites, then every outstanding one again (renewed: count 0), and the new
   /// ones are jointly safe with them (SamplingPlanner::plan); with kNone, the new ones only.

@@ -2,7 +2,9 @@
 
 #include "world/message_codec.hpp"
 
+#include <optional>
 #include <string_view>
+#include <variant>
 
 namespace swarmbuild {
 
@@ -16,14 +18,20 @@ PlannerService::PlannerService(PlannerNode& node, MessageBus& bus, EventLogWrite
 
 void PlannerService::onDelivery(const Delivery& d) {
   const int32_t version = node_->targetVersion();
+  std::optional<PlacementAck> ack;
   if (d.message == nullptr) {
     node_->onUndecodable(d.channel, d.error);
+  } else if (const auto* report = std::get_if<PlacementReport>(d.message)) {
+    const ReportOutcome outcome = node_->onPlacement(*report);
+    ack = PlacementAck{node_->now(), report->reporter, report->seq, report->cell, outcome};
   } else if (!node_->receive(*d.message)) {
     ++ignored_;  // e.g. a target announcement, our own included: nothing to act on or log
     return;
   }
   ++inputs_;
   if (log_ != nullptr) log_->write(node_->now(), d.channel, d.bytes);
+  // Not logged: an ack follows from the report before it, and a replay does not need it.
+  if (ack) bus_->publish(*ack);
   if (node_->targetVersion() != version) {
     const ShapeMap& target = node_->state().target();
     emit(TargetChange{node_->now(), TargetKind::kInForce, node_->targetVersion(), target.source(),

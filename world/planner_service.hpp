@@ -15,6 +15,11 @@ namespace swarmbuild {
 /// is written to the log, stamped with the node's simulated clock, in the order it handled
 /// them: the log alone rebuilds the node (replayLog). Republications are not logged.
 ///
+/// Every placement report it hands to the node (duplicates and malformed ones included) is
+/// answered at once, before the next plan, by a PlacementAck on channels::kPlacementAck with
+/// the node's outcome, so that a reporter can resend a report until it is acknowledged. Acks
+/// are not logged either: they follow from the reports.
+///
 /// Start records, the first events of every log (a replay needs them): a status kStarting with
 /// the configuration, the target kInForce (version 0), and a census of the cubes built at the
 /// start. The node, bus and log must outlive the service; one thread drives all three.

@@ -157,6 +157,14 @@ TEST(MessageCodecTest, EveryTypeRoundTrips) {
   EXPECT_EQ(y.kind, FaultKind::kDepositFailed);
   EXPECT_EQ(y.cell, fault.cell);
   EXPECT_EQ(y.detail, "site taken");
+
+  for (ReportOutcome outcome :
+       {ReportOutcome::kApplied, ReportOutcome::kConflict, ReportOutcome::kHeld,
+        ReportOutcome::kDuplicate, ReportOutcome::kAlreadyFull, ReportOutcome::kNotInTarget,
+        ReportOutcome::kMalformed}) {
+    const PlacementAck ack{10, "module-3", 42, {3, -4, 5}, outcome};
+    EXPECT_EQ(roundTrip(ack), ack) << toString(outcome);
+  }
 }
 
 TEST(MessageCodecTest, EncodingIsDeterministic) {
@@ -183,6 +191,8 @@ TEST(MessageCodecTest, EmptyAndLongFieldsRoundTrip) {
   robot.robot = longName;
   EXPECT_EQ(roundTrip(robot).robot, longName);
   EXPECT_EQ(roundTrip(RateUpdate{1, {longName, {1, 2, 3}}}).rates.name, longName);
+  EXPECT_EQ(roundTrip(PlacementAck{}).reporter, "");
+  EXPECT_EQ(roundTrip(PlacementAck{1, longName, 2, {}, ReportOutcome::kHeld}).reporter, longName);
 }
 
 TEST(MessageCodecTest, BadBytesGiveOneClearError) {
@@ -239,7 +249,38 @@ TEST(MessageCodecTest, BadBytesGiveOneClearError) {
   EXPECT_EQ(decodeError("SWARMBUILD_NOPE", encodeMessage(sampleStatus())),
             "SWARMBUILD_NOPE: not a swarmbuild channel (expected one of SWARMBUILD_PLACEMENT, "
             "SWARMBUILD_SITES, SWARMBUILD_STATUS, SWARMBUILD_TARGET, SWARMBUILD_RATES, "
-            "SWARMBUILD_CENSUS, SWARMBUILD_ROBOT_STATE, SWARMBUILD_FAULT)");
+            "SWARMBUILD_CENSUS, SWARMBUILD_ROBOT_STATE, SWARMBUILD_FAULT, "
+            "SWARMBUILD_PLACEMENT_ACK)");
+}
+
+TEST(MessageCodecTest, AnAckWithAnUnknownOutcomeIsRefused) {
+  std::vector<uint8_t> ack =
+      encodeMessage(PlacementAck{1, "r", 1, {0, 0, 0}, ReportOutcome::kApplied});
+  // The outcome is the last byte (hash, utime, reporter "r", seq, cell, outcome).
+  ASSERT_EQ(ack.size(), 8u + 8 + (4 + 2) + 8 + 12 + 1);
+  for (uint8_t value : {uint8_t{7}, uint8_t{0x7F}, uint8_t{0xFF}}) {
+    ack.back() = value;
+    EXPECT_EQ(decodeError(channels::kPlacementAck, ack),
+              "SWARMBUILD_PLACEMENT_ACK: outcome " + std::to_string(static_cast<int8_t>(value)) +
+                  ": expected 0 to 6");
+  }
+  ack.back() = 6;
+  EXPECT_EQ(std::get<PlacementAck>(decodeMessage(channels::kPlacementAck, ack)).outcome,
+            ReportOutcome::kMalformed);
+  // A placement report is not an ack.
+  const std::string wrongType = decodeError(
+      channels::kPlacementAck, encodeMessage(PlacementReport{1, "r", 1, {0, 0, 0}, -1}));
+  EXPECT_NE(wrongType.find("SWARMBUILD_PLACEMENT_ACK: not a swarmbuild_v1.placement_ack_t"),
+            std::string::npos)
+      << wrongType;
+}
+
+TEST(MessageCodecTest, TheAckChannelCarriesTheAckType) {
+  EXPECT_TRUE(isSwarmbuildChannel(channels::kPlacementAck));
+  EXPECT_EQ(lcmTypeOf(channels::kPlacementAck), "swarmbuild_v1.placement_ack_t");
+  const Message ack = PlacementAck{77, "r", 1, {0, 0, 0}, ReportOutcome::kDuplicate};
+  EXPECT_EQ(channelOf(ack), channels::kPlacementAck);
+  EXPECT_EQ(utimeOf(ack), 77);
 }
 
 TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
@@ -253,7 +294,8 @@ TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
       RateUpdate{1, {"x", {1, 2, 3}}},
       Census{1, "c", {{0, 0, 0}}},
       RobotState{},
-      FaultEvent{}};
+      FaultEvent{},
+      PlacementAck{1, "r", 1, {0, 0, 0}, ReportOutcome::kNotInTarget}};
   int decoded = 0, refused = 0;
   for (const Message& m : messages) {
     const std::vector<uint8_t> bytes = encodeMessage(m);

@@ -59,8 +59,14 @@ class Harness {
                    const std::string& logPath = "", uint64_t seed = 7)
       : bus_("memq://") {
     // Subscribe before anything is published: memq drops messages nobody listens to.
-    bus_.subscribe(channels::kSites,
-                   [this](const Delivery& d) { sites.push_back(std::get<SiteSet>(*d.message)); });
+    bus_.subscribe(channels::kSites, [this](const Delivery& d) {
+      sites.push_back(std::get<SiteSet>(*d.message));
+      published.push_back(channels::kSites);
+    });
+    bus_.subscribe(channels::kPlacementAck, [this](const Delivery& d) {
+      acks.push_back(std::get<PlacementAck>(*d.message));
+      published.push_back(channels::kPlacementAck);
+    });
     bus_.subscribe(channels::kStatus, [this](const Delivery& d) {
       statuses.push_back(std::get<PlannerStatus>(*d.message));
     });
@@ -101,6 +107,8 @@ class Harness {
   std::vector<SiteSet> sites;
   std::vector<PlannerStatus> statuses;
   std::vector<TargetChange> targets;
+  std::vector<PlacementAck> acks;
+  std::vector<std::string_view> published;  // the channels of site sets and acks, in order
 
  private:
   MessageBus bus_;
@@ -154,6 +162,68 @@ TEST_F(PlannerNodeTest, DuplicateReportsAreCountedAndIgnored) {
   EXPECT_NE(dut.status().detail.find("report r#1 at (3,0,0): a duplicate; ignored"),
             std::string::npos)
       << dut.status().detail;
+}
+
+TEST_F(PlannerNodeTest, EachReportOnTheBusGetsExactlyOneAckBeforeTheNextPlan) {
+  Harness dut(row(4), {}, path("acks.lcm"));
+  EXPECT_TRUE(dut.acks.empty());  // the start records are not acked
+  dut.published.clear();
+  dut.send(report("module-1", 1, {0, 0, 0}, 1));
+  ASSERT_EQ(dut.acks.size(), 1u);
+  EXPECT_EQ(dut.acks[0],
+            (PlacementAck{fromSeconds(1), "module-1", 1, {0, 0, 0}, ReportOutcome::kApplied}));
+  EXPECT_EQ(dut.acks[0].utime, dut.node->now());
+  // The ack goes out as the report is handled, before the plan it caused.
+  EXPECT_EQ(dut.published,
+            (std::vector<std::string_view>{channels::kPlacementAck, channels::kSites}));
+  dut.finish();
+  // Acks are not logged: the log holds the report and the planner's outputs only.
+  for (const LoggedEvent& e : readEventLog(path("acks.lcm")).events) {
+    EXPECT_NE(e.channel, channels::kPlacementAck) << "event " << e.eventNumber;
+  }
+  ReplayOptions check;
+  check.check = true;
+  const LogReplay replayed = replayLogFile(path("acks.lcm"), check);
+  EXPECT_TRUE(replayed.mismatches.empty());
+  EXPECT_EQ(replayed.node->counters().received, 1);
+  EXPECT_EQ(replayed.node->counters().applied, 1);
+}
+
+TEST_F(PlannerNodeTest, ADuplicateReportIsAckedAsADuplicate) {
+  Harness dut(row(4));
+  dut.send(report("module-1", 1, {0, 0, 0}, 1));
+  dut.send(report("module-1", 1, {0, 0, 0}, 1));  // resent: the first ack was lost, say
+  ASSERT_EQ(dut.acks.size(), 2u);
+  EXPECT_EQ(dut.acks[0].outcome, ReportOutcome::kApplied);
+  EXPECT_EQ(dut.acks[1],
+            (PlacementAck{fromSeconds(1), "module-1", 1, {0, 0, 0}, ReportOutcome::kDuplicate}));
+  EXPECT_EQ(dut.counters().duplicate, 1);
+}
+
+TEST_F(PlannerNodeTest, EveryHandledReportIsAckedWithItsOutcome) {
+  Harness dut(row(3));
+  dut.send(report("r", 1, {9, 9, 0}, 1));  // outside the target
+  dut.send(report("", 1, {0, 0, 0}, 2));   // no reporter name
+  dut.send(report("r", 2, {0, 0, 0}, 3));
+  dut.send(report("s", 1, {0, 0, 0}, 4));        // the cell is full
+  dut.sendRaw(channels::kPlacement, {1, 2, 3});  // undecodable: nobody to ack
+  dut.send(TargetChange{fromSeconds(5), TargetKind::kRequest, -1, "x", {{0, 0, 0}}});
+  std::vector<ReportOutcome> outcomes;
+  for (const PlacementAck& a : dut.acks) outcomes.push_back(a.outcome);
+  EXPECT_EQ(outcomes,
+            (std::vector<ReportOutcome>{ReportOutcome::kNotInTarget, ReportOutcome::kMalformed,
+                                        ReportOutcome::kApplied, ReportOutcome::kAlreadyFull}));
+  ASSERT_EQ(dut.acks.size(), 4u);
+  EXPECT_EQ(dut.acks[0].cell, (Cell{9, 9, 0}));
+  EXPECT_EQ(dut.acks[0].reporter, "r");
+  EXPECT_EQ(dut.acks[1].reporter, "");
+  EXPECT_EQ(dut.acks[3].reporter, "s");
+  EXPECT_EQ(dut.acks[3].seq, 1);
+
+  Harness column3(column(3));
+  column3.send(report("r", 3, {0, 0, 2}, 3));  // touches nothing known yet
+  ASSERT_EQ(column3.acks.size(), 1u);
+  EXPECT_EQ(column3.acks[0].outcome, ReportOutcome::kHeld);
 }
 
 TEST_F(PlannerNodeTest, LostAndReorderedReportsAreCountedAndStillApplied) {

@@ -1,0 +1,765 @@
+#include "agents/swarm.hpp"
+
+#include "agents/climbable_space.hpp"
+#include "maps/error.hpp"
+#include "planner/random.hpp"
+#include "world/async_assembly.hpp"
+#include "world/event_log.hpp"
+#include "world/event_queue.hpp"
+#include "world/message_bus.hpp"
+#include "world/planner_node.hpp"
+#include "world/planner_service.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <unordered_map>
+
+namespace swarmbuild {
+
+std::string_view toString(FailureMode mode) {
+  return mode == FailureMode::kStall ? "stall" : "vanish";
+}
+
+FailureMode parseFailureMode(std::string_view text) {
+  if (text == "stall") return FailureMode::kStall;
+  if (text == "vanish") return FailureMode::kVanish;
+  throw Error(fmt::format("--failure-mode {}: expected stall or vanish", text));
+}
+
+void SwarmConfig::validate() const {
+  auto positive = [](double v, const char* flag) {
+    if (!(v > 0) || !std::isfinite(v)) {
+      throw Error(fmt::format("{} {}: expected a positive number of seconds", flag, v));
+    }
+  };
+  auto nonNegative = [](double v, const char* flag) {
+    if (!(v >= 0) || !std::isfinite(v)) {
+      throw Error(fmt::format("{} {}: expected seconds >= 0", flag, v));
+    }
+  };
+  auto probability = [](double v, const char* flag) {
+    if (!(v >= 0 && v < 1)) {
+      throw Error(fmt::format("{} {}: expected a probability in [0, 1)", flag, v));
+    }
+  };
+  if (robots < 1 || robots > 100000) {
+    throw Error(fmt::format("--robots {}: expected 1 to 100000", robots));
+  }
+  if (depots < 1) throw Error(fmt::format("--depots {}: expected at least 1", depots));
+  if (cacheRadius < 2 && cacheRadius != -1) {
+    throw Error(fmt::format(
+        "--cache-radius {}: expected 2 or more cells (a robot next to a site must read it), "
+        "or -1 for every site",
+        cacheRadius));
+  }
+  positive(leaseSeconds, "--lease");
+  nonNegative(messageDelay, "--message-delay");
+  probability(messageLoss, "--message-loss");
+  nonNegative(reportDelay, "--report-delay");
+  probability(reportLoss, "--report-loss");
+  positive(retrySeconds, "--retry");
+  positive(republishSeconds, "--republish");
+  nonNegative(pickupSeconds, "--pickup-time");
+  nonNegative(depositSeconds, "--deposit-time");
+  positive(patienceSeconds, "--patience");
+  positive(noProgressSeconds, "--no-progress");
+  positive(maxSeconds, "--max-time");
+  if (!(robotFailureRate >= 0) || !std::isfinite(robotFailureRate)) {
+    throw Error(fmt::format("--robot-failure-rate {}: expected failures per robot-hour >= 0",
+                            robotFailureRate));
+  }
+  area.validate();
+  motion.validate();
+}
+
+namespace {
+
+int manhattan(Cell a, Cell b) {
+  return std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
+}
+int chebyshev(Cell a, Cell b) {
+  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
+}
+
+// The caches of the structure: every cube and every ground cell of the work area keeps the
+// newest site set it has received. A cache receives each set after its own exponential
+// delay, unless it misses it; both are drawn from a stream keyed by (cache, epoch), so a
+// cache's content at any time is computed when it is read, exactly as if every delivery had
+// been an event (which would cost caches x sets events).
+class StructureCaches {
+ public:
+  StructureCaches(uint64_t seed, const SwarmConfig& config) : seed_(seed), config_(config) {}
+
+  void addHolder(Cell c, SimTime since) {
+    if (holders_.emplace(c, Holder{static_cast<uint64_t>(holders_.size()), since}).second) {
+      order_.push_back(c);
+    }
+  }
+  bool isHolder(Cell c) const { return holders_.count(c) != 0; }
+
+  // A site set published at `t`: counted as one message per cache that exists now.
+  void publish(SimTime t, SiteSet sites, int64_t& sent, int64_t& lost) {
+    auto p = std::make_shared<Publication>();
+    p->t = t;
+    p->sites = std::move(sites);
+    publications_.push_back(p);
+    for (const Cell& c : order_) {
+      ++sent;
+      if (delivery(holders_.at(c), *p).lost) ++lost;
+    }
+  }
+
+  // The newest set cache `c` holds at `now` whose lease still runs, or null.
+  const SiteSet* freshest(Cell c, SimTime now) const {
+    const auto it = holders_.find(c);
+    if (it == holders_.end()) return nullptr;
+    const SimTime lease = fromSeconds(config_.leaseSeconds);
+    for (auto p = publications_.rbegin(); p != publications_.rend(); ++p) {
+      const Publication& pub = **p;
+      if (pub.t + lease <= now) break;      // this and all older ones have expired
+      if (pub.t < it->second.since) break;  // published before the cache existed
+      const Delivery d = delivery(it->second, pub);
+      if (!d.lost && pub.t + d.delay <= now) return &pub.sites;
+    }
+    return nullptr;
+  }
+
+  // Whether `site` is promoted in `sites` as cache `holder` keeps it (within its radius).
+  bool holds(const SiteSet& sites, Cell holder, Cell site) const {
+    if (config_.cacheRadius >= 0 && chebyshev(holder, site) > config_.cacheRadius) return false;
+    return std::any_of(sites.sites.begin(), sites.sites.end(),
+                       [&](const Candidate& c) { return c.cell == site; });
+  }
+
+  int64_t latestEpoch() const {
+    return publications_.empty() ? -1 : publications_.back()->sites.epoch;
+  }
+
+ private:
+  struct Holder {
+    uint64_t id;
+    SimTime since;
+  };
+  struct Publication {
+    SimTime t;
+    SiteSet sites;
+  };
+  struct Delivery {
+    bool lost;
+    SimTime delay;
+  };
+  Delivery delivery(const Holder& h, const Publication& p) const {
+    Rng rng(deriveSeed(deriveSeed(seed_, h.id), static_cast<uint64_t>(p.sites.epoch)));
+    const bool lost = rng.uniform01() < config_.messageLoss;
+    const double mean = config_.messageDelay;
+    return {lost, mean > 0 ? fromSeconds(rng.exponential(1.0 / mean)) : 0};
+  }
+
+  uint64_t seed_;
+  const SwarmConfig& config_;
+  std::map<Cell, Holder> holders_;
+  std::vector<Cell> order_;
+  std::vector<std::shared_ptr<Publication>> publications_;
+};
+
+// How long a robot passes over a site it gave up on, seconds.
+constexpr double kAvoidSeconds = 20;
+
+enum class Mode { kInDepot, kToSite, kExploring, kReturning, kFailed };
+
+struct Robot {
+  int id = 0;
+  Mode mode = Mode::kInDepot;
+  bool alive = true;
+  bool onLattice = false;
+  bool carrying = false;
+  Cell cell;
+  int depot = 0;
+  Cell site;  // the site it heads for (kToSite)
+  int64_t siteEpoch = -1;
+  std::vector<Cell> route;
+  std::size_t routePos = 0;
+  double waited = 0;
+  SimTime enteredAt = 0;
+  std::map<Cell, SimTime> known;  // sites read from caches, with their lease's end
+  std::map<Cell, SimTime> avoid;  // sites given up on, until when
+  uint64_t actions = 0;           // invalidates scheduled steps after a failure
+  Rng rng{0};
+  SwarmRobotRecord record;
+};
+
+class Swarm {
+ public:
+  Swarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
+        uint64_t seed, EventLogWriter* log, const std::function<void(std::size_t)>& onProgress)
+      : config_(config),
+        seed_(seed),
+        physical_(state),
+        area_(WorkArea::around(state.target(), config.area)),
+        space_(area_, state.assembled()),
+        motion_(config.motion),
+        caches_(deriveSeed(seed, "caches"), config_),
+        linkRng_(deriveSeed(seed, "links")),
+        bus_("memq://"),
+        node_("planner", state, std::move(planner), deriveSeed(seed, "planner")),
+        service_(node_, bus_, log),
+        onProgress_(onProgress) {
+    config_.validate();
+    node_.setLease(fromSeconds(config_.leaseSeconds));
+    // Depots: evenly spaced along the rim.
+    const std::vector<Cell> rim = area_.rimGroundCells();
+    if (config_.depots > static_cast<int>(rim.size())) {
+      throw Error(fmt::format("--depots {}: the work area's rim has only {} cells", config_.depots,
+                              rim.size()));
+    }
+    for (int d = 0; d < config_.depots; ++d) {
+      depots_.push_back(
+          rim[rim.size() * static_cast<std::size_t>(d) / static_cast<std::size_t>(config_.depots)]);
+    }
+    // The smart substrate: every ground cell under the work area holds a cache.
+    for (int x = area_.min().x; x <= area_.max().x; ++x) {
+      for (int y = area_.min().y; y <= area_.max().y; ++y) caches_.addHolder({x, y, -1}, 0);
+    }
+    for (const Cell& c : state.assembled()) caches_.addHolder(c, 0);
+    bus_.subscribe(channels::kSites, [this](const Delivery& d) {
+      if (d.message) {
+        caches_.publish(queue_.now(), std::get<SiteSet>(*d.message), run_.messagesSent,
+                        run_.messagesLost);
+        ++run_.plans;
+        lastPublication_ = queue_.now();
+      }
+    });
+    bus_.subscribe(channels::kPlacementAck, [this](const Delivery& d) {
+      if (d.message) onAck(std::get<PlacementAck>(*d.message));
+    });
+    for (int r = 0; r < config_.robots; ++r) addRobot();
+  }
+
+  SwarmRun run() {
+    service_.announceStart("");
+    processBus();
+    scheduleRepublish();
+    while (!stopped() && queue_.step()) {
+    }
+    if (run_.stopReason.empty()) run_.stopReason = "no event left";
+    if (std::getenv("SWARMBUILD_DEBUG")) {
+      for (auto [k, v] : statusCounts_) fmt::print(stderr, "motion status {}: {}\n", k, v);
+      fmt::print(stderr, "outstanding:");
+      for (const Cell& c : node_.outstanding()) {
+        fmt::print(stderr, " ({},{},{}):{}", c.x, c.y, c.z, describe(physical_.checkPlacement(c)));
+      }
+      fmt::print(stderr, "\n");
+      for (const Robot& r : robots_) {
+        fmt::print(stderr, "robot {} mode {} cell ({},{},{}) known {} avoid {}\n", r.id,
+                   static_cast<int>(r.mode), r.cell.x, r.cell.y, r.cell.z, r.known.size(),
+                   r.avoid.size());
+      }
+    }
+    run_.complete = physical_.complete();
+    run_.totalTime = queue_.now();
+    if (!run_.complete) {
+      run_.finalLive = findCompletion(physical_, deriveSeed(seed_, "final"), 16).has_value();
+      if (!run_.finalLive && run_.deadStates == 0) {
+        run_.deadStates = 1;
+        run_.deadWitness = "no completion of the final state found (16 runs of Algorithm 1)";
+      }
+    }
+    service_.finish(run_.stopReason);
+    for (Robot& r : robots_) {
+      if (r.onLattice) r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
+      run_.robots.push_back(r.record);
+    }
+    return std::move(run_);
+  }
+
+ private:
+  struct PendingReport {
+    PlacementReport report;
+    bool acknowledged = false;
+  };
+
+  bool stopped() {
+    if (physical_.complete()) {
+      run_.stopReason = "complete";
+    } else if (node_.dead()) {
+      run_.stopReason = "planner dead";
+    } else if (alive_ == 0 && replacementsDue_ == 0) {
+      run_.stopReason = "no robot left";
+    } else if (!queue_.empty() && queue_.nextTime() > fromSeconds(config_.maxSeconds)) {
+      run_.stopReason = "time limit";
+    } else if (!queue_.empty() &&
+               queue_.nextTime() - lastDeposit_ > fromSeconds(config_.noProgressSeconds)) {
+      run_.stopReason = "no progress";
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  SimTime exponential(Rng& rng, double meanSeconds) {
+    return meanSeconds > 0 ? fromSeconds(rng.exponential(1.0 / meanSeconds)) : 0;
+  }
+
+  // --- Messages between the structure and the planner (over LCM, delayed and lossy). ---
+
+  void processBus() {
+    node_.tick(queue_.now());
+    bus_.drain();
+    const auto start = std::chrono::steady_clock::now();  // a figure only
+    const bool planned = service_.update();
+    if (planned) {
+      run_.planMillis.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
+    }
+    bus_.drain();  // the new site set and the acknowledgements reach their subscribers
+  }
+
+  void sendReport(const std::shared_ptr<PendingReport>& pending) {
+    if (pending->acknowledged || stopped()) return;
+    ++run_.messagesSent;
+    if (linkRng_.uniform01() < config_.reportLoss) {
+      ++run_.messagesLost;
+    } else {
+      queue_.after(exponential(linkRng_, config_.reportDelay), [this, pending] {
+        bus_.publish(Message{pending->report});
+        processBus();
+      });
+    }
+    queue_.after(fromSeconds(config_.retrySeconds), [this, pending] { sendReport(pending); });
+  }
+
+  void onAck(const PlacementAck& ack) {
+    const auto it = pending_.find(ack.reporter);
+    if (it == pending_.end() || it->second->report.seq != ack.seq) return;
+    ++run_.messagesSent;
+    if (linkRng_.uniform01() < config_.reportLoss) {
+      ++run_.messagesLost;
+      return;
+    }
+    std::shared_ptr<PendingReport> pending = it->second;
+    queue_.after(exponential(linkRng_, config_.reportDelay), [this, pending] {
+      pending->acknowledged = true;
+      pending_.erase(pending->report.reporter);
+    });
+  }
+
+  void scheduleRepublish() {
+    queue_.after(fromSeconds(config_.republishSeconds), [this] {
+      if (stopped()) return;
+      if (queue_.now() - lastPublication_ >= fromSeconds(config_.republishSeconds)) {
+        node_.tick(queue_.now());
+        node_.requestPlan();
+        processBus();
+      }
+      scheduleRepublish();
+    });
+  }
+
+  // --- Robots. ---
+
+  void addRobot() {
+    const int id = static_cast<int>(robots_.size());
+    Robot r;
+    r.id = id;
+    r.rng = Rng(deriveSeed(deriveSeed(seed_, "robot"), static_cast<uint64_t>(id)));
+    r.depot = id % static_cast<int>(depots_.size());
+    robots_.push_back(std::move(r));
+    ++alive_;
+    Robot& robot = robots_.back();
+    if (config_.robotFailureRate > 0) {
+      const SimTime life = exponential(robot.rng, 3600.0 / config_.robotFailureRate);
+      queue_.after(life, [this, id] { fail(id); });
+    }
+    later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
+  }
+
+  Robot& robot(int id) { return robots_[static_cast<std::size_t>(id)]; }
+
+  // Schedules an action of a robot that still holds when it comes (not failed since).
+  void later(int id, SimTime delay, std::function<void()> action) {
+    const uint64_t token = robot(id).actions;
+    queue_.after(delay, [this, id, token, action = std::move(action)] {
+      if (robot(id).alive && robot(id).actions == token) action();
+    });
+  }
+
+  void fail(int id) {
+    Robot& r = robot(id);
+    if (!r.alive) return;
+    r.alive = false;
+    ++r.actions;
+    r.mode = Mode::kFailed;
+    r.record.failedAt = queue_.now();
+    --alive_;
+    if (r.onLattice) {
+      r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
+      if (config_.failureMode == FailureMode::kVanish) {
+        space_.setRobot(r.cell, false);
+        r.onLattice = false;
+      }
+    }
+    if (config_.replaceAfterSeconds >= 0) {
+      ++replacementsDue_;
+      queue_.after(fromSeconds(config_.replaceAfterSeconds), [this] {
+        --replacementsDue_;
+        addRobot();
+      });
+    }
+  }
+
+  // Leaves the depot with a cube when its exit cell is free.
+  void enter(int id) {
+    Robot& r = robot(id);
+    const Cell exit = depots_[static_cast<std::size_t>(r.depot)];
+    if (!space_.isFree(exit)) {
+      later(id, fromSeconds(0.5 + r.rng.uniform01()), [this, id] { enter(id); });
+      return;
+    }
+    space_.setRobot(exit, true);
+    r.onLattice = true;
+    r.enteredAt = queue_.now();
+    r.cell = exit;
+    r.carrying = true;
+    r.avoid.clear();
+    ++r.record.trips;
+    onLatticeCount_ = std::max(onLatticeCount_, space_.robotCount());
+    run_.maxRobotsOnLattice = onLatticeCount_;
+    touch(r);
+    decide(id);
+  }
+
+  // The caches a robot touches: the cubes and ground cells among the 26 neighbours of its cell
+  // (what makes the cell climbable, so there is always one).
+  std::vector<Cell> touchedHolders(Cell c) const {
+    std::vector<Cell> out;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell n{c.x + dx, c.y + dy, c.z + dz};
+          if ((n.z == -1 || space_.hasCube(n)) && caches_.isHolder(n)) out.push_back(n);
+        }
+      }
+    }
+    return out;
+  }
+
+  void touch(Robot& r) {
+    const SimTime now = queue_.now();
+    const SimTime lease = fromSeconds(config_.leaseSeconds);
+    // Neighbouring caches mostly hold the same set: read each distinct set once, keeping a
+    // site if any cache holding that set is within its radius of it.
+    std::vector<std::pair<const SiteSet*, std::vector<Cell>>> read;
+    for (const Cell& h : touchedHolders(r.cell)) {
+      const SiteSet* s = caches_.freshest(h, now);
+      if (!s) continue;
+      auto it = std::find_if(read.begin(), read.end(), [s](const auto& p) { return p.first == s; });
+      if (it == read.end()) {
+        read.emplace_back(s, std::vector<Cell>{h});
+      } else {
+        it->second.push_back(h);
+      }
+    }
+    for (const auto& [s, holders] : read) {
+      for (const Candidate& c : s->sites) {
+        if (config_.cacheRadius >= 0 && std::none_of(holders.begin(), holders.end(), [&](Cell h) {
+              return chebyshev(h, c.cell) <= config_.cacheRadius;
+            })) {
+          continue;
+        }
+        SimTime& until = r.known[c.cell];
+        until = std::max(until, s->utime + lease);
+      }
+    }
+    for (auto it = r.known.begin(); it != r.known.end();) {
+      it =
+          it->second <= now || physical_.isAssembled(it->first) ? r.known.erase(it) : std::next(it);
+    }
+  }
+
+  // A site it could not use (filled, not promoted any more, blocked, no route) is passed over
+  // for a while: the robot in the way moves on, and a cache may promote it again.
+  void giveUp(Robot& r, Cell site) {
+    r.avoid[site] = queue_.now() + fromSeconds(kAvoidSeconds);
+    ++r.record.giveUps;
+  }
+  bool avoiding(const Robot& r, Cell site) const {
+    const auto it = r.avoid.find(site);
+    return it != r.avoid.end() && it->second > queue_.now();
+  }
+
+  // A carrying robot: head for the nearest known site, else explore.
+  void decide(int id) {
+    Robot& r = robot(id);
+    std::vector<Cell> sites;
+    for (const auto& [cell, until] : r.known) {
+      if (!avoiding(r, cell)) sites.push_back(cell);
+    }
+    std::stable_sort(sites.begin(), sites.end(),
+                     [&](Cell a, Cell b) { return manhattan(a, r.cell) < manhattan(b, r.cell); });
+    int tries = 0;
+    for (const Cell& site : sites) {
+      if (tries++ == 3) break;
+      std::vector<Cell> stands;
+      for (const Cell& d : kFaceOffsets) {
+        const Cell s = site + d;
+        if (space_.isFree(s, r.cell)) stands.push_back(s);
+      }
+      std::stable_sort(stands.begin(), stands.end(),
+                       [&](Cell a, Cell b) { return manhattan(a, r.cell) < manhattan(b, r.cell); });
+      if (!stands.empty() && travelTo(id, stands.front())) {
+        r.mode = Mode::kToSite;
+        r.site = site;
+        return;
+      }
+      giveUp(r, site);
+    }
+    r.mode = Mode::kExploring;
+    explore(id);
+  }
+
+  // Plans a route with OMPL and starts along it. False if there is none.
+  bool travelTo(int id, Cell goal) {
+    Robot& r = robot(id);
+    if (goal == r.cell) {
+      r.route = {r.cell};
+      r.routePos = 0;
+      later(id, 0, [this, id] { arrived(id); });
+      return true;
+    }
+    const auto start = std::chrono::steady_clock::now();  // a figure only
+    const MotionPlan plan = motion_.plan(space_, r.cell, goal, r.rng.next());
+    if (std::getenv("SWARMBUILD_DEBUG")) ++statusCounts_[static_cast<int>(plan.status)];
+    run_.motionMillis.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
+    ++run_.motionPlans;
+    if (plan.status != MotionStatus::kExact) {
+      ++run_.motionFailures;
+      return false;
+    }
+    r.route = plan.cells;
+    r.routePos = 0;
+    r.waited = 0;
+    later(id, 0, [this, id] { step(id); });
+    return true;
+  }
+
+  double stepSeconds(Cell from, Cell to) const {
+    if (to.z > from.z) return 1.0 / config_.motion.climbUpSpeed;
+    if (to.z < from.z) return 1.0 / config_.motion.climbDownSpeed;
+    return 1.0 / config_.motion.flatSpeed;
+  }
+
+  void step(int id) {
+    Robot& r = robot(id);
+    if (r.routePos + 1 >= r.route.size()) {
+      arrived(id);
+      return;
+    }
+    const Cell next = r.route[r.routePos + 1];
+    if (!space_.isFree(next)) {
+      if (!space_.isClimbable(next)) {
+        // The structure changed under the route: plan again.
+        ++r.record.replans;
+        resume(id);
+        return;
+      }
+      r.waited += 0.5;  // another robot is in the way
+      if (r.waited >= config_.patienceSeconds) {
+        ++r.record.replans;
+        r.waited = 0;
+        wander(id, [this, id] { resume(id); });
+        return;
+      }
+      later(id, fromSeconds(0.5), [this, id] { step(id); });
+      return;
+    }
+    space_.setRobot(r.cell, false);
+    space_.setRobot(next, true);
+    const double seconds = stepSeconds(r.cell, next);
+    r.cell = next;
+    r.record.distance += 1;
+    ++r.routePos;
+    touch(r);
+    later(id, fromSeconds(seconds), [this, id] { step(id); });
+  }
+
+  // Picks up what the robot was doing after a blocked or changed route.
+  void resume(int id) {
+    Robot& r = robot(id);
+    if (r.mode == Mode::kReturning) {
+      goHome(id);
+    } else {
+      decide(id);
+    }
+  }
+
+  void explore(int id) {
+    Robot& r = robot(id);
+    touch(r);
+    bool knowsSome = false;
+    for (const auto& [cell, until] : r.known) knowsSome |= !avoiding(r, cell);
+    if (knowsSome) {
+      decide(id);
+      return;
+    }
+    wander(id, [this, id] { explore(id); });
+  }
+
+  void arrived(int id) {
+    Robot& r = robot(id);
+    if (r.mode == Mode::kReturning) {
+      space_.setRobot(r.cell, false);
+      r.onLattice = false;
+      r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
+      r.mode = Mode::kInDepot;
+      later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
+      return;
+    }
+    // At the site: the freshest cache it can touch decides, with the rules.
+    if (depositAllowed(r)) {
+      later(id, fromSeconds(config_.depositSeconds), [this, id] { deposit(id); });
+    } else {
+      giveUp(r, r.site);
+      decide(id);
+    }
+  }
+
+  bool depositAllowed(Robot& r) {
+    const SiteSet* freshest = nullptr;
+    Cell from;
+    for (const Cell& h : touchedHolders(r.cell)) {
+      const SiteSet* s = caches_.freshest(h, queue_.now());
+      if (s && (!freshest || s->epoch > freshest->epoch)) {
+        freshest = s;
+        from = h;
+      }
+    }
+    if (!freshest || !caches_.holds(*freshest, from, r.site)) return false;
+    if (space_.hasRobot(r.site) || manhattan(r.cell, r.site) != 1) return false;
+    if (physical_.checkPlacement(r.site) != PlacementVerdict::kLegal) return false;
+    r.siteEpoch = freshest->epoch;
+    return true;
+  }
+
+  void deposit(int id) {
+    Robot& r = robot(id);
+    if (!depositAllowed(r)) {  // it changed while the robot was placing
+      giveUp(r, r.site);
+      decide(id);
+      return;
+    }
+    physical_.place(r.site);
+    space_.setCube(r.site);
+    caches_.addHolder(r.site, queue_.now());
+    lastDeposit_ = queue_.now();
+    ++r.record.deposits;
+    r.carrying = false;
+    r.known.erase(r.site);
+    const int step = static_cast<int>(run_.placements.size()) + 1;
+    run_.placements.push_back({step, queue_.now(), r.site, r.id, r.siteEpoch});
+    if (run_.deadStates == 0) {
+      const std::string witness = deathWitness(physical_, r.site);
+      if (!witness.empty()) {
+        run_.deadStates = 1;
+        run_.deadWitness = witness;
+      }
+    }
+    if (onProgress_) onProgress_(physical_.assembled().size());
+    // The new cube reports itself until the planner acknowledges.
+    auto pending = std::make_shared<PendingReport>();
+    pending->report = {queue_.now(), fmt::format("cube({},{},{})", r.site.x, r.site.y, r.site.z), 1,
+                       r.site, r.siteEpoch};
+    pending_[pending->report.reporter] = pending;
+    sendReport(pending);
+    goHome(id);
+  }
+
+  void goHome(int id) {
+    Robot& r = robot(id);
+    r.mode = Mode::kReturning;
+    // The nearest depot whose cell it can reach now.
+    std::vector<int> order(depots_.size());
+    for (std::size_t d = 0; d < order.size(); ++d) order[d] = static_cast<int>(d);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return manhattan(depots_[static_cast<std::size_t>(a)], r.cell) <
+             manhattan(depots_[static_cast<std::size_t>(b)], r.cell);
+    });
+    for (int d : order) {
+      const Cell home = depots_[static_cast<std::size_t>(d)];
+      if (home != r.cell && !space_.isFree(home)) continue;
+      if (travelTo(id, home)) {
+        r.depot = d;
+        return;
+      }
+    }
+    // No way home now (crowded): step aside at random, so as not to block a site or a path.
+    wander(id, [this, id] { goHome(id); });
+  }
+
+  // One random step to a free neighbour (or a short wait if there is none), then `next`.
+  void wander(int id, std::function<void()> next) {
+    Robot& r = robot(id);
+    std::vector<Cell> moves;
+    for (const Cell& d : kFaceOffsets) {
+      if (space_.isFree(r.cell + d)) moves.push_back(r.cell + d);
+    }
+    if (moves.empty()) {
+      later(id, fromSeconds(0.5 + r.rng.uniform01()), std::move(next));
+      return;
+    }
+    const Cell to = moves[r.rng.uniformBelow(moves.size())];
+    space_.setRobot(r.cell, false);
+    space_.setRobot(to, true);
+    const double seconds = stepSeconds(r.cell, to);
+    r.cell = to;
+    r.record.distance += 1;
+    touch(r);
+    later(id, fromSeconds(seconds), std::move(next));
+  }
+
+  SwarmConfig config_;
+  uint64_t seed_;
+  AssemblyState physical_;
+  WorkArea area_;
+  ClimbableSpace space_;
+  MotionPlanner motion_;
+  StructureCaches caches_;
+  Rng linkRng_;
+  EventQueue queue_;
+  MessageBus bus_;
+  PlannerNode node_;
+  PlannerService service_;
+  std::vector<Cell> depots_;
+  std::vector<Robot> robots_;
+  std::unordered_map<std::string, std::shared_ptr<PendingReport>> pending_;
+  int alive_ = 0;
+  int replacementsDue_ = 0;
+  int onLatticeCount_ = 0;
+  SimTime lastDeposit_ = 0;
+  SimTime lastPublication_ = 0;
+  SwarmRun run_;
+  std::function<void(std::size_t)> onProgress_;
+
+ public:
+  std::map<int, int> statusCounts_;
+};
+
+}  // namespace
+
+SwarmRun runSwarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
+                  uint64_t seed, EventLogWriter* log,
+                  const std::function<void(std::size_t)>& onProgress) {
+  initOmplOnce(seed);
+  Swarm swarm(state, std::move(planner), config, seed, log, onProgress);
+  return swarm.run();
+}
+
+}  // namespace swarmbuild

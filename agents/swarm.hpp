@@ -1,0 +1,106 @@
+#pragma once
+
+#include "agents/motion_planner.hpp"
+#include "agents/work_area.hpp"
+#include "maps/cell.hpp"
+#include "planner/assembly_state.hpp"
+#include "planner/sampling_planner.hpp"
+#include "world/sim_time.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swarmbuild {
+
+class EventLogWriter;
+
+/// What a failed robot leaves behind.
+enum class FailureMode {
+  kStall,   ///< It stays where it is, an obstacle for ever; its cube is lost.
+  kVanish,  ///< It disappears with its cube.
+};
+std::string_view toString(FailureMode mode);
+/// Parses "stall" or "vanish"; throws Error naming the value otherwise.
+FailureMode parseFailureMode(std::string_view text);
+
+/// The swarm of DESIGN.md section 4. Seconds and cells unless stated.
+struct SwarmConfig {
+  int robots = 10;               ///< Robots at the start, 1 to 100,000.
+  int depots = 4;                ///< Cube sources on the work area's rim, 1 to the rim's length.
+  int cacheRadius = 3;           ///< Sites a cache holds: within this Chebyshev distance; -1: all.
+  double leaseSeconds = 300;     ///< A published site's lease.
+  double messageDelay = 0.5;     ///< Mean delay of a site set to each cache (exponential).
+  double messageLoss = 0;        ///< Probability a cache misses a site set, [0, 1).
+  double reportDelay = 0.5;      ///< Mean delay of a report or acknowledgement (exponential).
+  double reportLoss = 0;         ///< Probability a report or acknowledgement is lost, [0, 1).
+  double retrySeconds = 5;       ///< A report is sent again this often until acknowledged.
+  double republishSeconds = 60;  ///< The planner re-plans (renewing leases) after this quiet.
+  double pickupSeconds = 2;      ///< Loading a cube at a depot.
+  double depositSeconds = 2;     ///< Placing a cube.
+  double patienceSeconds = 8;    ///< Waiting for a robot in the way before re-planning.
+  double robotFailureRate = 0;   ///< Failures per robot-hour (exponential lifetimes).
+  FailureMode failureMode = FailureMode::kStall;
+  double replaceAfterSeconds = -1;   ///< A failed robot is replaced from a depot; < 0: never.
+  double noProgressSeconds = 20000;  ///< Stop when no cube is placed for this long.
+  double maxSeconds = 1e7;           ///< Simulated time limit.
+  WorkAreaConfig area;
+  MotionPlannerConfig motion;
+
+  /// Throws Error naming the flag and value when out of range.
+  void validate() const;
+};
+
+/// One deposit.
+struct SwarmPlacement {
+  int step = 0;
+  SimTime t = 0;
+  Cell cell;
+  int robot = 0;
+  int64_t siteEpoch = -1;  ///< Epoch of the cache entry the robot acted on.
+};
+
+/// Per robot.
+struct SwarmRobotRecord {
+  int trips = 0;  ///< Cubes picked up.
+  int deposits = 0;
+  int giveUps = 0;         ///< Sites abandoned (no longer promoted, filled, or no route).
+  int replans = 0;         ///< Routes planned again (blocked, structure changed).
+  double distance = 0;     ///< Cells travelled.
+  double busySeconds = 0;  ///< Time on the lattice.
+  SimTime failedAt = -1;   ///< -1 if it did not fail.
+};
+
+/// How a swarm run went (see runSwarm).
+struct SwarmRun {
+  std::vector<SwarmPlacement> placements;
+  std::vector<SwarmRobotRecord> robots;
+  bool complete = false;
+  std::string stopReason;  ///< complete, no robot left, planner dead, no progress, time limit.
+  SimTime totalTime = 0;
+  int deadStates = 0;
+  std::string deadWitness;
+  bool finalLive = true;
+  int invalidPlacements = 0;
+  int64_t messagesSent = 0;  ///< Site-set deliveries to caches, reports, acknowledgements.
+  int64_t messagesLost = 0;
+  int64_t plans = 0;                 ///< Site sets published.
+  std::vector<double> planMillis;    ///< Wall-clock time per planner update (a figure only).
+  int64_t motionPlans = 0;           ///< OMPL queries.
+  int64_t motionFailures = 0;        ///< Queries without an exact route.
+  std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
+  int maxRobotsOnLattice = 0;
+};
+
+/// Runs the swarm on `state`'s target with `planner` (joint site safety unless told otherwise)
+/// and the master `seed`. Every report, acknowledgement and site set goes over an in-process
+/// LCM bus (memq://) between the structure and a PlannerNode in a PlannerService, whose event
+/// log goes to `log` if given. Deterministic for a seed (wall-clock figures aside).
+SwarmRun runSwarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
+                  uint64_t seed, EventLogWriter* log = nullptr,
+                  const std::function<void(std::size_t placed)>& onProgress = {});
+
+}  // namespace swarmbuild

@@ -1,0 +1,157 @@
+// `swarmbuild swarm`: climbing robots building a target (agents/swarm), with its outputs.
+#include "agents/swarm.hpp"
+#include "apps/commands.hpp"
+#include "apps/progress_bar.hpp"
+#include "apps/run_outputs.hpp"
+#include "world/event_log.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+namespace swarmbuild {
+
+namespace {
+
+Json statsJson(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+  return {{"count", v.size()},
+          {"mean", sum / static_cast<double>(v.size())},
+          {"median", v[v.size() / 2]},
+          {"p95", v[std::min(v.size() - 1, v.size() * 95 / 100)]},
+          {"max", v.back()}};
+}
+
+Json swarmConfigJson(const SwarmConfig& c) {
+  return {{"robots", c.robots},
+          {"depots", c.depots},
+          {"cache_radius", c.cacheRadius},
+          {"lease", c.leaseSeconds},
+          {"message_delay", c.messageDelay},
+          {"message_loss", c.messageLoss},
+          {"report_delay", c.reportDelay},
+          {"report_loss", c.reportLoss},
+          {"retry", c.retrySeconds},
+          {"republish", c.republishSeconds},
+          {"pickup_time", c.pickupSeconds},
+          {"deposit_time", c.depositSeconds},
+          {"patience", c.patienceSeconds},
+          {"robot_failure_rate", c.robotFailureRate},
+          {"failure_mode", toString(c.failureMode)},
+          {"replace_after", c.replaceAfterSeconds},
+          {"no_progress", c.noProgressSeconds},
+          {"max_time", c.maxSeconds},
+          {"margin", c.area.margin},
+          {"headroom", c.area.headroom},
+          {"motion_iterations", c.motion.maxIterations},
+          {"flat_speed", c.motion.flatSpeed},
+          {"climb_up_speed", c.motion.climbUpSpeed},
+          {"climb_down_speed", c.motion.climbDownSpeed}};
+}
+
+}  // namespace
+
+int runSwarmCommand(const SwarmOptions& options) {
+  const PlanningOptions& o = options.planning;
+  o.planner.validate();
+  options.config.validate();
+  const AttachmentRates rates = AttachmentRates::parse(o.rates);
+  const AssemblyState state = loadState(o);
+  const std::size_t initiallyBuilt = state.assembled().size();
+
+  createOutputDirectory(options.out);
+  const std::filesystem::path out(options.out);
+  EventLogWriter log((out / "events.lcm").string());
+  ProgressBar bar("swarm " + state.target().source(), state.target().size() - initiallyBuilt,
+                  !options.quiet);
+  const auto wallStart = std::chrono::steady_clock::now();
+  const SwarmRun run =
+      runSwarm(state, SamplingPlanner(o.planner, rates), options.config, o.seed, &log,
+               [&bar, initiallyBuilt](std::size_t placed) { bar.update(placed - initiallyBuilt); });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  bar.finish();
+  log.flush();
+
+  std::string placements = "step,t,x,y,z,robot,site_epoch\n";
+  for (const SwarmPlacement& p : run.placements) {
+    placements += fmt::format("{},{},{},{},{},{},{}\n", p.step, formatTime(p.t), p.cell.x, p.cell.y,
+                              p.cell.z, p.robot, p.siteEpoch);
+  }
+  writeFile(out / "placements.csv", placements);
+  std::string robots = "robot,trips,deposits,give_ups,replans,distance,busy_time,failure_time\n";
+  for (std::size_t r = 0; r < run.robots.size(); ++r) {
+    const SwarmRobotRecord& rec = run.robots[r];
+    robots += fmt::format("{},{},{},{},{},{:g},{:.3f},{}\n", r, rec.trips, rec.deposits,
+                          rec.giveUps, rec.replans, rec.distance, rec.busySeconds,
+                          rec.failedAt < 0 ? std::string() : formatTime(rec.failedAt));
+  }
+  writeFile(out / "robots.csv", robots);
+
+  const std::size_t placed = run.placements.size();
+  const double total = toSeconds(run.totalTime);
+  Json summary;
+  summary["swarmbuild"] = SWARMBUILD_VERSION;
+  summary["command"] = "swarm";
+  summary["shape"] = state.target().source();
+  summary["cubes"] = state.target().size();
+  summary["initially_assembled"] = initiallyBuilt;
+  summary["placed"] = placed;
+  summary["complete"] = run.complete;
+  summary["stop_reason"] = run.stopReason;
+  summary["total_time"] = total;
+  summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
+  summary["wall_seconds"] = wall;
+  summary["speedup"] = wall > 0 ? total / wall : 0.0;
+  summary["robots"] = run.robots.size();
+  summary["robots_failed"] =
+      std::count_if(run.robots.begin(), run.robots.end(),
+                    [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
+  summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
+  summary["dead_states"] = run.deadStates;
+  summary["dead_witness"] = run.deadWitness;
+  summary["final_state_live"] = run.finalLive;
+  summary["invalid_placements"] = run.invalidPlacements;
+  summary["messages_sent"] = run.messagesSent;
+  summary["messages_lost"] = run.messagesLost;
+  summary["plans"] = run.plans;
+  summary["plan_time_ms"] = statsJson(run.planMillis);
+  summary["motion_plans"] = run.motionPlans;
+  summary["motion_failures"] = run.motionFailures;
+  summary["motion_plan_time_ms"] = statsJson(run.motionMillis);
+  summary["samples"] = o.planner.samples;
+  summary["sites"] = o.planner.sites;
+  summary["heuristic"] = toString(o.planner.heuristic);
+  summary["site_safety"] = toString(o.planner.siteSafety);
+  summary["rates"] = ratesJson(rates);
+  summary["seed"] = o.seed;
+  summary["swarm"] = swarmConfigJson(options.config);
+  writeFile(out / "summary.json", summary.dump(2) + "\n");
+
+  fmt::print(
+      "swarmbuild swarm: {} ({} cubes), {} robots, {} depots, failure rate {:g}/h ({}), "
+      "seed {}\n",
+      state.target().source(), state.target().size(), options.config.robots, options.config.depots,
+      options.config.robotFailureRate, toString(options.config.failureMode), o.seed);
+  fmt::print(
+      "{}: {} of {} cubes placed in {:.1f} s simulated ({:.2f} s per cube), {:.2f} s wall "
+      "({:.0f}x simulated time)\n",
+      run.stopReason, initiallyBuilt + placed, state.target().size(), total,
+      placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
+  fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
+             run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);
+  fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm}}\n", out.string());
+  if (run.deadStates > 0) {
+    std::fprintf(stderr, "swarmbuild: dead state: %s\n", run.deadWitness.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace swarmbuild

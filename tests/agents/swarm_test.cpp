@@ -1,0 +1,225 @@
+// The swarm (DESIGN.md section 4): one scenario per feature, checked independently of the
+// simulator's own counters: every deposit replayed by the reference rules, two robots never in
+// one cell (ClimbableSpace aborts on it), the event log replayed by the planner.
+#include "agents/swarm.hpp"
+
+#include "maps/builtin_shapes.hpp"
+#include "maps/error.hpp"
+#include "tests/support/reference_rules.hpp"
+#include "world/event_log.hpp"
+#include "world/log_replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace swarmbuild {
+namespace {
+
+namespace fs = std::filesystem;
+
+ShapeMap builtin(const char* name) { return loadBuiltinShape(*findBuiltinShape(name)); }
+
+SamplingPlanner planner(SiteSafety safety = SiteSafety::kJoint) {
+  return SamplingPlanner({40, 4, SiteHeuristic::kQuickest, 1, safety},
+                         AttachmentRates::experimental());
+}
+
+int illegalPlacements(const ShapeMap& target, const SwarmRun& run) {
+  reference::CellSet built;
+  int illegal = 0;
+  for (const SwarmPlacement& p : run.placements) {
+    if (!reference::legalPlacement(built, target, p.cell)) ++illegal;
+    built.insert(p.cell);
+  }
+  return illegal;
+}
+
+void expectSafe(const ShapeMap& shape, const SwarmRun& run) {
+  EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
+  EXPECT_EQ(run.invalidPlacements, 0);
+  EXPECT_EQ(illegalPlacements(shape, run), 0);
+  EXPECT_TRUE(run.complete || run.stopReason == "no robot left") << run.stopReason;
+}
+
+TEST(SwarmTest, TenRobotsBuildTheWall) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 10;
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 1);
+  EXPECT_TRUE(run.complete) << run.stopReason;
+  expectSafe(shape, run);
+  EXPECT_EQ(run.placements.size(), shape.size());
+  int deposits = 0;
+  for (const SwarmRobotRecord& r : run.robots) deposits += r.deposits;
+  EXPECT_EQ(deposits, static_cast<int>(shape.size()));
+  EXPECT_GT(run.motionPlans, 0);
+}
+
+TEST(SwarmTest, OneRobotBuildsTheArchAlone) {
+  const ShapeMap shape = builtin("arch");
+  SwarmConfig c;
+  c.robots = 1;
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 2);
+  EXPECT_TRUE(run.complete) << run.stopReason;
+  expectSafe(shape, run);
+}
+
+TEST(SwarmTest, LossAndDelayOnEveryLink) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 20;
+  c.messageLoss = 0.5;
+  c.messageDelay = 10;
+  c.reportLoss = 0.4;
+  c.reportDelay = 5;
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 3);
+  EXPECT_TRUE(run.complete) << run.stopReason;
+  expectSafe(shape, run);
+  EXPECT_GT(run.messagesLost, 0);
+}
+
+TEST(SwarmTest, StalledRobotsStayAsObstaclesAndTheRestCarryOn) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 12;
+  c.robotFailureRate = 10;  // lifetimes of six minutes
+  c.failureMode = FailureMode::kStall;
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 4);
+  expectSafe(shape, run);
+  int failed = 0;
+  for (const SwarmRobotRecord& r : run.robots) failed += r.failedAt >= 0 ? 1 : 0;
+  EXPECT_GT(failed, 0);
+}
+
+TEST(SwarmTest, VanishedRobotsAreReplaced) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 4;
+  c.robotFailureRate = 6;
+  c.failureMode = FailureMode::kVanish;
+  c.replaceAfterSeconds = 30;
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 5);
+  EXPECT_TRUE(run.complete) << run.stopReason;
+  expectSafe(shape, run);
+  EXPECT_GT(run.robots.size(), 4u);
+}
+
+TEST(SwarmTest, WhenEveryRobotFailsItStopsLive) {
+  const ShapeMap shape = builtin("hand");
+  SwarmConfig c;
+  c.robots = 3;
+  c.robotFailureRate = 30;  // two minutes each
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 6);
+  EXPECT_FALSE(run.complete);
+  EXPECT_EQ(run.stopReason, "no robot left");
+  EXPECT_TRUE(run.finalLive);
+  expectSafe(shape, run);
+}
+
+TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 60;
+  c.depots = 1;  // everyone through one door
+  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 7);
+  EXPECT_TRUE(run.complete) << run.stopReason;
+  expectSafe(shape, run);
+  int replans = 0;
+  for (const SwarmRobotRecord& r : run.robots) replans += r.replans;
+  EXPECT_GT(replans, 0) << "a crowd at one depot should block routes";
+  EXPECT_GT(run.maxRobotsOnLattice, 1);
+}
+
+TEST(SwarmTest, GlobalCachesAndLocalCachesBothFinish) {
+  const ShapeMap shape = builtin("arch");
+  SwarmConfig local, global;
+  local.robots = global.robots = 10;
+  global.cacheRadius = -1;
+  const SwarmRun a = runSwarm(AssemblyState(shape), planner(), local, 8);
+  const SwarmRun b = runSwarm(AssemblyState(shape), planner(), global, 8);
+  EXPECT_TRUE(a.complete);
+  EXPECT_TRUE(b.complete);
+  expectSafe(shape, a);
+  expectSafe(shape, b);
+}
+
+TEST(SwarmTest, SameSeedSamePlacementsAndSameLog) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 15;
+  c.messageLoss = 0.2;
+  const fs::path dir = fs::temp_directory_path() / "swarmbuild_swarm_test";
+  fs::create_directories(dir);
+  auto once = [&](const std::string& name, uint64_t seed) {
+    EventLogWriter log((dir / name).string());
+    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, seed, &log);
+    log.flush();
+    return run;
+  };
+  const SwarmRun a = once("a.lcm", 9), b = once("b.lcm", 9), other = once("c.lcm", 10);
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
+    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
+    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
+    if (i < other.placements.size() && other.placements[i].t != a.placements[i].t) differs = true;
+  }
+  EXPECT_TRUE(differs);
+  auto bytes = [&](const std::string& name) {
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes("a.lcm"), bytes("b.lcm"));
+  // The planner's log replays with every site set reproduced.
+  ReplayOptions options;
+  options.check = true;
+  const LogReplay replay = replayLogFile((dir / "a.lcm").string(), options);
+  EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
+  EXPECT_GT(replay.checkedSiteSets, 0u);
+  fs::remove_all(dir);
+}
+
+TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
+  const ShapeMap shape = builtin("wall");
+  int dead = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    SwarmConfig c;
+    c.robots = 30;
+    c.cacheRadius = -1;
+    const SwarmRun run = runSwarm(AssemblyState(shape), planner(SiteSafety::kNone), c, seed);
+    dead += run.deadStates;
+  }
+  EXPECT_GE(dead, 1);
+}
+
+TEST(SwarmTest, RejectsBadConfig) {
+  auto message = [](SwarmConfig c) {
+    try {
+      c.validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SwarmConfig c;
+  c.cacheRadius = 1;
+  EXPECT_EQ(message(c),
+            "--cache-radius 1: expected 2 or more cells (a robot next to a site must read it), "
+            "or -1 for every site");
+  c = {};
+  c.reportLoss = 1.5;
+  EXPECT_EQ(message(c), "--report-loss 1.5: expected a probability in [0, 1)");
+  c = {};
+  c.depots = 0;
+  EXPECT_EQ(message(c), "--depots 0: expected at least 1");
+  EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
+  EXPECT_THROW(parseFailureMode("explode"), Error);
+}
+
+}  // namespace
+}  // namespace swarmbuild
