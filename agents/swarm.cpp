@@ -51,7 +51,12 @@ void SwarmConfig::validate() const {
   if (robots < 1 || robots > 100000) {
     throw Error(fmt::format("--robots {}: expected 1 to 100000", robots));
   }
-  if (depots < 1) throw Error(fmt::format("--depots {}: expected at least 1", depots));
+  if (depots < 0) {
+    throw Error(fmt::format("--depots {}: expected at least 1, or 0 for automatic", depots));
+  }
+  if (margin < -1) {
+    throw Error(fmt::format("--margin {}: expected cells >= 0, or -1 for automatic", margin));
+  }
   if (cacheRadius < 2 && cacheRadius != -1) {
     throw Error(fmt::format(
         "--cache-radius {}: expected 2 or more cells (a robot next to a site must read it), "
@@ -68,14 +73,26 @@ void SwarmConfig::validate() const {
   nonNegative(pickupSeconds, "--pickup-time");
   nonNegative(depositSeconds, "--deposit-time");
   positive(patienceSeconds, "--patience");
+  positive(tripPatienceSeconds, "--trip-patience");
+  nonNegative(backoffSeconds, "--backoff");
   positive(noProgressSeconds, "--no-progress");
   positive(maxSeconds, "--max-time");
   if (!(robotFailureRate >= 0) || !std::isfinite(robotFailureRate)) {
     throw Error(fmt::format("--robot-failure-rate {}: expected failures per robot-hour >= 0",
                             robotFailureRate));
   }
-  area.validate();
+  WorkAreaConfig{marginInForce(), headroom}.validate();
   motion.validate();
+}
+
+int SwarmConfig::marginInForce() const {
+  if (margin >= 0) return margin;
+  return std::max(3, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots)) / 2)));
+}
+
+int SwarmConfig::depotsInForce(std::size_t rimCells) const {
+  if (depots > 0) return depots;
+  return std::clamp(robots / 25, 4, std::max(1, static_cast<int>(rimCells / 3)));
 }
 
 namespace {
@@ -190,6 +207,7 @@ struct Robot {
   std::map<Cell, SimTime> known;  // sites read from caches, with their lease's end
   std::map<Cell, SimTime> avoid;  // sites given up on, until when
   uint64_t actions = 0;           // invalidates scheduled steps after a failure
+  int fruitless = 0;              // trips in a row abandoned with the cube
   Rng rng{0};
   SwarmRobotRecord record;
 };
@@ -201,7 +219,8 @@ class Swarm {
       : config_(config),
         seed_(seed),
         physical_(state),
-        area_(WorkArea::around(state.target(), config.area)),
+        area_(WorkArea::around(state.target(),
+                               WorkAreaConfig{config.marginInForce(), config.headroom})),
         space_(area_, state.assembled()),
         motion_(config.motion),
         caches_(deriveSeed(seed, "caches"), config_),
@@ -214,13 +233,14 @@ class Swarm {
     node_.setLease(fromSeconds(config_.leaseSeconds));
     // Depots: evenly spaced along the rim.
     const std::vector<Cell> rim = area_.rimGroundCells();
-    if (config_.depots > static_cast<int>(rim.size())) {
-      throw Error(fmt::format("--depots {}: the work area's rim has only {} cells", config_.depots,
-                              rim.size()));
+    const int depots = config_.depotsInForce(rim.size());
+    if (depots > static_cast<int>(rim.size())) {
+      throw Error(
+          fmt::format("--depots {}: the work area's rim has only {} cells", depots, rim.size()));
     }
-    for (int d = 0; d < config_.depots; ++d) {
+    for (int d = 0; d < depots; ++d) {
       depots_.push_back(
-          rim[rim.size() * static_cast<std::size_t>(d) / static_cast<std::size_t>(config_.depots)]);
+          rim[rim.size() * static_cast<std::size_t>(d) / static_cast<std::size_t>(depots)]);
     }
     // The smart substrate: every ground cell under the work area holds a cache.
     for (int x = area_.min().x; x <= area_.max().x; ++x) {
@@ -426,9 +446,9 @@ class Swarm {
     r.onLattice = true;
     r.enteredAt = queue_.now();
     r.cell = exit;
+    if (!r.carrying) ++r.record.trips;  // a new cube (not one brought back)
     r.carrying = true;
     r.avoid.clear();
-    ++r.record.trips;
     onLatticeCount_ = std::max(onLatticeCount_, space_.robotCount());
     run_.maxRobotsOnLattice = onLatticeCount_;
     touch(r);
@@ -497,6 +517,13 @@ class Swarm {
   // A carrying robot: head for the nearest known site, else explore.
   void decide(int id) {
     Robot& r = robot(id);
+    // Too long on one trip while knowing sites it cannot get to: a crowd. (A robot that knows
+    // no site keeps exploring: going back would only restart its walk.)
+    if (!r.known.empty() && queue_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds)) {
+      ++r.record.retreats;
+      goHome(id);  // with the cube: it waits in the depot, then tries again
+      return;
+    }
     std::vector<Cell> sites;
     for (const auto& [cell, until] : r.known) {
       if (!avoiding(r, cell)) sites.push_back(cell);
@@ -606,7 +633,8 @@ class Swarm {
     touch(r);
     bool knowsSome = false;
     for (const auto& [cell, until] : r.known) knowsSome |= !avoiding(r, cell);
-    if (knowsSome) {
+    if (knowsSome || (!r.known.empty() &&
+                      queue_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds))) {
       decide(id);
       return;
     }
@@ -620,7 +648,13 @@ class Swarm {
       r.onLattice = false;
       r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
       r.mode = Mode::kInDepot;
-      later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
+      // Back with its cube after a fruitless trip: wait before the next one.
+      // Back off exponentially after fruitless trips in a row (at most 32 x the mean).
+      const SimTime wait =
+          r.carrying ? exponential(r.rng, config_.backoffSeconds * (1 << std::min(r.fruitless, 5)))
+                     : fromSeconds(config_.pickupSeconds);
+      if (r.carrying) ++r.fruitless;
+      later(id, wait, [this, id] { enter(id); });
       return;
     }
     // At the site: the freshest cache it can touch decides, with the rules.
@@ -661,6 +695,7 @@ class Swarm {
     caches_.addHolder(r.site, queue_.now());
     lastDeposit_ = queue_.now();
     ++r.record.deposits;
+    r.fruitless = 0;
     r.carrying = false;
     r.known.erase(r.site);
     const int step = static_cast<int>(run_.placements.size()) + 1;
@@ -707,9 +742,11 @@ class Swarm {
   // One random step to a free neighbour (or a short wait if there is none), then `next`.
   void wander(int id, std::function<void()> next) {
     Robot& r = robot(id);
+    // Free neighbours, but not the sites it knows of: standing there would block a deposit.
     std::vector<Cell> moves;
     for (const Cell& d : kFaceOffsets) {
-      if (space_.isFree(r.cell + d)) moves.push_back(r.cell + d);
+      const Cell n = r.cell + d;
+      if (space_.isFree(n) && r.known.count(n) == 0) moves.push_back(n);
     }
     if (moves.empty()) {
       later(id, fromSeconds(0.5 + r.rng.uniform01()), std::move(next));

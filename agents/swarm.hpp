@@ -29,8 +29,13 @@ FailureMode parseFailureMode(std::string_view text);
 
 /// The swarm of DESIGN.md section 4. Seconds and cells unless stated.
 struct SwarmConfig {
-  int robots = 10;               ///< Robots at the start, 1 to 100,000.
-  int depots = 4;                ///< Cube sources on the work area's rim, 1 to the rim's length.
+  int robots = 10;  ///< Robots at the start, 1 to 100,000.
+  /// Cube sources on the work area's rim; 0: automatic, max(4, robots / 25) but at most a
+  /// third of the rim.
+  int depots = 0;
+  /// Cells around the target's footprint; -1: automatic, max(3, ceil(sqrt(robots) / 2)), so that
+  /// a crowd has room.
+  int margin = -1;
   int cacheRadius = 3;           ///< Sites a cache holds: within this Chebyshev distance; -1: all.
   double leaseSeconds = 300;     ///< A published site's lease.
   double messageDelay = 0.5;     ///< Mean delay of a site set to each cache (exponential).
@@ -42,13 +47,22 @@ struct SwarmConfig {
   double pickupSeconds = 2;      ///< Loading a cube at a depot.
   double depositSeconds = 2;     ///< Placing a cube.
   double patienceSeconds = 8;    ///< Waiting for a robot in the way before re-planning.
-  double robotFailureRate = 0;   ///< Failures per robot-hour (exponential lifetimes).
+  /// A robot that has not deposited this long after leaving its depot takes its cube back
+  /// and waits there (exponential, mean `backoffSeconds`) before it tries again: crowds thin
+  /// themselves out instead of locking up.
+  double tripPatienceSeconds = 300;
+  double backoffSeconds = 60;
+  double robotFailureRate = 0;  ///< Failures per robot-hour (exponential lifetimes).
   FailureMode failureMode = FailureMode::kStall;
   double replaceAfterSeconds = -1;   ///< A failed robot is replaced from a depot; < 0: never.
   double noProgressSeconds = 20000;  ///< Stop when no cube is placed for this long.
   double maxSeconds = 1e7;           ///< Simulated time limit.
-  WorkAreaConfig area;
+  int headroom = 2;                  ///< Cells above the target's top in the work area.
   MotionPlannerConfig motion;
+
+  /// The margin and depot count in force for `robots` (resolving the automatic values).
+  int marginInForce() const;
+  int depotsInForce(std::size_t rimCells) const;
 
   /// Throws Error naming the flag and value when out of range.
   void validate() const;
@@ -68,6 +82,7 @@ struct SwarmRobotRecord {
   int trips = 0;  ///< Cubes picked up.
   int deposits = 0;
   int giveUps = 0;         ///< Sites abandoned (no longer promoted, filled, or no route).
+  int retreats = 0;        ///< Trips abandoned after tripPatienceSeconds (cube kept).
   int replans = 0;         ///< Routes planned again (blocked, structure changed).
   double distance = 0;     ///< Cells travelled.
   double busySeconds = 0;  ///< Time on the lattice.

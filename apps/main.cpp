@@ -115,7 +115,9 @@ int main(int argc, char** argv) {
   {
     swarmbuild::SwarmConfig& c = swarm.config;
     swarmCmd->add_option("--robots,-R", c.robots, "Robots at the start")->capture_default_str();
-    swarmCmd->add_option("--depots", c.depots, "Cube depots on the work area's rim")
+    swarmCmd
+        ->add_option("--depots", c.depots,
+                     "Cube depots on the work area's rim; 0: max(4, robots / 25)")
         ->capture_default_str();
     swarmCmd
         ->add_option("--cache-radius", c.cacheRadius,
@@ -140,6 +142,18 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     swarmCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent reports")
         ->capture_default_str();
+    swarmCmd
+        ->add_option("--patience", c.patienceSeconds,
+                     "Seconds a robot waits for another in its way before re-planning")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--trip-patience", c.tripPatienceSeconds,
+                     "Seconds without a deposit before a robot takes its cube back to a depot")
+        ->capture_default_str();
+    swarmCmd
+        ->add_option("--backoff", c.backoffSeconds,
+                     "Mean seconds a robot back from a fruitless trip waits in the depot")
+        ->capture_default_str();
     swarmCmd->add_option("--robot-failure-rate", c.robotFailureRate, "Failures per robot-hour")
         ->capture_default_str();
     swarmCmd
@@ -152,7 +166,9 @@ int main(int argc, char** argv) {
         ->add_option("--replace-after", c.replaceAfterSeconds,
                      "Seconds until a failed robot is replaced from a depot; negative: never")
         ->capture_default_str();
-    swarmCmd->add_option("--margin", c.area.margin, "Work area: cells around the footprint")
+    swarmCmd
+        ->add_option("--margin", c.margin,
+                     "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2))")
         ->capture_default_str();
     swarmCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
         ->capture_default_str();

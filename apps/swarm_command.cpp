@@ -3,6 +3,7 @@
 #include "apps/commands.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
+#include "maps/shape_io.hpp"
 #include "world/event_log.hpp"
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <sstream>
 
 namespace swarmbuild {
 
@@ -31,6 +33,7 @@ Json statsJson(std::vector<double> v) {
 Json swarmConfigJson(const SwarmConfig& c) {
   return {{"robots", c.robots},
           {"depots", c.depots},
+          {"margin_in_force", c.marginInForce()},
           {"cache_radius", c.cacheRadius},
           {"lease", c.leaseSeconds},
           {"message_delay", c.messageDelay},
@@ -42,13 +45,15 @@ Json swarmConfigJson(const SwarmConfig& c) {
           {"pickup_time", c.pickupSeconds},
           {"deposit_time", c.depositSeconds},
           {"patience", c.patienceSeconds},
+          {"trip_patience", c.tripPatienceSeconds},
+          {"backoff", c.backoffSeconds},
           {"robot_failure_rate", c.robotFailureRate},
           {"failure_mode", toString(c.failureMode)},
           {"replace_after", c.replaceAfterSeconds},
           {"no_progress", c.noProgressSeconds},
           {"max_time", c.maxSeconds},
-          {"margin", c.area.margin},
-          {"headroom", c.area.headroom},
+          {"margin", c.margin},
+          {"headroom", c.headroom},
           {"motion_iterations", c.motion.maxIterations},
           {"flat_speed", c.motion.flatSpeed},
           {"climb_up_speed", c.motion.climbUpSpeed},
@@ -85,14 +90,19 @@ int runSwarmCommand(const SwarmOptions& options) {
                               p.cell.z, p.robot, p.siteEpoch);
   }
   writeFile(out / "placements.csv", placements);
-  std::string robots = "robot,trips,deposits,give_ups,replans,distance,busy_time,failure_time\n";
+  std::string robots =
+      "robot,trips,deposits,give_ups,retreats,replans,distance,busy_time,failure_time\n";
   for (std::size_t r = 0; r < run.robots.size(); ++r) {
     const SwarmRobotRecord& rec = run.robots[r];
-    robots += fmt::format("{},{},{},{},{},{:g},{:.3f},{}\n", r, rec.trips, rec.deposits,
-                          rec.giveUps, rec.replans, rec.distance, rec.busySeconds,
+    robots += fmt::format("{},{},{},{},{},{},{:g},{:.3f},{}\n", r, rec.trips, rec.deposits,
+                          rec.giveUps, rec.retreats, rec.replans, rec.distance, rec.busySeconds,
                           rec.failedAt < 0 ? std::string() : formatTime(rec.failedAt));
   }
   writeFile(out / "robots.csv", robots);
+  // The target itself, so that a run can be checked without the program (scripts/verify_run.py).
+  std::ostringstream target;
+  writeXyz(state.target(), target);
+  writeFile(out / "target.xyz", target.str());
 
   const std::size_t placed = run.placements.size();
   const double total = toSeconds(run.totalTime);
@@ -137,7 +147,8 @@ int runSwarmCommand(const SwarmOptions& options) {
   fmt::print(
       "swarmbuild swarm: {} ({} cubes), {} robots, {} depots, failure rate {:g}/h ({}), "
       "seed {}\n",
-      state.target().source(), state.target().size(), options.config.robots, options.config.depots,
+      state.target().source(), state.target().size(), options.config.robots,
+      options.config.depots == 0 ? std::string("auto") : std::to_string(options.config.depots),
       options.config.robotFailureRate, toString(options.config.failureMode), o.seed);
   fmt::print(
       "{}: {} of {} cubes placed in {:.1f} s simulated ({:.2f} s per cube), {:.2f} s wall "
@@ -146,7 +157,8 @@ int runSwarmCommand(const SwarmOptions& options) {
       placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
   fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
              run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);
-  fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm}}\n", out.string());
+  fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm,target.xyz}}\n",
+             out.string());
   if (run.deadStates > 0) {
     std::fprintf(stderr, "swarmbuild: dead state: %s\n", run.deadWitness.c_str());
     return 3;

@@ -215,8 +215,11 @@ TEST(SwarmTest, RejectsBadConfig) {
   c.reportLoss = 1.5;
   EXPECT_EQ(message(c), "--report-loss 1.5: expected a probability in [0, 1)");
   c = {};
-  c.depots = 0;
-  EXPECT_EQ(message(c), "--depots 0: expected at least 1");
+  c.depots = -1;
+  EXPECT_EQ(message(c), "--depots -1: expected at least 1, or 0 for automatic");
+  c = {};
+  c.margin = -2;
+  EXPECT_EQ(message(c), "--margin -2: expected cells >= 0, or -1 for automatic");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
 }

@@ -51,7 +51,8 @@ PlannerStatus sampleStatus() {
   s.remaining = 14;
   s.held = 1;
   s.offTarget = 3;
-  s.planner = {12, 3, SiteHeuristic::kMost, 0};
+  s.planner = {12, 3, SiteHeuristic::kMost, 0, SiteSafety::kNone};
+  s.lease = 300'000'000;
   s.rates = {"case2", {1, 100, 1}};
   s.seed = 0x8000000000000001ULL;
   s.changesAccepted = 4;
@@ -117,6 +118,8 @@ TEST(MessageCodecTest, EveryTypeRoundTrips) {
   EXPECT_EQ(t.planner.samples, 12);
   EXPECT_EQ(t.planner.sites, 3);
   EXPECT_EQ(t.planner.heuristic, SiteHeuristic::kMost);
+  EXPECT_EQ(t.planner.siteSafety, SiteSafety::kNone);
+  EXPECT_EQ(t.lease, 300'000'000);
   EXPECT_EQ(t.rates.name, "case2");
   EXPECT_EQ(t.rates.expected[1], 100);
   EXPECT_EQ(t.seed, status.seed);
