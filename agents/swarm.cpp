@@ -305,7 +305,9 @@ class Swarm {
   };
 
   bool stopped() {
-    if (physical_.complete()) {
+    // Complete once the planner knows it too: the last reports are still delivered, so that the
+    // log ends with the whole run.
+    if (physical_.complete() && node_.state().complete()) {
       run_.stopReason = "complete";
     } else if (node_.dead()) {
       run_.stopReason = "planner dead";

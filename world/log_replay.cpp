@@ -223,6 +223,9 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
   std::optional<std::pair<PlannerStatus, std::string>> pendingStatus;
   const auto checkStatus = [&](const PlannerStatus& logged, const std::string& at) {
     ++out.checkedStatuses;
+    // A node told the time by a clock (PlannerNode::tick) stamps its status with it; the clock
+    // never goes back, so a status from before the node's time is still caught.
+    node.tick(logged.utime);
     const std::string diff = compareStatuses(logged, node.status());
     if (!diff.empty()) out.mismatches.push_back(fmt::format("{}: status: {}", at, diff));
   };
