@@ -317,11 +317,23 @@ class Swarm {
       run_.stopReason = "time limit";
     } else if (!queue_.empty() &&
                queue_.nextTime() - lastDeposit_ > fromSeconds(config_.noProgressSeconds)) {
-      run_.stopReason = "no progress";
+      run_.stopReason = stalledInTarget() > 0 ? "blocked by stalled robots" : "no progress";
     } else {
       return false;
     }
     return true;
+  }
+
+  // Stalled robots standing in unfilled target cells: those cells can never be filled.
+  int stalledInTarget() const {
+    int n = 0;
+    for (const Robot& r : robots_) {
+      if (!r.alive && r.onLattice && physical_.target().contains(r.cell) &&
+          !physical_.isAssembled(r.cell)) {
+        ++n;
+      }
+    }
+    return n;
   }
 
   SimTime exponential(Rng& rng, double meanSeconds) {

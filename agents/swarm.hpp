@@ -94,7 +94,9 @@ struct SwarmRun {
   std::vector<SwarmPlacement> placements;
   std::vector<SwarmRobotRecord> robots;
   bool complete = false;
-  std::string stopReason;  ///< complete, no robot left, planner dead, no progress, time limit.
+  /// complete, no robot left, planner dead, blocked by stalled robots (a stalled robot stands
+  /// in a target cell, which can then never be filled), no progress, time limit.
+  std::string stopReason;
   SimTime totalTime = 0;
   int deadStates = 0;
   std::string deadWitness;

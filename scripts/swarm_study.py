@@ -21,7 +21,8 @@ def main():
     p.add_argument("--shape", default="hand")
     p.add_argument("--robots", default="1,3,10,30,100,300")
     p.add_argument("--failure-rates", default="0,0.5,2", help="failures per robot-hour")
-    p.add_argument("--failure-mode", default="stall", choices=["stall", "vanish"])
+    p.add_argument("--failure-mode", default="vanish", choices=["stall", "vanish"],
+                   help="vanish by default: a stalled robot in a target cell blocks it for ever")
     p.add_argument("--seeds", type=int, default=3)
     p.add_argument("--out", default="out/swarm-study")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
