@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Swarm study: completion time against robot count and failure rate, over seeds.
 
-Runs `swarmbuild swarm` for every (robots, failure rate, seed), writes OUT/swarm_study.csv
+Runs `swarmbuild swarm` for every (robots, failure rate, seed), checks each run independently
+(scripts/verify_run.py on placements.csv, and `swarmbuild replay --check` on the log), writes
+OUT/swarm_study.csv
 (one row per run), OUT/swarm_study.md (means per setting) and OUT/completion_time.png (mean
 completion time against robot count, one line per failure rate, with the seeds' spread).
 """
@@ -12,6 +14,9 @@ import statistics
 import subprocess
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 
 def main():
@@ -44,6 +49,10 @@ def main():
                 if proc.returncode not in (0, 3):
                     sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
                 s = json.loads((run_dir / "summary.json").read_text())
+                problems, _, _, _ = verify_run.verify(run_dir)
+                replay = subprocess.run([a.binary, "replay", str(run_dir / "events.lcm"),
+                                         "--check", "--threads", "1"],
+                                        capture_output=True, text=True)
                 rows.append({
                     "shape": a.shape, "robots": n, "failure_rate": rate, "seed": seed,
                     "complete": s["complete"], "stop_reason": s["stop_reason"],
@@ -52,6 +61,8 @@ def main():
                     "robots_failed": s["robots_failed"], "dead_states": s["dead_states"],
                     "invalid_placements": s["invalid_placements"],
                     "wall_seconds": round(s["wall_seconds"], 3),
+                    "verify_problems": len(problems),
+                    "replay_check": "ok" if replay.returncode == 0 else "FAILED",
                 })
                 print(f"robots {n:4d} failure {rate:g}/h seed {seed}: {s['stop_reason']}, "
                       f"{s['placed']} cubes in {s['total_time']:.0f} s "
@@ -63,8 +74,9 @@ def main():
         w.writerows(rows)
 
     lines = ["| robots | failure rate /h | runs | complete | mean completion time (s) | "
-             "s per cube | robots failed | dead states | illegal |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "s per cube | robots failed | dead states | illegal | verify problems | "
+             "replay --check failed |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     series = {}
     for rate in rates:
         for n in robots:
@@ -78,7 +90,9 @@ def main():
                 f"{statistics.mean(r['time_per_cube'] for r in sel):.2f} | "
                 f"{statistics.mean(r['robots_failed'] for r in sel):.1f} | "
                 f"{sum(r['dead_states'] for r in sel)} | "
-                f"{sum(r['invalid_placements'] for r in sel)} |")
+                f"{sum(r['invalid_placements'] for r in sel)} | "
+                f"{sum(r['verify_problems'] for r in sel)} | "
+                f"{sum(r['replay_check'] != 'ok' for r in sel)} |")
     table = "\n".join(lines)
     (out / "swarm_study.md").write_text(table + "\n")
     print(table)
