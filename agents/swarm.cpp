@@ -228,6 +228,7 @@ class Swarm {
         bus_("memq://"),
         node_("planner", state, std::move(planner), deriveSeed(seed, "planner")),
         service_(node_, bus_, log),
+        log_(log),
         onProgress_(onProgress) {
     config_.validate();
     node_.setLease(fromSeconds(config_.leaseSeconds));
@@ -432,6 +433,15 @@ class Swarm {
     r.mode = Mode::kFailed;
     r.record.failedAt = queue_.now();
     --alive_;
+    if (log_) {
+      // Robot faults go into the log too (a replay passes over them).
+      log_->write(queue_.now(),
+                  Message{FaultEvent{queue_.now(), FaultKind::kRobotFailed,
+                                     fmt::format("robot-{}", r.id), r.onLattice ? r.cell : Cell{},
+                                     fmt::format("{}{}{}", toString(config_.failureMode),
+                                                 r.onLattice ? " on the lattice" : " in a depot",
+                                                 r.carrying ? ", its cube lost" : "")}});
+    }
     if (r.onLattice) {
       r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
       if (config_.failureMode == FailureMode::kVanish) {
@@ -788,6 +798,7 @@ class Swarm {
   MessageBus bus_;
   PlannerNode node_;
   PlannerService service_;
+  EventLogWriter* log_;  // the planner's log, which also records robot failures
   std::vector<Cell> depots_;
   std::vector<Robot> robots_;
   std::unordered_map<std::string, std::shared_ptr<PendingReport>> pending_;

@@ -113,11 +113,24 @@ TEST(SwarmTest, WhenEveryRobotFailsItStopsLive) {
   SwarmConfig c;
   c.robots = 3;
   c.robotFailureRate = 30;  // two minutes each
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 6);
+  const fs::path path = fs::temp_directory_path() / "swarmbuild_swarm_failures.lcm";
+  SwarmRun run;
+  {
+    EventLogWriter log(path.string());
+    run = runSwarm(AssemblyState(shape), planner(), c, 6, &log);
+    log.flush();
+  }
   EXPECT_FALSE(run.complete);
   EXPECT_EQ(run.stopReason, "no robot left");
   EXPECT_TRUE(run.finalLive);
   expectSafe(shape, run);
+  // Each failure is in the log, as a fault event.
+  int faults = 0;
+  for (const LoggedEvent& e : readEventLog(path.string()).events) {
+    faults += e.channel == channels::kFault ? 1 : 0;
+  }
+  EXPECT_EQ(faults, 3);
+  fs::remove(path);
 }
 
 TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
