@@ -32,17 +32,6 @@ Json asyncConfigJson(const AsyncConfig& c) {
           {"max_time", c.maxSeconds}};
 }
 
-Json millisJson(std::vector<double> ms) {
-  if (ms.empty()) return nullptr;
-  std::sort(ms.begin(), ms.end());
-  const double sum = std::accumulate(ms.begin(), ms.end(), 0.0);
-  return {{"count", ms.size()},
-          {"mean", sum / static_cast<double>(ms.size())},
-          {"median", ms[ms.size() / 2]},
-          {"p95", ms[std::min(ms.size() - 1, ms.size() * 95 / 100)]},
-          {"max", ms.back()}};
-}
-
 }  // namespace
 
 int runAsync(const AsyncOptions& options) {
@@ -107,7 +96,7 @@ int runAsync(const AsyncOptions& options) {
   summary["mean_new_sites_per_plan"] = run.meanNewSitesPerPlan;
   summary["mean_published_sites"] = run.meanPublishedSites;
   summary["max_outstanding"] = run.maxOutstanding;
-  summary["plan_time_ms"] = millisJson(run.planMillis);
+  summary["plan_time_ms"] = distributionJson(run.planMillis);
   summary["messages_sent"] = run.messagesSent;
   summary["messages_lost"] = run.messagesLost;
   summary["messages_duplicated"] = run.messagesDuplicated;
@@ -116,12 +105,7 @@ int runAsync(const AsyncOptions& options) {
                         {"duplicate", run.counters.duplicate},
                         {"conflict", run.counters.conflict},
                         {"unsupported", run.counters.unsupported}};
-  summary["samples"] = o.planner.samples;
-  summary["sites"] = o.planner.sites;
-  summary["heuristic"] = toString(o.planner.heuristic);
-  summary["site_safety"] = toString(o.planner.siteSafety);
-  summary["rates"] = ratesJson(rates);
-  summary["seed"] = o.seed;
+  addPlannerParameters(summary, o.planner, rates, o.seed);
   summary["async"] = asyncConfigJson(options.config);
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 

@@ -4,8 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <numeric>
 
 namespace swarmbuild {
 
@@ -26,6 +28,27 @@ Json estimateJson(const TimeEstimate& e) {
               {"normal_high", e.normalHigh},
               {"gamma_low", e.gammaLow},
               {"gamma_high", e.gammaHigh}};
+}
+
+Json distributionJson(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+  return {{"count", v.size()},
+          {"mean", sum / static_cast<double>(v.size())},
+          {"median", v[v.size() / 2]},
+          {"p95", v[std::min(v.size() - 1, v.size() * 95 / 100)]},
+          {"max", v.back()}};
+}
+
+void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
+                          uint64_t seed) {
+  summary["samples"] = planner.samples;
+  summary["sites"] = planner.sites;
+  summary["heuristic"] = toString(planner.heuristic);
+  summary["site_safety"] = toString(planner.siteSafety);
+  summary["rates"] = ratesJson(rates);
+  summary["seed"] = seed;
 }
 
 std::string placementsCsv(const AssemblyRun& run) {

@@ -37,6 +37,11 @@ std::string formatTime(SimTime t);
 
 Json ratesJson(const AttachmentRates& r);
 Json estimateJson(const TimeEstimate& e);
+/// count, mean, median, p95 and max of `values` (null when empty): timings in summaries.
+Json distributionJson(std::vector<double> values);
+/// Adds the planner's parameters (samples, sites, heuristic, site safety, rates, seed).
+void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
+                          uint64_t seed);
 
 /// placements.csv and stages.csv (README: output files).
 std::string placementsCsv(const AssemblyRun& run);

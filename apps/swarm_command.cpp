@@ -19,17 +19,6 @@ namespace swarmbuild {
 
 namespace {
 
-Json statsJson(std::vector<double> v) {
-  if (v.empty()) return nullptr;
-  std::sort(v.begin(), v.end());
-  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
-  return {{"count", v.size()},
-          {"mean", sum / static_cast<double>(v.size())},
-          {"median", v[v.size() / 2]},
-          {"p95", v[std::min(v.size() - 1, v.size() * 95 / 100)]},
-          {"max", v.back()}};
-}
-
 Json swarmConfigJson(const SwarmConfig& c) {
   return {{"robots", c.robots},
           {"depots", c.depots},
@@ -131,16 +120,11 @@ int runSwarmCommand(const SwarmOptions& options) {
   summary["messages_sent"] = run.messagesSent;
   summary["messages_lost"] = run.messagesLost;
   summary["plans"] = run.plans;
-  summary["plan_time_ms"] = statsJson(run.planMillis);
+  summary["plan_time_ms"] = distributionJson(run.planMillis);
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
-  summary["motion_plan_time_ms"] = statsJson(run.motionMillis);
-  summary["samples"] = o.planner.samples;
-  summary["sites"] = o.planner.sites;
-  summary["heuristic"] = toString(o.planner.heuristic);
-  summary["site_safety"] = toString(o.planner.siteSafety);
-  summary["rates"] = ratesJson(rates);
-  summary["seed"] = o.seed;
+  summary["motion_plan_time_ms"] = distributionJson(run.motionMillis);
+  addPlannerParameters(summary, o.planner, rates, o.seed);
   summary["swarm"] = swarmConfigJson(options.config);
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 

@@ -289,16 +289,62 @@ TEST_F(CliTest, BadFlagsGiveOneClearErrorAndExitCode2) {
       {"plan --shape nosuchshape", "nosuchshape: no such file, and not a built-in shape"},
       {"plan --sites 0", "--sites 0: expected at least 1 site"},
       {"assemble --samples many", "--samples"},
+      {"assemble --site-safety safe", "--site-safety safe: expected none or joint"},
+      {"swarm --robots 0", "--robots 0: expected 1 to 100000"},
+      {"swarm --failure-mode explode", "--failure-mode explode: expected stall or vanish"},
+      {"swarm --message-loss 1", "--message-loss 1: expected a probability in [0, 1)"},
+      {"swarm --cache-radius 1", "--cache-radius 1: expected 2 or more cells"},
+      {"async --robots -5", "--robots -5: expected 1 to 100000"},
+      {"async --lease 0", "--lease 0: expected a positive number of seconds"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
-    const bool assemble = c.args.rfind("assemble", 0) == 0;
+    const bool assemble = c.args.rfind("plan", 0) != 0;  // the commands that write outputs
     const Result r = run(c.args + (assemble ? " --out " + (dir_ / "never").string() : ""));
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "never" / "summary.json"));
   }
+}
+
+TEST_F(CliTest, SwarmWritesItsOutputsAndTheyCheckOut) {
+  const fs::path out = dir_ / "swarm";
+  const Result r =
+      run("swarm --shape wall --robots 8 --message-loss 0.2 --seed 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("complete: 32 of 32 cubes"), std::string::npos) << r.out;
+  const std::string placements = slurp(out / "placements.csv");
+  EXPECT_EQ(placements.rfind("step,t,x,y,z,robot,site_epoch\n", 0), 0u);
+  EXPECT_EQ(std::count(placements.begin(), placements.end(), '\n'), 33);
+  const std::string robots = slurp(out / "robots.csv");
+  EXPECT_EQ(std::count(robots.begin(), robots.end(), '\n'), 9);
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  for (const char* key : {"complete", "total_time", "wall_seconds", "robots", "dead_states",
+                          "invalid_placements", "messages_sent", "messages_lost", "plan_time_ms",
+                          "motion_plan_time_ms", "swarm", "site_safety", "seed"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["complete"], true);
+  EXPECT_EQ(summary["dead_states"], 0);
+  EXPECT_GT(summary["messages_lost"].get<int64_t>(), 0);
+  EXPECT_TRUE(fs::exists(out / "target.xyz"));
+  // The log replays with every site set reproduced.
+  const Result replay = run("replay --check " + (out / "events.lcm").string());
+  EXPECT_EQ(replay.code, 0) << replay.err;
+  EXPECT_NE(replay.out.find("reproduced exactly"), std::string::npos) << replay.out;
+}
+
+TEST_F(CliTest, AsyncReportsADeadStateOnlyWithoutSafety) {
+  const Result safe =
+      run("async --shape wall --robots 30 --message-delay 3 --out " + (dir_ / "a").string());
+  EXPECT_EQ(safe.code, 0) << safe.err;
+  const Result paper =
+      run("async --shape wall --robots 30 --message-delay 3 --site-safety none "
+          "--out " +
+          (dir_ / "b").string());
+  EXPECT_EQ(paper.code, 3) << paper.out;
+  EXPECT_NE(paper.err.find("dead state after"), std::string::npos) << paper.err;
 }
 
 TEST_F(CliTest, BadMapsGiveOneClearErrorAndExitCode2) {
