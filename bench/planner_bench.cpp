@@ -29,13 +29,14 @@ double peakRssMiB() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-// One whole on-line assembly (S = 40, N = 4, quickest, experimental rates), the paper's run.
+// One whole on-line assembly (S = 40, N = 4, quickest, experimental rates), the paper's run,
+// with the paper's site choice (no joint safety), as the literal baseline does.
 void onlineAssembly(benchmark::State& st, const std::string& name, int threads) {
   const ShapeMap& target = shape(name);
   const AttachmentRates rates = AttachmentRates::experimental();
   for (auto _ : st) {
     GillespieArrivals arrivals;
-    SamplingPlanner planner({40, 4, SiteHeuristic::kQuickest, threads}, rates);
+    SamplingPlanner planner({40, 4, SiteHeuristic::kQuickest, threads, SiteSafety::kNone}, rates);
     OnlineAssembly assembly(AssemblyState(target), std::move(planner), rates, arrivals, 1);
     const AssemblyRun run = assembly.run();
     benchmark::DoNotOptimize(run.totalTime);
@@ -111,7 +112,7 @@ void stageLatency(benchmark::State& st, const std::string& name, int threads) {
   const std::vector<Cell> half(order->begin(),
                                order->begin() + static_cast<long>(order->size() / 2));
   const AssemblyState state(target, half);
-  SamplingPlanner planner({40, 4, SiteHeuristic::kQuickest, threads},
+  SamplingPlanner planner({40, 4, SiteHeuristic::kQuickest, threads, SiteSafety::kNone},
                           AttachmentRates::experimental());
   uint64_t stage = 0;
   for (auto _ : st) {
