@@ -269,19 +269,6 @@ class Swarm {
     while (!stopped() && queue_.step()) {
     }
     if (run_.stopReason.empty()) run_.stopReason = "no event left";
-    if (std::getenv("SWARMBUILD_DEBUG")) {
-      for (auto [k, v] : statusCounts_) fmt::print(stderr, "motion status {}: {}\n", k, v);
-      fmt::print(stderr, "outstanding:");
-      for (const Cell& c : node_.outstanding()) {
-        fmt::print(stderr, " ({},{},{}):{}", c.x, c.y, c.z, describe(physical_.checkPlacement(c)));
-      }
-      fmt::print(stderr, "\n");
-      for (const Robot& r : robots_) {
-        fmt::print(stderr, "robot {} mode {} cell ({},{},{}) known {} avoid {}\n", r.id,
-                   static_cast<int>(r.mode), r.cell.x, r.cell.y, r.cell.z, r.known.size(),
-                   r.avoid.size());
-      }
-    }
     run_.complete = physical_.complete();
     run_.totalTime = queue_.now();
     if (!run_.complete) {
@@ -586,13 +573,13 @@ class Swarm {
     }
     const auto start = std::chrono::steady_clock::now();  // a figure only
     const MotionPlan plan = motion_.plan(space_, r.cell, goal, r.rng.next());
-    if (std::getenv("SWARMBUILD_DEBUG")) ++statusCounts_[static_cast<int>(plan.status)];
     run_.motionMillis.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());
     ++run_.motionPlans;
     if (plan.status != MotionStatus::kExact) {
       ++run_.motionFailures;
+      if (plan.status == MotionStatus::kNotFound) ++run_.motionNotFound;
       return false;
     }
     r.route = plan.cells;
@@ -809,9 +796,6 @@ class Swarm {
   SimTime lastPublication_ = 0;
   SwarmRun run_;
   std::function<void(std::size_t)> onProgress_;
-
- public:
-  std::map<int, int> statusCounts_;
 };
 
 }  // namespace

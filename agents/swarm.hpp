@@ -104,10 +104,11 @@ struct SwarmRun {
   int invalidPlacements = 0;
   int64_t messagesSent = 0;  ///< Site-set deliveries to caches, reports, acknowledgements.
   int64_t messagesLost = 0;
-  int64_t plans = 0;                 ///< Site sets published.
-  std::vector<double> planMillis;    ///< Wall-clock time per planner update (a figure only).
-  int64_t motionPlans = 0;           ///< OMPL queries.
-  int64_t motionFailures = 0;        ///< Queries without an exact route.
+  int64_t plans = 0;               ///< Site sets published.
+  std::vector<double> planMillis;  ///< Wall-clock time per planner update (a figure only).
+  int64_t motionPlans = 0;         ///< OMPL queries.
+  int64_t motionFailures = 0;      ///< Queries without an exact route.
+  int64_t motionNotFound = 0;      ///< Of those, where a route exists but OMPL found none in time.
   std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
   int maxRobotsOnLattice = 0;
 };

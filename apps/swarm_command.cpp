@@ -123,6 +123,7 @@ int runSwarmCommand(const SwarmOptions& options) {
   summary["plan_time_ms"] = distributionJson(run.planMillis);
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
+  summary["motion_not_found"] = run.motionNotFound;
   summary["motion_plan_time_ms"] = distributionJson(run.motionMillis);
   addPlannerParameters(summary, o.planner, rates, o.seed);
   summary["swarm"] = swarmConfigJson(options.config);
