@@ -154,10 +154,6 @@ class StructureCaches {
                        [&](const Candidate& c) { return c.cell == site; });
   }
 
-  int64_t latestEpoch() const {
-    return publications_.empty() ? -1 : publications_.back()->sites.epoch;
-  }
-
  private:
   struct Holder {
     uint64_t id;
@@ -460,8 +456,7 @@ class Swarm {
     if (!r.carrying) ++r.record.trips;  // a new cube (not one brought back)
     r.carrying = true;
     r.avoid.clear();
-    onLatticeCount_ = std::max(onLatticeCount_, space_.robotCount());
-    run_.maxRobotsOnLattice = onLatticeCount_;
+    run_.maxRobotsOnLattice = std::max(run_.maxRobotsOnLattice, space_.robotCount());
     touch(r);
     decide(id);
   }
@@ -791,7 +786,6 @@ class Swarm {
   std::unordered_map<std::string, std::shared_ptr<PendingReport>> pending_;
   int alive_ = 0;
   int replacementsDue_ = 0;
-  int onLatticeCount_ = 0;
   SimTime lastDeposit_ = 0;
   SimTime lastPublication_ = 0;
   SwarmRun run_;

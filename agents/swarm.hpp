@@ -5,6 +5,7 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
+#include "world/async_assembly.hpp"
 #include "world/sim_time.hpp"
 
 #include <cstdint>
@@ -68,15 +69,6 @@ struct SwarmConfig {
   void validate() const;
 };
 
-/// One deposit.
-struct SwarmPlacement {
-  int step = 0;
-  SimTime t = 0;
-  Cell cell;
-  int robot = 0;
-  int64_t siteEpoch = -1;  ///< Epoch of the cache entry the robot acted on.
-};
-
 /// Per robot.
 struct SwarmRobotRecord {
   int trips = 0;  ///< Cubes picked up.
@@ -91,7 +83,7 @@ struct SwarmRobotRecord {
 
 /// How a swarm run went (see runSwarm).
 struct SwarmRun {
-  std::vector<SwarmPlacement> placements;
+  std::vector<DepositRecord> placements;  ///< siteEpoch: of the cache entry used.
   std::vector<SwarmRobotRecord> robots;
   bool complete = false;
   /// complete, no robot left, planner dead, blocked by stalled robots (a stalled robot stands

@@ -36,14 +36,12 @@ Json asyncConfigJson(const AsyncConfig& c) {
 
 int runAsync(const AsyncOptions& options) {
   const PlanningOptions& o = options.planning;
-  o.planner.validate();
   options.config.validate();
-  const AttachmentRates rates = AttachmentRates::parse(o.rates);
-  const AssemblyState state = loadState(o);
-  const std::size_t initiallyBuilt = state.assembled().size();
-
-  createOutputDirectory(options.out);
-  const std::filesystem::path out(options.out);
+  const RunStart start = startRun(o, options.out);
+  const AttachmentRates& rates = start.rates;
+  const AssemblyState& state = start.state;
+  const std::size_t initiallyBuilt = start.initiallyBuilt;
+  const std::filesystem::path& out = start.out;
   EventLogWriter log((out / "events.lcm").string());
   ProgressBar bar("async " + state.target().source(), state.target().size() - initiallyBuilt,
                   !options.quiet);
@@ -59,12 +57,7 @@ int runAsync(const AsyncOptions& options) {
   bar.finish();
   log.flush();
 
-  std::string placements = "step,t,x,y,z,robot,site_epoch\n";
-  for (const AsyncPlacement& p : run.placements) {
-    placements += fmt::format("{},{},{},{},{},{},{}\n", p.step, formatTime(p.t), p.cell.x, p.cell.y,
-                              p.cell.z, p.robot, p.siteEpoch);
-  }
-  writeFile(out / "placements.csv", placements);
+  writeFile(out / "placements.csv", depositsCsv(run.placements));
   std::string robots = "robot,trips,deposits,give_ups,failed_at\n";
   for (std::size_t r = 0; r < run.robots.size(); ++r) {
     const RobotRecord& rec = run.robots[r];

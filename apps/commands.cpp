@@ -63,6 +63,15 @@ std::pair<std::size_t, std::string> parseStepSpec(const std::string& flag,
 
 }  // namespace
 
+RunStart startRun(const PlanningOptions& o, const std::string& outDir) {
+  o.planner.validate();
+  AttachmentRates rates = AttachmentRates::parse(o.rates);
+  AssemblyState state = loadState(o);
+  const std::size_t built = state.assembled().size();
+  createOutputDirectory(outDir);
+  return {std::move(rates), std::move(state), built, std::filesystem::path(outDir)};
+}
+
 int runAssemble(const AssembleOptions& options) {
   const PlanningOptions& o = options.planning;
   o.planner.validate();

@@ -6,6 +6,7 @@
 #include "world/async_assembly.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,17 @@ struct ReplayCommandOptions {
 
 /// The target and built cubes of --shape and --assembled. Throws Error for bad maps.
 AssemblyState loadState(const PlanningOptions& o);
+
+/// What a run of `async` or `swarm` starts from: the planning flags checked, the rates, the
+/// state, and its output directory, created.
+struct RunStart {
+  AttachmentRates rates;
+  AssemblyState state;
+  std::size_t initiallyBuilt = 0;
+  std::filesystem::path out;
+};
+/// Throws Error for bad flags or maps, or an output directory that cannot be made.
+RunStart startRun(const PlanningOptions& o, const std::string& outDir);
 
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);

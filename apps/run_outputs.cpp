@@ -60,6 +60,15 @@ std::string placementsCsv(const AssemblyRun& run) {
   return s;
 }
 
+std::string depositsCsv(const std::vector<DepositRecord>& deposits) {
+  std::string s = "step,t,x,y,z,robot,site_epoch\n";
+  for (const DepositRecord& p : deposits) {
+    s += fmt::format("{},{},{},{},{},{},{}\n", p.step, formatTime(p.t), p.cell.x, p.cell.y,
+                     p.cell.z, p.robot, p.siteEpoch);
+  }
+  return s;
+}
+
 std::string stagesCsv(const AssemblyRun& run) {
   std::string s =
       "stage,t,remaining,samples,failed_samples,sites_found,sites_chosen,estimate,normal_low,"

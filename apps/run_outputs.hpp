@@ -2,6 +2,7 @@
 
 #include "planner/attachment_rates.hpp"
 #include "planner/sampling_planner.hpp"
+#include "world/async_assembly.hpp"
 #include "world/online_assembly.hpp"
 #include "world/sim_time.hpp"
 
@@ -46,6 +47,8 @@ void addPlannerParameters(Json& summary, const PlannerConfig& planner, const Att
 /// placements.csv and stages.csv (README: output files).
 std::string placementsCsv(const AssemblyRun& run);
 std::string stagesCsv(const AssemblyRun& run);
+/// placements.csv of `async` and `swarm`: step,t,x,y,z,robot,site_epoch.
+std::string depositsCsv(const std::vector<DepositRecord>& deposits);
 
 /// summary.json's object.
 Json summaryJson(const RunDescription& description, const AssemblyRun& run);

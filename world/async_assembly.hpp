@@ -35,8 +35,8 @@ struct AsyncConfig {
   void validate() const;
 };
 
-/// One deposit, as it happened in the world.
-struct AsyncPlacement {
+/// One deposit, as it happened in the world (the asynchronous model and the swarm).
+struct DepositRecord {
   int step = 0;  ///< 1, 2, 3, ... in the world's order.
   SimTime t = 0;
   Cell cell;
@@ -57,7 +57,7 @@ struct RobotRecord {
 /// of death was seen (an unfilled target cell between two filled ones on a lattice line), and
 /// `finalLive` says whether a completion of the final state was found.
 struct AsyncRun {
-  std::vector<AsyncPlacement> placements;
+  std::vector<DepositRecord> placements;
   std::vector<RobotRecord> robots;
   bool complete = false;
   std::string stopReason;  ///< "complete", "no robot left", "planner dead", "time limit".

@@ -428,11 +428,12 @@ SiteSet PlannerNode::plan() {
     // Renewed: still promoted (their leases run on), and still safe with the new ones. Their
     // configuration is counted with every outstanding site filled (at least 1: each rests on
     // the state or on an earlier one).
-    const AssemblyState worst = state_.withFilled(outstanding);
+    const std::set<Cell> filled(outstanding.begin(), outstanding.end());
     for (const Cell& c : outstanding) {
       Candidate renewed;
       renewed.cell = c;
-      renewed.configuration = worst.configuration(c);
+      renewed.configuration = state_.configuration(c);
+      for (const Cell& d : kFaceOffsets) renewed.configuration += filled.count(c + d) ? 1 : 0;
       sites.sites.push_back(renewed);
     }
   }

@@ -31,7 +31,7 @@ SamplingPlanner planner(SiteSafety safety = SiteSafety::kJoint) {
 int illegalPlacements(const ShapeMap& target, const SwarmRun& run) {
   reference::CellSet built;
   int illegal = 0;
-  for (const SwarmPlacement& p : run.placements) {
+  for (const DepositRecord& p : run.placements) {
     if (!reference::legalPlacement(built, target, p.cell)) ++illegal;
     built.insert(p.cell);
   }

@@ -27,7 +27,7 @@ SamplingPlanner planner(SiteSafety safety, int sites = 4) {
 int illegalPlacements(const ShapeMap& target, const AsyncRun& run) {
   reference::CellSet built;
   int illegal = 0;
-  for (const AsyncPlacement& p : run.placements) {
+  for (const DepositRecord& p : run.placements) {
     if (!reference::legalPlacement(built, target, p.cell)) ++illegal;
     built.insert(p.cell);
   }
