@@ -2,6 +2,7 @@
 
 #include "maps/error.hpp"
 #include "planner/rules.hpp"
+#include "planner/sample_cell.hpp"
 
 #include <fmt/format.h>
 
@@ -90,25 +91,32 @@ void AssemblyState::rebuildGrid() {
   for (const Cell& c : assembled_) states_[layout_.index(c)] = CellState::kFixed;
   // Seen as a structure to take apart, every target cell is occupied at every stage, so the
   // reachable space and the accessible cells are the same for all stages of this target.
-  computeReachable(layout_, states_.data(), targetReachable_);
+  std::vector<uint8_t> reachable;
+  computeReachable(layout_, states_.data(), reachable);
   // Every cell's mask, the margin and ground included (their neighbours may leave the grid:
   // those count as empty), so that the sampler's updates around a removed cube stay exact.
-  targetFaceMasks_.assign(layout_.size(), 0);
+  targetCells_.assign(layout_.size(), 0);
   for (int32_t i = 0; i < layout_.size(); ++i) {
     const Cell c = layout_.cell(i);
-    unsigned mask = 0;
+    unsigned cell = 0;
     for (int d = 0; d < 6; ++d) {
       const Cell n = c + kFaceOffsets[d];
-      if (layout_.inGrid(n) && isOccupied(states_[layout_.index(n)])) mask |= 1u << d;
+      if (layout_.inGrid(n) && isOccupied(states_[layout_.index(n)])) cell |= 1u << d;
     }
-    targetFaceMasks_[i] = static_cast<uint8_t>(mask);
+    if (isOccupied(states_[i])) {
+      cell |= sample_cell::kOccupied;
+      if (isCube(states_[i])) cell |= sample_cell::kFlag;  // dormant
+    } else if (!reachable[i]) {
+      cell |= sample_cell::kFlag;  // sealed
+    }
+    targetCells_[i] = static_cast<uint8_t>(cell);
   }
   targetAccessible_.clear();
   for (const Cell& c : target_.cells()) {
     const int32_t i = layout_.index(c);
     if (!isInsertable(layout_, states_.data(), i)) continue;
     for (int32_t d : layout_.faceStrides()) {
-      if (targetReachable_[i + d]) {
+      if (reachable[i + d]) {
         targetAccessible_.push_back(i);
         break;
       }

@@ -53,16 +53,16 @@ class AssemblyState {
   /// check first.
   void place(Cell c);
 
-  /// Empty cells a module from outside can reach when the whole target stands (1 = reachable),
-  /// over layout(): where every disassembly starts. Placing cubes does not change it.
-  const std::vector<uint8_t>& targetReachable() const { return targetReachable_; }
   /// Target cells (flat indices, in target order) that could be placed last onto the whole
   /// target: insertable and next to a reachable cell. Placing cubes does not change it.
   const std::vector<int32_t>& targetAccessible() const { return targetAccessible_; }
 
-  /// occupiedFaceMask of every grid cell with the whole target standing (0 outside the box).
-  /// Placing cubes does not change it.
-  const std::vector<uint8_t>& targetFaceMasks() const { return targetFaceMasks_; }
+  /// Every grid cell seen as the start of a disassembly (planner/sample_cell.hpp): the whole
+  /// target standing, every target cell a dormant remaining cube, every empty cell flagged
+  /// unless a module from outside can reach it, every face mask. Placing cubes only turns
+  /// remaining cells into fixed ones, both occupied, so this is the same at every stage; the
+  /// sampler clears the flags of the fixed cubes.
+  const std::vector<uint8_t>& targetCells() const { return targetCells_; }
 
   /// A copy with `cells` built too, in that order, each an empty target cell touching the
   /// ground, a built cube or an earlier cell of `cells` (aborts otherwise: the caller's
@@ -82,9 +82,8 @@ class AssemblyState {
   GridLayout layout_;
   std::vector<CellState> states_;
   std::vector<Cell> assembled_;
-  std::vector<uint8_t> targetReachable_;
   std::vector<int32_t> targetAccessible_;
-  std::vector<uint8_t> targetFaceMasks_;
+  std::vector<uint8_t> targetCells_;
 };
 
 }  // namespace swarmbuild

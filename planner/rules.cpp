@@ -1,6 +1,7 @@
 #include "planner/rules.hpp"
 
 #include "maps/error.hpp"
+#include "planner/sample_cell.hpp"
 
 #include <algorithm>
 #include <array>
@@ -68,19 +69,47 @@ constexpr LocalTables makeLocalTables() {
 
 constexpr LocalTables kLocal = makeLocalTables();
 
-}  // namespace
+// What the connectivity tests read of a cell, from a grid of states (with face masks or not)
+// or from the sampler's packed cells over the stage's states.
+struct StateView {
+  const GridLayout* layout;
+  const CellState* s;
+  CellState kind(int32_t i) const { return s[i]; }
+  uint32_t occupied(int32_t i) const { return isOccupied(s[i]) ? 1u : 0u; }
+  unsigned mask(int32_t i) const { return occupiedFaceMask(*layout, s, i); }
+};
 
-bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i) {
-  return removalIsLocallySafe(layout, s, i, occupiedFaceMask(layout, s, i));
-}
+struct PackedView {
+  const uint8_t* cells;
+  const CellState* base;
+  // A removed cube is empty; fixed cubes and the ground are never removed.
+  CellState kind(int32_t i) const {
+    return (cells[i] & sample_cell::kOccupied) != 0 ? base[i] : CellState::kEmpty;
+  }
+  uint32_t occupied(int32_t i) const { return cells[i] >> 7; }
+  unsigned mask(int32_t i) const { return cells[i] & sample_cell::kMask; }
+};
 
-bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
-                          uint8_t faceMask) {
-  if (removalIsTriviallySafe(layout, s, i, faceMask)) return true;
+template <class View>
+bool locallySafe(const GridLayout& layout, const View& view, int32_t i, uint8_t faceMask) {
+  // removalIsTriviallySafe first: neighbours on distinct axes, joined through diagonals.
+  if ((faceMask & (faceMask - 1)) == 0) return true;
+  if (isInsertableMask(faceMask)) {
+    int32_t offset[3] = {0, 0, 0};
+    int m = 0;
+    for (unsigned bits = faceMask; bits != 0; bits &= bits - 1) {
+      offset[m++] = layout.faceStride(__builtin_ctz(bits));
+    }
+    auto occupied = [&](int32_t d) { return static_cast<int>(view.occupied(i + d)); };
+    const int joins = m == 2 ? 2 * occupied(offset[0] + offset[1])
+                             : occupied(offset[0] + offset[1]) + occupied(offset[0] + offset[2]) +
+                                   occupied(offset[1] + offset[2]);
+    if (joins >= 2) return true;
+  }
   uint32_t occupied = 0;
   const std::array<int32_t, 27>& offsets = layout.neighbourhood();
   for (int p = 0; p < 27; ++p) {
-    occupied |= static_cast<uint32_t>(isOccupied(s[i + offsets[p]])) << p;
+    occupied |= view.occupied(i + offsets[p]) << p;
   }
   occupied &= ~(1u << kCentre);
   const uint32_t faces = occupied & kLocal.centreFaces;
@@ -99,18 +128,36 @@ bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t 
   return false;
 }
 
+}  // namespace
+
+bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i) {
+  return removalIsLocallySafe(layout, s, i, occupiedFaceMask(layout, s, i));
+}
+
+bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
+                          uint8_t faceMask) {
+  return locallySafe(layout, StateView{&layout, s}, i, faceMask);
+}
+
 ConnectivityChecker::ConnectivityChecker(const GridLayout& layout)
     : layout_(&layout), mark_(layout.size(), 0) {}
 
 bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
                                                 int32_t* cutRemaining) {
-  return removalKeepsConnected(s, nullptr, i, occupiedFaceMask(*layout_, s, i), cutRemaining);
+  const StateView view{layout_, s};
+  return keepsConnected(view, i, static_cast<uint8_t>(view.mask(i)), cutRemaining);
 }
 
-bool ConnectivityChecker::removalKeepsConnected(const CellState* s, const uint8_t* faceMasks,
-                                                int32_t i, uint8_t faceMask,
+bool ConnectivityChecker::removalKeepsConnected(const SampleCells& cells, int32_t i,
                                                 int32_t* cutRemaining) {
-  if (removalIsLocallySafe(*layout_, s, i, faceMask)) return true;
+  const PackedView view{cells.cells, cells.base};
+  return keepsConnected(view, i, static_cast<uint8_t>(view.mask(i)), cutRemaining);
+}
+
+template <class View>
+bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, uint8_t faceMask,
+                                         int32_t* cutRemaining) {
+  if (locallySafe(*layout_, view, i, faceMask)) return true;
 
   // Sources: the cube neighbours of i. The ground is one more part that every cube at z == 0
   // touches; it never needs searching, it is only met.
@@ -123,13 +170,13 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, const uint8_
   int sources = 0;
   for (int32_t d : layout_->faceStrides()) {
     const int32_t n = i + d;
-    if (!isCube(s[n])) continue;
+    if (!isCube(view.kind(n))) continue;
     queue_[sources].clear();
     queue_[sources].push_back(n);
     mark_[n] = visited | static_cast<uint32_t>(sources);
     ++sources;
   }
-  const bool onGround = s[i + layout_->faceStride(5)] == CellState::kGround;
+  const bool onGround = view.kind(i + layout_->faceStride(5)) == CellState::kGround;
 
   // Union-find over the sources and the ground (index kGround), which every z == 0 cube
   // touches.
@@ -159,7 +206,7 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, const uint8_
   std::array<std::size_t, 6> head = {0, 0, 0, 0, 0, 0};
   std::array<int32_t, 6> fixedSeen = {0, 0, 0, 0, 0, 0};
   for (int src = 0; src < sources; ++src) {
-    fixedSeen[src] = s[queue_[src][0]] == CellState::kFixed ? 1 : 0;
+    fixedSeen[src] = view.kind(queue_[src][0]) == CellState::kFixed ? 1 : 0;
   }
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
   // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case). The
@@ -174,10 +221,9 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, const uint8_
       const int32_t c = queue_[src][head[src]++];
       ++searched_;
       // Only the occupied faces: with the masks at hand, empty neighbours cost nothing.
-      const unsigned mask = faceMasks ? faceMasks[c] : occupiedFaceMask(*layout_, s, c);
-      for (unsigned bits = mask; bits != 0; bits &= bits - 1) {
+      for (unsigned bits = view.mask(c); bits != 0; bits &= bits - 1) {
         const int32_t n = c + layout_->faceStride(__builtin_ctz(bits));
-        const CellState st = s[n];
+        const CellState st = view.kind(n);
         if (st == CellState::kGround) {
           merged |= unite(src, kGround);
         } else if (isCube(st)) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "planner/lattice_grid.hpp"
+#include "planner/sample_cell.hpp"
 
 #include <array>
 #include <cstdint>
@@ -29,30 +30,11 @@ int occupiedFaces(const GridLayout& layout, const CellState* s, int32_t i);
 /// between two others, nor between a cube and the ground).
 bool isInsertable(const GridLayout& layout, const CellState* s, int32_t i);
 
-/// The cheapest sufficient test that removing the cube at i (face mask `faceMask`) cannot
-/// disconnect anything: at most one occupied face neighbour, or neighbours on distinct axes
-/// (always so for an insertable cube) of which m - 1 pairs are joined through the cell
-/// diagonal to both. Inline: it runs for almost every removal.
-inline bool removalIsTriviallySafe(const GridLayout& layout, const CellState* s, int32_t i,
-                                   uint8_t faceMask) {
-  if ((faceMask & (faceMask - 1)) == 0) return true;
-  if (!isInsertableMask(faceMask)) return false;
-  const std::array<int32_t, 6>& face = layout.faceStrides();
-  int32_t offset[3] = {0, 0, 0};
-  int m = 0;
-  for (unsigned bits = faceMask; bits != 0; bits &= bits - 1) {
-    offset[m++] = face[static_cast<std::size_t>(__builtin_ctz(bits))];
-  }
-  if (m == 2) return isOccupied(s[i + offset[0] + offset[1]]);
-  const int joins = static_cast<int>(isOccupied(s[i + offset[0] + offset[1]])) +
-                    static_cast<int>(isOccupied(s[i + offset[0] + offset[2]])) +
-                    static_cast<int>(isOccupied(s[i + offset[1] + offset[2]]));
-  return joins >= 2;  // two joined pairs span all three neighbours
-}
-
 /// Local sufficient test that removing the cube at i cannot disconnect anything: its occupied
 /// face neighbours are connected to each other through occupied cells of its 3x3x3
-/// neighbourhood, without i. False means "unknown", not "disconnects".
+/// neighbourhood, without i. False means "unknown", not "disconnects". It tries the cheapest
+/// case first: neighbours on distinct axes (always so for an insertable cube) of which m - 1
+/// pairs are joined through the cell diagonal to both.
 bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i);
 /// The same with i's face mask (occupiedFaceMask) already known.
 bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t i,
@@ -72,15 +54,17 @@ class ConnectivityChecker {
   /// if that part holds a fixed cube). That part stays hanging on i alone until all its cubes
   /// are gone (removals never add connections), so i cannot become removable sooner.
   bool removalKeepsConnected(const CellState* s, int32_t i, int32_t* cutRemaining = nullptr);
-  /// The same with the face masks (occupiedFaceMask) of every cell already known: `faceMasks`
-  /// over the layout (or nullptr to compute them), `faceMask` that of i.
-  bool removalKeepsConnected(const CellState* s, const uint8_t* faceMasks, int32_t i,
-                             uint8_t faceMask, int32_t* cutRemaining);
+  /// The same over the sampler's packed cells (planner/sample_cell.hpp) on top of the stage's
+  /// states: a cell is occupied by its kOccupied bit, and then is what `base` says.
+  bool removalKeepsConnected(const SampleCells& cells, int32_t i, int32_t* cutRemaining);
 
   /// Cells expanded by global searches so far (a cost counter for benchmarks).
   uint64_t searchedCells() const { return searched_; }
 
  private:
+  template <class View>
+  bool keepsConnected(const View& view, int32_t i, uint8_t faceMask, int32_t* cutRemaining);
+
   const GridLayout* layout_;
   std::vector<uint32_t> mark_;  // epoch_ * 8 + the source that reached the cell first
   std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour

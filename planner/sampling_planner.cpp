@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <optional>
 #include <thread>
@@ -140,11 +141,20 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
       g->reset(snapshot);
     }
   }
-  std::vector<SequenceSample> samples(static_cast<std::size_t>(config_.samples));
-  ws.pool.run(config_.samples, [&](int worker, int j) {
-    Rng rng(deriveSeed(stageSeed, static_cast<uint64_t>(j)));
-    samples[static_cast<std::size_t>(j)] =
-        ws.generators[static_cast<std::size_t>(worker)]->sample(rng, rates_);
+  // Sample j draws from its own stream, so batches of any size give the same samples; batches
+  // are made small enough that every worker gets one.
+  const int count = config_.samples;
+  const int batch = std::clamp(count / ws.pool.threads(), 1, SequenceGenerator::kLanes);
+  std::vector<SequenceSample> samples(static_cast<std::size_t>(count));
+  ws.pool.run((count + batch - 1) / batch, [&](int worker, int task) {
+    const int first = task * batch;
+    const auto n = static_cast<std::size_t>(std::min(batch, count - first));
+    std::array<Rng, SequenceGenerator::kLanes> rngs = {Rng(0), Rng(0), Rng(0), Rng(0)};
+    for (std::size_t l = 0; l < n; ++l) {
+      rngs[l] = Rng(deriveSeed(stageSeed, static_cast<uint64_t>(first) + l));
+    }
+    ws.generators[static_cast<std::size_t>(worker)]->sampleBatch(
+        std::span(rngs.data(), n), rates_, std::span(samples.data() + first, n));
   });
   ws.samples += static_cast<uint64_t>(config_.samples);
 

@@ -1,6 +1,7 @@
 #include "planner/sequence_generator.hpp"
 
 #include "maps/error.hpp"
+#include "planner/sample_cell.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -22,187 +23,268 @@ std::string_view toString(PlanStatus status) {
 }
 
 StageSnapshot::StageSnapshot(const AssemblyState& state)
-    : layout_(&state.layout()),
-      states_(&state.states()),
-      reachable_(&state.targetReachable()),
-      faceMasks_(&state.targetFaceMasks()) {
+    : layout_(&state.layout()), states_(&state.states()), cells_(state.targetCells()) {
   remaining_ = static_cast<int32_t>(state.remainingCount());
+  for (const Cell& c : state.assembled()) {
+    cells_[static_cast<std::size_t>(layout_->index(c))] &=
+        static_cast<uint8_t>(~sample_cell::kFlag);
+  }
   for (int32_t i : state.targetAccessible()) {
     if ((*states_)[i] == CellState::kRemaining) accessible_.push_back(i);
   }
 }
 
-SequenceGenerator::SequenceGenerator(const GridLayout& layout)
-    : layout_(layout),
-      states_(layout.size(), CellState::kEmpty),
-      reachable_(layout.size(), 0),
-      candidatePos_(layout.size(), -1),
-      retestAt_(layout.size(), 0),
-      connectivity_(layout_) {}
+namespace {
+
+SequenceSample completeSample() {
+  SequenceSample out;
+  out.status = PlanStatus::kComplete;
+  return out;
+}
+
+}  // namespace
+
+SequenceGenerator::SequenceGenerator(const GridLayout& layout) : connectivity_(layout_) {
+  setLayout(layout);
+}
 
 SequenceGenerator::SequenceGenerator(const StageSnapshot& snapshot)
     : SequenceGenerator(snapshot.layout()) {
   reset(snapshot);
 }
 
+void SequenceGenerator::setLayout(const GridLayout& layout) {
+  // The checker keeps pointing at layout_, which is reassigned in place; only its buffers
+  // need resizing.
+  layout_ = layout;
+  for (Lane& lane : lanes_) lane.cells.assign(layout_.size(), 0);
+  connectivity_ = ConnectivityChecker(layout_);
+  const std::array<int32_t, 6>& face = layout_.faceStrides();
+  for (unsigned mask = 0; mask < 64; ++mask) {
+    Diagonals& t = diagonals_[mask];
+    std::array<int32_t, 3> offset = {0, 0, 0};
+    int m = 0;
+    for (unsigned bits = mask; bits != 0 && m < 3; bits &= bits - 1) {
+      offset[static_cast<std::size_t>(m++)] = face[static_cast<std::size_t>(__builtin_ctz(bits))];
+    }
+    if (!isInsertableMask(static_cast<uint8_t>(mask))) {
+      t.need = 4;  // never: only insertable cubes are candidates
+    } else if (m == 2) {
+      t.offset.fill(offset[0] + offset[1]);  // the one diagonal, counted three times
+      t.need = 3;
+    } else if (m == 3) {
+      t.offset = {offset[0] + offset[1], offset[0] + offset[2], offset[1] + offset[2]};
+      t.need = 2;  // two joined pairs span all three neighbours
+    }              // zero or one neighbour: nothing to split, need 0
+  }
+}
+
 void SequenceGenerator::reset(const StageSnapshot& snapshot) {
   const Eigen::AlignedBox3i& box = snapshot.layout().box();
   if (box.min() != layout_.box().min() || box.max() != layout_.box().max()) {
-    // A new target: a new grid. The checker keeps pointing at layout_, which is reassigned in
-    // place; only its buffers need resizing.
-    layout_ = snapshot.layout();
-    candidatePos_.assign(layout_.size(), -1);
-    retestAt_.assign(layout_.size(), 0);
-    connectivity_ = ConnectivityChecker(layout_);
+    setLayout(snapshot.layout());  // a new target: a new grid
   }
-  states_ = snapshot.states();
-  reachable_ = snapshot.reachable();
-  faceMasks_ = snapshot.faceMasks();
+  const auto remaining = static_cast<std::size_t>(snapshot.remaining());
+  for (Lane& lane : lanes_) {
+    std::copy(snapshot.cells().begin(), snapshot.cells().end(), lane.cells.begin());
+    if (lane.candidates.size() < remaining + 8) lane.candidates.resize(remaining + 8);
+    if (lane.removed.size() < remaining) lane.removed.resize(remaining);
+  }
   snapshot_ = &snapshot;
 }
 
-void SequenceGenerator::dropCandidate(int32_t i) {
-  const int32_t pos = candidatePos_[i];
-  const int32_t last = candidates_.back();
-  candidates_[pos] = last;
-  candidatePos_[last] = pos;
-  candidates_.pop_back();
-  candidatePos_[i] = -1;
+void SequenceGenerator::start(Lane& lane, Rng& rng) const {
+  lane.rng = &rng;
+  lane.size = 0;
+  lane.steps = 0;
+  lane.cost = 0;
+  lane.lastK = 0;
+  lane.stuck = false;
+  for (int32_t i : snapshot_->accessible()) {
+    lane.cells[i] &= static_cast<uint8_t>(~sample_cell::kFlag);
+    lane.candidates[static_cast<std::size_t>(lane.size++)] = {i, 0};
+  }
 }
 
-void SequenceGenerator::afterRemoval(int32_t i) {
-  // Removing a cube only frees space: insertability of its neighbours and reachability can
-  // only grow, so candidates are only ever added here. A removed cube was accessible, so it
-  // touched the reachable space: its cell joins it and may open a cavity behind it. Every
-  // remaining cube next to a newly reachable cell is reachable, so only its insertability
-  // decides whether it is a candidate.
-  assert(std::any_of(layout_.faceStrides().begin(), layout_.faceStrides().end(),
-                     [&](int32_t d) { return reachable_[i + d] != 0; }));
-  reachable_[i] = 1;
-  opened_.push_back(i);
-  // A remaining neighbour of a reachable cell becomes a candidate once insertable; an empty
-  // unreachable one opens a cavity, to be flooded. Usually none opens, and the flood list
-  // stays empty.
+inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
+                                       const std::array<double, 4>& expected) {
+  uint8_t* cells = lane.cells.data();
+  Candidate* candidates = lane.candidates.data();
+  Rng& rng = *lane.rng;
+  // Draw uniformly among the candidates not yet rejected in this step; rejected ones are
+  // swapped to the tail, so the draw is uniform over the removable ones. A candidate known
+  // to cut off a part of c cubes is rejected without a search for the next c steps.
+  auto untested = static_cast<uint64_t>(lane.size);
+  int32_t chosen = -1;
+  std::size_t at = 0;
+  while (untested > 0) {
+    const std::size_t j = rng.uniformBelow(untested);
+    const int32_t c = candidates[j].cell;
+    if (candidates[j].retestAt <= step) {
+      const Diagonals& t = diagonals_[cells[c] & sample_cell::kMask];
+      const int joins = (cells[c + t.offset[0]] >> 7) + (cells[c + t.offset[1]] >> 7) +
+                        (cells[c + t.offset[2]] >> 7);
+      int32_t cut = 0;
+      if (joins >= t.need || connectivity_.removalKeepsConnected(
+                                 SampleCells{cells, snapshot_->states().data()}, c, &cut)) {
+        chosen = c;
+        at = j;
+        break;
+      }
+      candidates[j].retestAt = cut > std::numeric_limits<int32_t>::max() - step
+                                   ? std::numeric_limits<int32_t>::max()
+                                   : step + cut;
+    }
+    --untested;
+    std::swap(candidates[j], candidates[untested]);
+  }
+  if (chosen < 0) return false;
+  // The configuration the cube has when it is assembled: its occupied neighbours now.
+  const auto mask = static_cast<uint8_t>(cells[chosen] & sample_cell::kMask);
+  const int k = sample_cell::kFaceCount[mask];
+  SWARMBUILD_DEMAND(k >= 1 && k <= 3, "a removable cube has 1 to 3 occupied neighbours");
+  lane.cost += expected[static_cast<std::size_t>(k)];
+  lane.lastK = k;
+  int32_t size = lane.size - 1;
+  candidates[at] = candidates[size];
+  cells[chosen] = mask;  // empty and reachable: it was accessible
+  lane.removed[static_cast<std::size_t>(step)] = chosen;
+  // Removing a cube only frees space: its neighbours lose a face, and the remaining ones that
+  // are now insertable next to the reachable cell it leaves become candidates. The append is
+  // branch-free (the buffer has room past the last candidate). An empty neighbour still sealed
+  // opens a cavity.
+  unsigned sealed = 0;
+  const std::array<int32_t, 6>& face = layout_.faceStrides();
+  for (int d = 0; d < 6; ++d) {
+    const int32_t n = chosen + face[static_cast<std::size_t>(d)];
+    const unsigned t = sample_cell::kNeighbourTable.entry[d][cells[n]];
+    cells[n] = static_cast<uint8_t>(t);
+    candidates[size] = {n, 0};
+    size += static_cast<int32_t>((t >> 8) & 1u);
+    sealed |= t;
+  }
+  lane.size = size;
+  if ((sealed & 0x200u) != 0) [[unlikely]] {
+    for (int32_t d : face) {
+      if (sample_cell::isSealed(cells[chosen + d])) openSealed(lane, chosen + d);
+    }
+  }
+  return true;
+}
+
+void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
+  // A cavity behind a removed cube: its cells become reachable, and the remaining cubes around
+  // them become candidates once insertable. Rare; most removals open none.
+  uint8_t* cells = lane.cells.data();
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   flood_.clear();
-  auto visit = [&](int32_t n) {
-    const CellState st = states_[n];
-    if (st == CellState::kRemaining) {
-      if (candidatePos_[n] < 0 && isInsertableMask(faceMasks_[n])) {
-        candidatePos_[n] = static_cast<int32_t>(candidates_.size());
-        candidates_.push_back(n);
-      }
-    } else if (st == CellState::kEmpty && !reachable_[n]) {
-      reachable_[n] = 1;
-      opened_.push_back(n);
-      flood_.push_back(n);
-    }
-  };
-  for (int32_t d : face) visit(i + d);
+  cells[first] &= static_cast<uint8_t>(~sample_cell::kFlag);
+  lane.opened.push_back(first);
+  flood_.push_back(first);
   for (std::size_t h = 0; h < flood_.size(); ++h) {
-    for (int32_t d : face) visit(flood_[h] + d);
+    for (int32_t d : face) {
+      const int32_t n = flood_[h] + d;
+      const uint8_t b = cells[n];
+      if (sample_cell::isDormant(b) && sample_cell::isInsertable(b)) {
+        cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
+        lane.candidates[static_cast<std::size_t>(lane.size++)] = {n, 0};
+      } else if (sample_cell::isSealed(b)) {
+        cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
+        lane.opened.push_back(n);
+        flood_.push_back(n);
+      }
+    }
   }
 }
 
-void SequenceGenerator::restore() {
+SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
+  SequenceSample out;
+  const int32_t steps = lane.steps;
+  out.steps = steps;
+  out.cost = lane.cost;
+  removals_ += static_cast<uint64_t>(steps);
+  const std::vector<uint8_t>& snap = snapshot_->cells();
+  if (!lane.stuck) {
+    out.status = PlanStatus::kOk;
+    out.first = layout_.cell(lane.removed[static_cast<std::size_t>(steps - 1)]);
+    out.firstConfiguration = lane.lastK;
+  } else {
+    out.status = PlanStatus::kStuck;
+    // The candidates left by a stuck sample go back too.
+    for (int32_t c = 0; c < lane.size; ++c) {
+      const int32_t i = lane.candidates[static_cast<std::size_t>(c)].cell;
+      lane.cells[i] = snap[i];
+    }
+  }
+  if (recordOrder) {
+    out.order.reserve(static_cast<std::size_t>(steps));
+    for (int32_t r = steps - 1; r >= 0; --r) {
+      out.order.push_back(layout_.cell(lane.removed[static_cast<std::size_t>(r)]));
+    }
+  }
   // Undo what the sample changed, or copy the snapshot back when that is cheaper (a whole
-  // disassembly of a compact shape touches a good part of the grid).
-  if (removed_.size() * 16 >= states_.size()) {
-    std::copy(snapshot_->states().begin(), snapshot_->states().end(), states_.begin());
-    std::copy(snapshot_->reachable().begin(), snapshot_->reachable().end(), reachable_.begin());
-    std::copy(snapshot_->faceMasks().begin(), snapshot_->faceMasks().end(), faceMasks_.begin());
+  // disassembly of a compact shape touches a good part of the grid). Every cell the sample
+  // wrote is a removed cube, a face neighbour of one, an opened cell or a candidate left over
+  // by a stuck sample; each goes back to its snapshot byte.
+  if (static_cast<std::size_t>(steps) * 8 >= lane.cells.size()) {
+    std::copy(snap.begin(), snap.end(), lane.cells.begin());
   } else {
     const std::array<int32_t, 6>& face = layout_.faceStrides();
-    for (int32_t i : removed_) {
-      states_[i] = CellState::kRemaining;
-      for (int d = 0; d < 6; ++d) faceMasks_[i + face[d]] |= static_cast<uint8_t>(1u << (d ^ 1));
+    for (int32_t r = 0; r < steps; ++r) {
+      const int32_t i = lane.removed[static_cast<std::size_t>(r)];
+      lane.cells[i] = snap[i];
+      for (int32_t d : face) lane.cells[i + d] = snap[i + d];
     }
-    for (int32_t i : opened_) reachable_[i] = 0;
+    for (int32_t i : lane.opened) lane.cells[i] = snap[i];
   }
-  for (int32_t i : candidates_) candidatePos_[i] = -1;
-  for (int32_t i : delayed_) retestAt_[i] = 0;
-  delayed_.clear();
-  removed_.clear();
-  opened_.clear();
-  candidates_.clear();
+  lane.opened.clear();
+  return out;
+}
+
+void SequenceGenerator::sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
+                                    std::span<SequenceSample> out) {
+  SWARMBUILD_DEMAND(rngs.size() == out.size() && rngs.size() <= static_cast<std::size_t>(kLanes),
+                    "sampleBatch: one result per generator, at most kLanes");
+  const int32_t total = snapshot_->remaining();
+  if (total == 0) {
+    for (SequenceSample& s : out) s = completeSample();
+    return;
+  }
+  const std::array<double, 4> expected = {0, rates.expectedTime(1), rates.expectedTime(2),
+                                          rates.expectedTime(3)};
+  const std::size_t lanes = rngs.size();
+  for (std::size_t l = 0; l < lanes; ++l) start(lanes_[l], rngs[l]);
+  std::size_t live = lanes;
+  for (int32_t step = 0; step < total && live > 0; ++step) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      Lane& lane = lanes_[l];
+      if (lane.stuck) continue;
+      if (advance(lane, step, expected)) {
+        lane.steps = step + 1;
+      } else {
+        lane.stuck = true;
+        --live;
+      }
+    }
+  }
+  for (std::size_t l = 0; l < lanes; ++l) out[l] = finish(lanes_[l], false);
 }
 
 SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates, bool recordOrder) {
-  SequenceSample out;
-  for (int32_t i : snapshot_->accessible()) {
-    candidatePos_[i] = static_cast<int32_t>(candidates_.size());
-    candidates_.push_back(i);
-  }
-  int32_t remaining = snapshot_->remaining();
-  if (remaining == 0) {
-    out.status = PlanStatus::kComplete;
-    return out;
-  }
-  int32_t last = -1;
-  int lastK = 0;
-  int32_t step = 0;
-  while (remaining > 0) {
-    // Draw uniformly among the candidates not yet rejected in this step; rejected ones are
-    // swapped to the tail, so the draw is uniform over the removable ones. A candidate known
-    // to cut off a part of c cubes is rejected without a search for the next c steps.
-    std::size_t untested = candidates_.size();
-    int32_t chosen = -1;
-    while (untested > 0) {
-      const std::size_t j = rng.uniformBelow(untested);
-      const int32_t c = candidates_[j];
-      if (retestAt_[c] <= step) {
-        int32_t cut = 0;
-        if (removalIsTriviallySafe(layout_, states_.data(), c, faceMasks_[c]) ||
-            connectivity_.removalKeepsConnected(states_.data(), faceMasks_.data(), c, faceMasks_[c],
-                                                &cut)) {
-          chosen = c;
-          break;
-        }
-        if (retestAt_[c] == 0) delayed_.push_back(c);
-        retestAt_[c] = cut > std::numeric_limits<int32_t>::max() - step
-                           ? std::numeric_limits<int32_t>::max()
-                           : step + cut;
-      }
-      --untested;
-      std::swap(candidates_[j], candidates_[untested]);
-      candidatePos_[candidates_[j]] = static_cast<int32_t>(j);
-      candidatePos_[candidates_[untested]] = static_cast<int32_t>(untested);
-    }
-    if (chosen < 0) {
-      out.status = PlanStatus::kStuck;
+  const int32_t total = snapshot_->remaining();
+  if (total == 0) return completeSample();
+  const std::array<double, 4> expected = {0, rates.expectedTime(1), rates.expectedTime(2),
+                                          rates.expectedTime(3)};
+  Lane& lane = lanes_[0];
+  start(lane, rng);
+  for (int32_t step = 0; step < total; ++step) {
+    if (!advance(lane, step, expected)) {
+      lane.stuck = true;
       break;
     }
-    // The configuration the cube has when it is assembled: its occupied neighbours now.
-    const int k = faceCount(faceMasks_[chosen]);
-    SWARMBUILD_DEMAND(k >= 1 && k <= 3, "a removable cube has 1 to 3 occupied neighbours");
-    out.cost += rates.expectedTime(k);
-    dropCandidate(chosen);
-    states_[chosen] = CellState::kEmpty;
-    for (int d = 0; d < 6; ++d) {
-      faceMasks_[chosen + layout_.faceStride(d)] &= static_cast<uint8_t>(~(1u << (d ^ 1)));
-    }
-    removed_.push_back(chosen);
-    afterRemoval(chosen);
-    last = chosen;
-    lastK = k;
-    --remaining;
-    ++step;
-    ++out.steps;
-    ++removals_;
+    lane.steps = step + 1;
   }
-  if (remaining == 0) {
-    out.status = PlanStatus::kOk;
-    out.first = layout_.cell(last);
-    out.firstConfiguration = lastK;
-  }
-  if (recordOrder) {
-    out.order.reserve(removed_.size());
-    for (auto it = removed_.rbegin(); it != removed_.rend(); ++it) {
-      out.order.push_back(layout_.cell(*it));
-    }
-  }
-  restore();
-  return out;
+  return finish(lane, recordOrder);
 }
 
 }  // namespace swarmbuild

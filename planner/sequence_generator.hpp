@@ -7,7 +7,9 @@
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -34,19 +36,20 @@ struct SequenceSample {
 };
 
 /// Where every sample of one stage starts: the assembly state seen as a structure to take
-/// apart, with the assembled cubes fixed. Cheap to build (it refers to the state's grid and
-/// to its cached reachable space); the state must outlive it and stay unchanged meanwhile.
-/// Read-only, so one snapshot may be shared by generators on several threads.
+/// apart, with the assembled cubes fixed. Built once per stage in O(grid cells) (a copy of the
+/// state's stage-invariant cells with the fixed cubes' flags cleared); it refers to the state's
+/// grid, so the state must outlive it and stay unchanged meanwhile. Read-only, so one snapshot
+/// may be shared by generators on several threads.
 class StageSnapshot {
  public:
   explicit StageSnapshot(const AssemblyState& state);
 
   const GridLayout& layout() const { return *layout_; }
   const std::vector<CellState>& states() const { return *states_; }
-  /// 1 for empty cells a module from outside can reach with every remaining cube present.
-  const std::vector<uint8_t>& reachable() const { return *reachable_; }
-  /// occupiedFaceMask of every cell (AssemblyState::targetFaceMasks).
-  const std::vector<uint8_t>& faceMasks() const { return *faceMasks_; }
+  /// Every cell as the sampler starts with it (planner/sample_cell.hpp): remaining cubes
+  /// dormant, fixed cubes and the ground not, empty cells flagged unless reachable from outside
+  /// with every remaining cube present.
+  const std::vector<uint8_t>& cells() const { return cells_; }
   /// Remaining cubes that are accessible now: insertable and next to a reachable cell.
   const std::vector<int32_t>& accessible() const { return accessible_; }
   int32_t remaining() const { return remaining_; }
@@ -54,8 +57,7 @@ class StageSnapshot {
  private:
   const GridLayout* layout_;
   const std::vector<CellState>* states_;
-  const std::vector<uint8_t>* reachable_;
-  const std::vector<uint8_t>* faceMasks_;
+  std::vector<uint8_t> cells_;
   std::vector<int32_t> accessible_;
   int32_t remaining_ = 0;
 };
@@ -69,8 +71,15 @@ class StageSnapshot {
 /// is passed over without a search (removals never add connections). A run with no removable
 /// cube reports kStuck; it never spins. Owns its scratch state, sized to the grid, and a copy
 /// of the layout: one generator per thread, reusable across stages with reset().
+///
+/// sampleBatch() steps up to kLanes independent samples in turn, one removal each, each in a
+/// grid of its own, so that one core overlaps their latencies. Every sample's result depends
+/// only on its own generator of random numbers: a batch gives what sample() gives one by one.
 class SequenceGenerator {
  public:
+  /// Samples a batch steps together.
+  static constexpr int kLanes = 4;
+
   /// Ready for reset(); allocates for `layout`.
   explicit SequenceGenerator(const GridLayout& layout);
   /// Ready to sample from `snapshot` (which must outlive the samples).
@@ -78,12 +87,17 @@ class SequenceGenerator {
   SequenceGenerator(const SequenceGenerator&) = delete;
   SequenceGenerator& operator=(const SequenceGenerator&) = delete;
 
-  /// Starts sampling from `snapshot`: O(grid cells) copy, no allocation unless the layout
-  /// changed.
+  /// Starts sampling from `snapshot`: O(grid cells) copy per lane, no allocation unless the
+  /// layout changed or the stage has more cubes left than any before.
   void reset(const StageSnapshot& snapshot);
 
   /// One sample. Costs use `rates`; `recordOrder` keeps the whole assembly order.
   SequenceSample sample(Rng& rng, const AttachmentRates& rates, bool recordOrder = false);
+
+  /// rngs.size() <= kLanes samples at once: out[l] is drawn with rngs[l] and is what
+  /// sample(rngs[l], rates) would give. out.size() must equal rngs.size().
+  void sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
+                   std::span<SequenceSample> out);
 
   /// Removal steps taken by all samples so far (for benchmarks).
   uint64_t removals() const { return removals_; }
@@ -91,21 +105,43 @@ class SequenceGenerator {
   uint64_t searchedCells() const { return connectivity_.searchedCells(); }
 
  private:
-  void dropCandidate(int32_t i);
-  void afterRemoval(int32_t i);  // updates reachability and candidates around i
-  void restore();                // back to the snapshot
+  // An accessible remaining cube, and the step before which it is known not removable (it cuts
+  // off a part that is not gone yet).
+  struct Candidate {
+    int32_t cell;
+    int32_t retestAt;
+  };
+  // The fast sufficient test that a removal disconnects nothing, by table: for each face mask,
+  // the cell diagonals that join its neighbours pairwise and how many must be occupied.
+  struct Diagonals {
+    std::array<int32_t, 3> offset{};
+    int need = 0;
+  };
+  // One sample in progress: its own copy of the cells and its undo logs.
+  struct Lane {
+    std::vector<uint8_t> cells;         // sample_cell bytes, kept up to date
+    std::vector<Candidate> candidates;  // capacity: remaining + 8, for branch-free appends
+    std::vector<int32_t> removed;       // removal order; undo log (capacity: remaining)
+    std::vector<int32_t> opened;        // undo log: sealed cells opened
+    Rng* rng = nullptr;
+    int32_t size = 0;  // candidates
+    int32_t steps = 0;
+    double cost = 0;
+    int lastK = 0;
+    bool stuck = false;
+  };
+
+  void setLayout(const GridLayout& layout);
+  void start(Lane& lane, Rng& rng) const;
+  // One removal; false if no candidate is removable (stuck).
+  bool advance(Lane& lane, int32_t step, const std::array<double, 4>& expected);
+  void openSealed(Lane& lane, int32_t first);           // floods a cavity a removal opened
+  SequenceSample finish(Lane& lane, bool recordOrder);  // the result; back to the snapshot
 
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
-  std::vector<CellState> states_;
-  std::vector<uint8_t> reachable_;
-  std::vector<uint8_t> faceMasks_;  // occupiedFaceMask of every cell, kept up to date
-  std::vector<int32_t> candidates_;
-  std::vector<int32_t> candidatePos_;  // index in candidates_, or -1
-  std::vector<int32_t> retestAt_;      // step before which a cube is known not removable
-  std::vector<int32_t> delayed_;       // undo log: cubes with retestAt_ set
-  std::vector<int32_t> removed_;       // undo log: cubes removed this sample
-  std::vector<int32_t> opened_;        // undo log: cells made reachable this sample
+  std::array<Diagonals, 64> diagonals_{};
+  std::array<Lane, kLanes> lanes_;
   std::vector<int32_t> flood_;
   ConnectivityChecker connectivity_;
   uint64_t removals_ = 0;

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -14,6 +16,10 @@ namespace swarmbuild {
 /// can be indexed by it. Which worker runs which index varies, so a task must write its result
 /// to a slot of its own index for results to be deterministic. run() is not reentrant and
 /// must be called from one thread at a time.
+///
+/// Made for many short runs in a row (a planning stage every few hundred microseconds): indices
+/// are claimed with one atomic operation, and an idle worker spins for about a tenth of a
+/// millisecond before it sleeps, so that the next run does not wait for it to be woken.
 class WorkerPool {
  public:
   /// `threads` >= 1 counts the caller: threads - 1 workers are started.
@@ -28,18 +34,21 @@ class WorkerPool {
 
  private:
   void work(int worker);
-  void drain(int worker);
+  void drain(int worker, uint32_t generation);
 
   std::vector<std::thread> workers_;
+  // The run being handed out: its generation (high 32 bits) and next index (low 32 bits). A
+  // worker claims an index only while the generation is the one it was woken for.
+  std::atomic<uint64_t> ticket_{0};
+  std::atomic<uint32_t> generation_{0};
+  std::atomic<int> count_{0};
+  std::atomic<int> done_{0};  // indices finished in this run
+  std::atomic<const std::function<void(int, int)>*> task_{nullptr};
+  std::atomic<bool> stop_{false};
+  // Sleeping workers wait here.
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::condition_variable done_;
-  const std::function<void(int, int)>* task_ = nullptr;
-  int count_ = 0;
-  int next_ = 0;
-  int busy_ = 0;
-  unsigned generation_ = 0;
-  bool stop_ = false;
+  std::atomic<int> sleepers_{0};
 };
 
 }  // namespace swarmbuild

@@ -13,6 +13,8 @@
 
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace swarmbuild {
@@ -295,6 +297,58 @@ TEST(SequenceGeneratorTest, ReuseLeavesNoTrace) {
     SequenceGenerator fresh(b);
     Rng r1(j), r2(j);
     EXPECT_EQ(used.sample(r1, kUnit, true).order, fresh.sample(r2, kUnit, true).order);
+  }
+}
+
+TEST(SequenceGeneratorTest, BatchesGiveWhatSingleSamplesGive) {
+  // Lanes stepped together share nothing but the connectivity checker's scratch: each sample
+  // is what sample() gives with its own generator, for every batch size, on shapes with
+  // cavities (the vault, opened by removals), loops (the arch), a partial state and a dead one.
+  std::vector<std::pair<std::string, AssemblyState>> cases;
+  for (const char* name : {"vault", "arch", "shell"}) {
+    cases.emplace_back(name, AssemblyState(loadBuiltinShape(*findBuiltinShape(name))));
+  }
+  const AssemblyState& shell = cases.back().second;
+  const auto order = findCompletion(shell, 2, 1);
+  ASSERT_TRUE(order.has_value());
+  cases.emplace_back("shell half",
+                     AssemblyState(shell.target(), {order->begin(), order->begin() + 150}));
+  cases.emplace_back("dead row", AssemblyState(ShapeMap({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "row"),
+                                               {{0, 0, 0}, {2, 0, 0}}));
+  for (const auto& [name, state] : cases) {
+    const StageSnapshot snapshot(state);
+    SequenceGenerator single(snapshot), batched(snapshot);
+    for (int lanes = 1; lanes <= SequenceGenerator::kLanes; ++lanes) {
+      for (uint64_t round = 0; round < 3; ++round) {
+        std::vector<Rng> rngs;
+        std::vector<SequenceSample> expected;
+        for (int l = 0; l < lanes; ++l) {
+          const uint64_t seed = deriveSeed(round, static_cast<uint64_t>(10 * lanes + l));
+          rngs.emplace_back(seed);
+          Rng rng(seed);
+          expected.push_back(single.sample(rng, kUnit));
+        }
+        std::vector<SequenceSample> got(static_cast<std::size_t>(lanes));
+        batched.sampleBatch(rngs, kUnit, got);
+        for (int l = 0; l < lanes; ++l) {
+          const SequenceSample& e = expected[static_cast<std::size_t>(l)];
+          const SequenceSample& g = got[static_cast<std::size_t>(l)];
+          EXPECT_EQ(g.status, e.status) << name << " lanes " << lanes << " lane " << l;
+          EXPECT_EQ(g.steps, e.steps) << name << " lanes " << lanes << " lane " << l;
+          if (e.status != PlanStatus::kOk) continue;
+          EXPECT_EQ(g.first, e.first) << name << " lanes " << lanes << " lane " << l;
+          EXPECT_EQ(g.cost, e.cost) << name << " lanes " << lanes << " lane " << l;
+          EXPECT_EQ(g.firstConfiguration, e.firstConfiguration) << name;
+        }
+      }
+    }
+    if (name == "dead row") {
+      Rng rng(5);
+      EXPECT_EQ(batched.sample(rng, kUnit).status, PlanStatus::kStuck);
+    } else {
+      Rng rng(5);
+      EXPECT_EQ(batched.sample(rng, kUnit).status, PlanStatus::kOk) << name;
+    }
   }
 }
 
