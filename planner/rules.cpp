@@ -145,20 +145,19 @@ ConnectivityChecker::ConnectivityChecker(const GridLayout& layout)
 bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
                                                 int32_t* cutRemaining) {
   const StateView view{layout_, s};
-  return keepsConnected(view, i, static_cast<uint8_t>(view.mask(i)), cutRemaining);
+  if (locallySafe(*layout_, view, i, static_cast<uint8_t>(view.mask(i)))) return true;
+  return keepsConnected(view, i, cutRemaining);
 }
 
 bool ConnectivityChecker::removalKeepsConnected(const SampleCells& cells, int32_t i,
                                                 int32_t* cutRemaining) {
-  const PackedView view{cells.cells, cells.base};
-  return keepsConnected(view, i, static_cast<uint8_t>(view.mask(i)), cutRemaining);
+  // The sampler has tried the diagonals already; the 3x3x3 test rarely succeeds where they
+  // fail, and the search below finds local connections within a few cells anyway.
+  return keepsConnected(PackedView{cells.cells, cells.base}, i, cutRemaining);
 }
 
 template <class View>
-bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, uint8_t faceMask,
-                                         int32_t* cutRemaining) {
-  if (locallySafe(*layout_, view, i, faceMask)) return true;
-
+bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* cutRemaining) {
   // Sources: the cube neighbours of i. The ground is one more part that every cube at z == 0
   // touches; it never needs searching, it is only met.
   if (++epoch_ == kMaxEpoch) {  // wrapped: clear the marks once every 2^29 searches

@@ -55,7 +55,8 @@ class ConnectivityChecker {
   /// are gone (removals never add connections), so i cannot become removable sooner.
   bool removalKeepsConnected(const CellState* s, int32_t i, int32_t* cutRemaining = nullptr);
   /// The same over the sampler's packed cells (planner/sample_cell.hpp) on top of the stage's
-  /// states: a cell is occupied by its kOccupied bit, and then is what `base` says.
+  /// states: a cell is occupied by its kOccupied bit, and then is what `base` says. Skips the
+  /// local test: the caller has tried the cheap case.
   bool removalKeepsConnected(const SampleCells& cells, int32_t i, int32_t* cutRemaining);
 
   /// Cells expanded by global searches so far (a cost counter for benchmarks).
@@ -63,7 +64,7 @@ class ConnectivityChecker {
 
  private:
   template <class View>
-  bool keepsConnected(const View& view, int32_t i, uint8_t faceMask, int32_t* cutRemaining);
+  bool keepsConnected(const View& view, int32_t i, int32_t* cutRemaining);
 
   const GridLayout* layout_;
   std::vector<uint32_t> mark_;  // epoch_ * 8 + the source that reached the cell first

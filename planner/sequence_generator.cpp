@@ -160,11 +160,11 @@ inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
     const unsigned t = sample_cell::kNeighbourTable.entry[d][cells[n]];
     cells[n] = static_cast<uint8_t>(t);
     candidates[size] = {n, 0};
-    size += static_cast<int32_t>((t >> 8) & 1u);
+    size += static_cast<int32_t>(t >> 15);
     sealed |= t;
   }
   lane.size = size;
-  if ((sealed & 0x200u) != 0) [[unlikely]] {
+  if ((sealed & sample_cell::kOpensCavity) != 0) [[unlikely]] {
     for (int32_t d : face) {
       if (sample_cell::isSealed(cells[chosen + d])) openSealed(lane, chosen + d);
     }
