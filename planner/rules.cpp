@@ -36,8 +36,8 @@ bool isInsertable(const GridLayout& layout, const CellState* s, int32_t i) {
 
 namespace {
 
-constexpr uint32_t kMaxEpoch = 1u << 29;
-constexpr int kBlocked = 7;  // owner of the cell being removed
+constexpr uint32_t kMaxEpoch = 1u << 13;  // marks are 16 bits: epoch * 8 + owner
+constexpr int kBlocked = 7;               // owner of the cell being removed
 
 // Positions in the 3x3x3 neighbourhood are p = (dx+1) + 3 (dy+1) + 9 (dz+1); 13 is the centre.
 constexpr int kCentre = 13;
@@ -76,6 +76,7 @@ struct StateView {
   const CellState* s;
   CellState kind(int32_t i) const { return s[i]; }
   uint32_t occupied(int32_t i) const { return isOccupied(s[i]) ? 1u : 0u; }
+  CellState occupant(int32_t i) const { return s[i]; }
   unsigned mask(int32_t i) const { return occupiedFaceMask(*layout, s, i); }
 };
 
@@ -87,6 +88,8 @@ struct PackedView {
     return (cells[i] & sample_cell::kOccupied) != 0 ? base[i] : CellState::kEmpty;
   }
   uint32_t occupied(int32_t i) const { return cells[i] >> 7; }
+  // What fills a cell known to be occupied.
+  CellState occupant(int32_t i) const { return base[i]; }
   unsigned mask(int32_t i) const { return cells[i] & sample_cell::kMask; }
 };
 
@@ -146,33 +149,41 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
                                                 int32_t* cutRemaining) {
   const StateView view{layout_, s};
   if (locallySafe(*layout_, view, i, static_cast<uint8_t>(view.mask(i)))) return true;
-  return keepsConnected(view, i, cutRemaining);
+  return keepsConnected(view, i, cutRemaining, nullptr);
 }
 
 bool ConnectivityChecker::removalKeepsConnected(const SampleCells& cells, int32_t i,
-                                                int32_t* cutRemaining) {
+                                                int32_t* cutRemaining,
+                                                std::vector<int32_t>* cutCells) {
   // The sampler has tried the diagonals already; the 3x3x3 test rarely succeeds where they
   // fail, and the search below finds local connections within a few cells anyway.
-  return keepsConnected(PackedView{cells.cells, cells.base}, i, cutRemaining);
+  return keepsConnected(PackedView{cells.cells, cells.base}, i, cutRemaining, cutCells);
 }
 
 template <class View>
-bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* cutRemaining) {
+bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* cutRemaining,
+                                         std::vector<int32_t>* cutCells) {
   // Sources: the cube neighbours of i. The ground is one more part that every cube at z == 0
   // touches; it never needs searching, it is only met.
-  if (++epoch_ == kMaxEpoch) {  // wrapped: clear the marks once every 2^29 searches
+  if (++epoch_ == kMaxEpoch) {  // wrapped: clear the marks once every 2^13 searches
     std::fill(mark_.begin(), mark_.end(), 0);
     epoch_ = 1;
   }
-  const uint32_t visited = epoch_ << 3;  // marks of this search: visited | owner
-  mark_[i] = visited | kBlocked;         // the removed cube blocks every path
+  const auto visited = static_cast<uint16_t>(epoch_ << 3);  // this search's marks: | owner
+  mark_[i] = static_cast<uint16_t>(visited | kBlocked);     // the removed cube blocks paths
+  // One queue a source, in buffers kept across searches: tail[src] cells in queue_[src],
+  // head[src] of them expanded. A buffer grows when full.
+  std::array<int32_t*, 6> queue{};
+  std::array<std::size_t, 6> head{}, tail{};
   int sources = 0;
   for (int32_t d : layout_->faceStrides()) {
     const int32_t n = i + d;
     if (!isCube(view.kind(n))) continue;
-    queue_[sources].clear();
-    queue_[sources].push_back(n);
-    mark_[n] = visited | static_cast<uint32_t>(sources);
+    if (queue_[sources].size() < 64) queue_[sources].resize(64);
+    queue[sources] = queue_[sources].data();
+    queue[sources][0] = n;
+    tail[sources] = 1;
+    mark_[n] = static_cast<uint16_t>(visited | sources);
     ++sources;
   }
   const bool onGround = view.kind(i + layout_->faceStride(5)) == CellState::kGround;
@@ -202,42 +213,41 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
     return true;
   };
 
-  std::array<std::size_t, 6> head = {0, 0, 0, 0, 0, 0};
-  std::array<int32_t, 6> fixedSeen = {0, 0, 0, 0, 0, 0};
-  for (int src = 0; src < sources; ++src) {
-    fixedSeen[src] = view.kind(queue_[src][0]) == CellState::kFixed ? 1 : 0;
-  }
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
   // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case). The
   // joined and exhausted tests run only when a merge or an empty queue can change them.
+  const std::array<int32_t, 6> face = layout_->faceStrides();
   bool merged = true;
   while (true) {
     if (merged && joined()) return true;
     merged = false;
     bool drained = false;
     for (int src = 0; src < sources; ++src) {
-      if (head[src] == queue_[src].size()) continue;
-      const int32_t c = queue_[src][head[src]++];
+      const auto s = static_cast<std::size_t>(src);
+      if (head[s] == tail[s]) continue;
+      const int32_t c = queue[s][head[s]++];
       ++searched_;
       // Only the occupied faces: with the masks at hand, empty neighbours cost nothing.
       for (unsigned bits = view.mask(c); bits != 0; bits &= bits - 1) {
-        const int32_t n = c + layout_->faceStride(__builtin_ctz(bits));
-        const CellState st = view.kind(n);
-        if (st == CellState::kGround) {
+        const int32_t n = c + face[static_cast<std::size_t>(__builtin_ctz(bits))];
+        if (view.occupant(n) == CellState::kGround) {  // a mask bit: ground or a cube
           merged |= unite(src, kGround);
-        } else if (isCube(st)) {
-          const uint32_t mark = mark_[n];
-          if ((mark & ~7u) != visited) {
-            mark_[n] = visited | static_cast<uint32_t>(src);
-            queue_[src].push_back(n);
-            fixedSeen[src] += st == CellState::kFixed ? 1 : 0;
-          } else if (const int owner = static_cast<int>(mark & 7u);
-                     owner != src && owner != kBlocked) {
-            merged |= unite(src, owner);
+          continue;
+        }
+        const unsigned mark = mark_[n];
+        if ((mark & ~7u) != visited) {
+          mark_[n] = static_cast<uint16_t>(visited | src);
+          if (tail[s] == queue_[s].size()) [[unlikely]] {
+            queue_[s].resize(2 * tail[s]);
+            queue[s] = queue_[s].data();
           }
+          queue[s][tail[s]++] = n;
+        } else if (const int owner = static_cast<int>(mark & 7u);
+                   owner != src && owner != kBlocked) {
+          merged |= unite(src, owner);
         }
       }
-      drained |= head[src] == queue_[src].size();
+      drained |= head[s] == tail[s];
     }
     if (!drained) continue;
     if (merged && joined()) return true;
@@ -248,23 +258,35 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
       if (root == find(kGround)) continue;
       bool alive = false;
       for (int other = 0; other < sources; ++other) {
-        if (find(other) == root && head[other] < queue_[other].size()) alive = true;
+        if (find(other) == root &&
+            head[static_cast<std::size_t>(other)] < tail[static_cast<std::size_t>(other)]) {
+          alive = true;
+        }
       }
-      if (!alive) {
-        if (cutRemaining) {
-          // The cut-off part: every cell its searches visited. Its remaining cubes must all go
-          // before i can be removed; with a fixed cube in it, never.
-          int64_t cubes = 0, fixed = 0;
+      if (alive) continue;
+      if (cutRemaining) {
+        // The cut-off part: every cell its searches visited. Its remaining cubes must all go
+        // before i can be removed; with a fixed cube in it, never.
+        int64_t cubes = 0;
+        bool fixed = false;
+        for (int other = 0; other < sources; ++other) {
+          if (find(other) != root) continue;
+          const auto o = static_cast<std::size_t>(other);
+          cubes += static_cast<int64_t>(tail[o]);
+          for (std::size_t k = 0; k < tail[o]; ++k) {
+            fixed |= view.occupant(queue[o][k]) == CellState::kFixed;
+          }
+        }
+        *cutRemaining = fixed ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
+        if (cutCells && !fixed) {
           for (int other = 0; other < sources; ++other) {
             if (find(other) != root) continue;
-            cubes += static_cast<int64_t>(queue_[other].size());
-            fixed += fixedSeen[other];
+            const auto o = static_cast<std::size_t>(other);
+            cutCells->insert(cutCells->end(), queue[o], queue[o] + tail[o]);
           }
-          *cutRemaining =
-              fixed > 0 ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
         }
-        return false;
       }
+      return false;
     }
   }
 }

@@ -56,18 +56,21 @@ class ConnectivityChecker {
   bool removalKeepsConnected(const CellState* s, int32_t i, int32_t* cutRemaining = nullptr);
   /// The same over the sampler's packed cells (planner/sample_cell.hpp) on top of the stage's
   /// states: a cell is occupied by its kOccupied bit, and then is what `base` says. Skips the
-  /// local test: the caller has tried the cheap case.
-  bool removalKeepsConnected(const SampleCells& cells, int32_t i, int32_t* cutRemaining);
+  /// local test: the caller has tried the cheap case. When false and the cut-off part holds no
+  /// fixed cube, its cubes are appended to `cutCells` (if given).
+  bool removalKeepsConnected(const SampleCells& cells, int32_t i, int32_t* cutRemaining,
+                             std::vector<int32_t>* cutCells = nullptr);
 
   /// Cells expanded by global searches so far (a cost counter for benchmarks).
   uint64_t searchedCells() const { return searched_; }
 
  private:
   template <class View>
-  bool keepsConnected(const View& view, int32_t i, int32_t* cutRemaining);
+  bool keepsConnected(const View& view, int32_t i, int32_t* cutRemaining,
+                      std::vector<int32_t>* cutCells);
 
   const GridLayout* layout_;
-  std::vector<uint32_t> mark_;  // epoch_ * 8 + the source that reached the cell first
+  std::vector<uint16_t> mark_;  // epoch_ * 8 + the source that reached the cell first
   std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour
   uint32_t epoch_ = 0;
   uint64_t searched_ = 0;

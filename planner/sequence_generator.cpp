@@ -57,8 +57,12 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   // The checker keeps pointing at layout_, which is reassigned in place; only its buffers
   // need resizing.
   layout_ = layout;
-  for (Lane& lane : lanes_) lane.cells.assign(layout_.size(), 0);
+  for (Lane& lane : lanes_) {
+    lane.cells.assign(layout_.size(), 0);
+    lane.cutOf.assign(layout_.size(), CutPart{});
+  }
   connectivity_ = ConnectivityChecker(layout_);
+  wide_ = WideLocalTest(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (unsigned mask = 0; mask < 64; ++mask) {
     Diagonals& t = diagonals_[mask];
@@ -100,14 +104,15 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) const {
   lane.cost = 0;
   lane.lastK = 0;
   lane.stuck = false;
+  lane.cutPool.clear();
   for (int32_t i : snapshot_->accessible()) {
     lane.cells[i] &= static_cast<uint8_t>(~sample_cell::kFlag);
-    lane.candidates[static_cast<std::size_t>(lane.size++)] = {i, 0};
+    lane.candidates[static_cast<std::size_t>(lane.size++)] = Candidate::of(i);
   }
 }
 
-inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
-                                       const std::array<double, 4>& expected) {
+__attribute__((always_inline)) inline bool SequenceGenerator::advance(
+    Lane& lane, int32_t step, const std::array<double, 4>& expected) {
   uint8_t* cells = lane.cells.data();
   Candidate* candidates = lane.candidates.data();
   Rng& rng = *lane.rng;
@@ -119,21 +124,53 @@ inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
   std::size_t at = 0;
   while (untested > 0) {
     const std::size_t j = rng.uniformBelow(untested);
-    const int32_t c = candidates[j].cell;
-    if (candidates[j].retestAt <= step) {
-      const Diagonals& t = diagonals_[cells[c] & sample_cell::kMask];
-      const int joins = (cells[c + t.offset[0]] >> 7) + (cells[c + t.offset[1]] >> 7) +
-                        (cells[c + t.offset[2]] >> 7);
-      int32_t cut = 0;
-      if (joins >= t.need || connectivity_.removalKeepsConnected(
-                                 SampleCells{cells, snapshot_->states().data()}, c, &cut)) {
-        chosen = c;
-        at = j;
-        break;
+    const int32_t c = candidates[j].cell();
+    if (candidates[j].retestAt() <= step) {
+      // Rejected before, for cutting off a part: still not removable while a cube of it is
+      // left, and not for as many steps as there are.
+      const int32_t left = candidates[j].retestAt() != 0 ? cubesLeftInCut(lane, c) : 0;
+      if (left > 0) [[unlikely]] {
+        candidates[j].setRetestAt(step + left);
+      } else {
+        const Diagonals& t = diagonals_[cells[c] & sample_cell::kMask];
+        const int joins = (cells[c + t.offset[0]] >> 7) + (cells[c + t.offset[1]] >> 7) +
+                          (cells[c + t.offset[2]] >> 7);
+        if (joins >= t.need) {
+          chosen = c;
+          at = j;
+          break;
+        }
+        // The 5x5x5 box next, then a search.
+        int32_t cut = 0;
+        const auto begin = static_cast<int32_t>(lane.cutPool.size());
+        const WideLocalTest::Verdict local =
+            wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
+        if (local == WideLocalTest::Verdict::kJoined) {
+          chosen = c;
+          at = j;
+          break;
+        }
+        const SampleCells packed{cells, snapshot_->states().data()};
+        if (local == WideLocalTest::Verdict::kCut) {
+          cut = static_cast<int32_t>(lane.cutPool.size()) - begin;
+          for (std::size_t k = static_cast<std::size_t>(begin); k < lane.cutPool.size(); ++k) {
+            if (packed.base[lane.cutPool[k]] == CellState::kFixed) {
+              cut = std::numeric_limits<int32_t>::max();  // never removable again
+              lane.cutPool.resize(static_cast<std::size_t>(begin));
+              break;
+            }
+          }
+        } else if (connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
+          chosen = c;
+          at = j;
+          break;
+        }
+        lane.cutOf[static_cast<std::size_t>(c)] = {
+            begin, static_cast<int32_t>(lane.cutPool.size()) - begin};
+        candidates[j].setRetestAt(cut > std::numeric_limits<int32_t>::max() - step
+                                      ? std::numeric_limits<int32_t>::max()
+                                      : step + cut);
       }
-      candidates[j].retestAt = cut > std::numeric_limits<int32_t>::max() - step
-                                   ? std::numeric_limits<int32_t>::max()
-                                   : step + cut;
     }
     --untested;
     std::swap(candidates[j], candidates[untested]);
@@ -145,7 +182,7 @@ inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
   SWARMBUILD_DEMAND(k >= 1 && k <= 3, "a removable cube has 1 to 3 occupied neighbours");
   lane.cost += expected[static_cast<std::size_t>(k)];
   lane.lastK = k;
-  int32_t size = lane.size - 1;
+  auto size = static_cast<std::size_t>(lane.size - 1);
   candidates[at] = candidates[size];
   cells[chosen] = mask;  // empty and reachable: it was accessible
   lane.removed[static_cast<std::size_t>(step)] = chosen;
@@ -159,17 +196,30 @@ inline bool SequenceGenerator::advance(Lane& lane, int32_t step,
     const int32_t n = chosen + face[static_cast<std::size_t>(d)];
     const unsigned t = sample_cell::kNeighbourTable.entry[d][cells[n]];
     cells[n] = static_cast<uint8_t>(t);
-    candidates[size] = {n, 0};
-    size += static_cast<int32_t>(t >> 15);
+    candidates[size] = Candidate::of(n);
+    size += t >> 15;
     sealed |= t;
   }
-  lane.size = size;
+  lane.size = static_cast<int32_t>(size);
   if ((sealed & sample_cell::kOpensCavity) != 0) [[unlikely]] {
     for (int32_t d : face) {
       if (sample_cell::isSealed(cells[chosen + d])) openSealed(lane, chosen + d);
     }
   }
   return true;
+}
+
+int32_t SequenceGenerator::cubesLeftInCut(Lane& lane, int32_t candidate) {
+  // Keeps the cubes still there, so that the next count reads only those.
+  CutPart& part = lane.cutOf[static_cast<std::size_t>(candidate)];
+  int32_t* cubes = lane.cutPool.data() + part.begin;
+  int32_t left = 0;
+  for (int32_t k = 0; k < part.size; ++k) {
+    cubes[left] = cubes[k];
+    left += lane.cells[static_cast<std::size_t>(cubes[k])] >> 7;
+  }
+  part.size = left;
+  return left;
 }
 
 void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
@@ -187,7 +237,7 @@ void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
       const uint8_t b = cells[n];
       if (sample_cell::isDormant(b) && sample_cell::isInsertable(b)) {
         cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
-        lane.candidates[static_cast<std::size_t>(lane.size++)] = {n, 0};
+        lane.candidates[static_cast<std::size_t>(lane.size++)] = Candidate::of(n);
       } else if (sample_cell::isSealed(b)) {
         cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
         lane.opened.push_back(n);
@@ -212,7 +262,7 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
     out.status = PlanStatus::kStuck;
     // The candidates left by a stuck sample go back too.
     for (int32_t c = 0; c < lane.size; ++c) {
-      const int32_t i = lane.candidates[static_cast<std::size_t>(c)].cell;
+      const int32_t i = lane.candidates[static_cast<std::size_t>(c)].cell();
       lane.cells[i] = snap[i];
     }
   }

@@ -6,6 +6,7 @@
 #include "planner/lattice_grid.hpp"
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
+#include "planner/wide_local_test.hpp"
 
 #include <array>
 #include <cstdint>
@@ -67,8 +68,9 @@ class StageSnapshot {
 /// of the paper's rejection loop: it draws among the accessible cubes and redraws, without
 /// replacement, when the draw would disconnect the structure. Accessible cubes are kept
 /// incrementally (only the neighbours of a removed cube and of newly reachable cells change).
-/// A cube found to cut off a part of c cubes is known not removable for the next c steps and
-/// is passed over without a search (removals never add connections). A run with no removable
+/// A cube found to cut off a part A is not removable while a cube of A is left (removals never
+/// add connections): it is passed over without a search for as many steps as A has cubes left,
+/// then A is counted again, and only once A is gone is it searched again. A run with no removable
 /// cube reports kStuck; it never spins. Owns its scratch state, sized to the grid, and a copy
 /// of the layout: one generator per thread, reusable across stages with reset().
 ///
@@ -108,8 +110,15 @@ class SequenceGenerator {
   // An accessible remaining cube, and the step before which it is known not removable (it cuts
   // off a part that is not gone yet).
   struct Candidate {
-    int32_t cell;
-    int32_t retestAt;
+    // One word, so that an append is one store: the cell in the low half, the step in the
+    // high half (0 for a cube never rejected).
+    uint64_t bits;
+    static Candidate of(int32_t cell) { return {static_cast<uint32_t>(cell)}; }
+    int32_t cell() const { return static_cast<int32_t>(static_cast<uint32_t>(bits)); }
+    int32_t retestAt() const { return static_cast<int32_t>(bits >> 32); }
+    void setRetestAt(int32_t step) {
+      bits = static_cast<uint32_t>(bits) | static_cast<uint64_t>(static_cast<uint32_t>(step)) << 32;
+    }
   };
   // The fast sufficient test that a removal disconnects nothing, by table: for each face mask,
   // the cell diagonals that join its neighbours pairwise and how many must be occupied.
@@ -117,12 +126,20 @@ class SequenceGenerator {
     std::array<int32_t, 3> offset{};
     int need = 0;
   };
+  // The part a rejected candidate would cut off: cubes [begin, begin + size) of the lane's
+  // cut pool, those of them still there.
+  struct CutPart {
+    int32_t begin = 0;
+    int32_t size = 0;
+  };
   // One sample in progress: its own copy of the cells and its undo logs.
   struct Lane {
     std::vector<uint8_t> cells;         // sample_cell bytes, kept up to date
     std::vector<Candidate> candidates;  // capacity: remaining + 8, for branch-free appends
     std::vector<int32_t> removed;       // removal order; undo log (capacity: remaining)
     std::vector<int32_t> opened;        // undo log: sealed cells opened
+    std::vector<CutPart> cutOf;         // by cell, for candidates rejected in this sample
+    std::vector<int32_t> cutPool;
     Rng* rng = nullptr;
     int32_t size = 0;  // candidates
     int32_t steps = 0;
@@ -135,12 +152,14 @@ class SequenceGenerator {
   void start(Lane& lane, Rng& rng) const;
   // One removal; false if no candidate is removable (stuck).
   bool advance(Lane& lane, int32_t step, const std::array<double, 4>& expected);
-  void openSealed(Lane& lane, int32_t first);           // floods a cavity a removal opened
-  SequenceSample finish(Lane& lane, bool recordOrder);  // the result; back to the snapshot
+  void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
+  int32_t cubesLeftInCut(Lane& lane, int32_t candidate);  // of the part it would cut off
+  SequenceSample finish(Lane& lane, bool recordOrder);    // the result; back to the snapshot
 
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
   std::array<Diagonals, 64> diagonals_{};
+  WideLocalTest wide_;
   std::array<Lane, kLanes> lanes_;
   std::vector<int32_t> flood_;
   ConnectivityChecker connectivity_;

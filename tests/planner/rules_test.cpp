@@ -2,12 +2,15 @@
 // reference oracle on random shapes.
 #include "planner/rules.hpp"
 
+#include "maps/shape_io.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/wide_local_test.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 
 #include <gtest/gtest.h>
 
+#include <set>
 #include <vector>
 
 namespace swarmbuild {
@@ -134,6 +137,59 @@ TEST(RulesTest, AgreesWithReferenceOnRandomShapes) {
     }
   }
   EXPECT_GT(globalSearches, 50) << "the random shapes must exercise the global search";
+}
+
+TEST(WideLocalTest, AgreesWithTheExactSearch) {
+  // On random shapes (cubes next to the grid's edges, loops, parts hanging on one cube) and on
+  // tunnelled built-in shapes: "joined" only where the removal is safe, "cut" only where it
+  // is not, with the cut cells a set of cubes that all lie in the part the removal cuts off.
+  Rng rng(11);
+  std::vector<AssemblyState> states;
+  for (int trial = 0; trial < 60; ++trial) {
+    states.emplace_back(test_support::randomShape(rng, 10 + trial * 3, 3 + trial % 6, "random"));
+  }
+  // Thin towers: the box is clipped to the grid, and the ground layer lies inside it.
+  states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, "tower"));
+  states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}}, "arch of four"));
+  states.emplace_back(loadShape("sponge:2"));
+  states.emplace_back(loadShape("arch"));
+  int joined = 0, cut = 0, unknown = 0;
+  for (const AssemblyState& state : states) {
+    const GridLayout& layout = state.layout();
+    const WideLocalTest dut(layout);
+    ConnectivityChecker exact(layout);
+    const std::vector<uint8_t>& cells = state.targetCells();
+    for (const Cell& c : state.target().cells()) {
+      const int32_t i = layout.index(c);
+      std::vector<int32_t> part;
+      const WideLocalTest::Verdict verdict = dut.test(cells.data(), i, cells[i] & 0x3F, &part);
+      const bool safe = exact.removalKeepsConnected(state.states().data(), i);
+      if (verdict == WideLocalTest::Verdict::kJoined) {
+        ++joined;
+        EXPECT_TRUE(safe) << toString(c) << " in " << state.target().source();
+      } else if (verdict == WideLocalTest::Verdict::kCut) {
+        ++cut;
+        EXPECT_FALSE(safe) << toString(c) << " in " << state.target().source();
+        // The part is closed: its cells are cubes whose occupied neighbours are in it or c.
+        ASSERT_FALSE(part.empty());
+        std::set<int32_t> inPart(part.begin(), part.end());
+        for (int32_t p : part) {
+          EXPECT_TRUE(isCube(state.states()[p]));
+          for (int32_t d : layout.faceStrides()) {
+            const int32_t n = p + d;
+            if (n == i || !isOccupied(state.states()[n])) continue;
+            EXPECT_TRUE(inPart.count(n) == 1) << "the part of " << toString(c) << " is open";
+          }
+        }
+      } else {
+        ++unknown;
+      }
+    }
+  }
+  // The shapes must exercise every verdict.
+  EXPECT_GT(joined, 100);
+  EXPECT_GT(cut, 50);
+  EXPECT_GT(unknown, 20);
 }
 
 }  // namespace

@@ -1,0 +1,141 @@
+#include "planner/wide_local_test.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace swarmbuild {
+namespace {
+
+__extension__ using Bits = unsigned __int128;
+
+// Bit of box cell (dx, dy, dz), each in [-2, 2].
+constexpr int bit(int dx, int dy, int dz) { return (dx + 2) + 5 * (dy + 2) + 25 * (dz + 2); }
+
+struct Masks {
+  Bits notAt[6];  // cells that may move in direction d (kFaceOffsets order) without leaving
+  Bits shell;     // cells on the box's faces
+  Bits layer[5];  // cells of each dz + 2
+};
+
+constexpr Masks makeMasks() {
+  Masks m{};
+  for (int dz = -2; dz <= 2; ++dz) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const Bits b = static_cast<Bits>(1) << bit(dx, dy, dz);
+        if (dx == -2 || dx == 2 || dy == -2 || dy == 2 || dz == -2 || dz == 2) m.shell |= b;
+        m.layer[dz + 2] |= b;
+        if (dx < 2) m.notAt[0] |= b;
+        if (dx > -2) m.notAt[1] |= b;
+        if (dy < 2) m.notAt[2] |= b;
+        if (dy > -2) m.notAt[3] |= b;
+        if (dz < 2) m.notAt[4] |= b;
+        if (dz > -2) m.notAt[5] |= b;
+      }
+    }
+  }
+  return m;
+}
+
+constexpr Masks kMasks = makeMasks();
+
+// The five cells of a row as five bits: the occupied bit (bit 7) of bytes 0-4 of `w`, gathered
+// by one multiplication (every product bit lands on its own position: no carries).
+inline unsigned rowBits(uint64_t w) {
+  return static_cast<unsigned>(((w & 0x8080808080ULL) * 0x0002040810204081ULL) >> 56) & 0x1Fu;
+}
+
+}  // namespace
+
+WideLocalTest::WideLocalTest(const GridLayout& layout) : size_(layout.size()) {
+  for (int dz = -2; dz <= 2; ++dz) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      rowStart_[static_cast<std::size_t>((dy + 2) + 5 * (dz + 2))] = layout.stride(-2, dy, dz);
+    }
+  }
+  for (int d = 0; d < 6; ++d) {
+    const Cell o = kFaceOffsets[static_cast<std::size_t>(d)];
+    sourceBit_[static_cast<std::size_t>(d)] = bit(o.x, o.y, o.z);
+  }
+  for (int b = 0; b < 125; ++b) {
+    offset_[static_cast<std::size_t>(b)] = layout.stride(b % 5 - 2, b / 5 % 5 - 2, b / 25 - 2);
+  }
+  // How many cells the grid has beyond each cell on each side, capped at 3 (meaning "more than
+  // the box needs"): -x, +x, -y, +y, -z, +z in two bits each.
+  room_.assign(static_cast<std::size_t>(size_), 0);
+  const Cell lo = layout.cell(0), hi = layout.cell(size_ - 1);
+  for (int32_t i = 0; i < size_; ++i) {
+    const Cell c = layout.cell(i);
+    const int sides[6] = {c.x - lo.x, hi.x - c.x, c.y - lo.y, hi.y - c.y, c.z - lo.z, hi.z - c.z};
+    unsigned room = 0;
+    for (int s = 0; s < 6; ++s) room |= static_cast<unsigned>(std::min(sides[s], 3)) << (2 * s);
+    room_[static_cast<std::size_t>(i)] = static_cast<uint16_t>(room);
+  }
+}
+
+WideLocalTest::Verdict WideLocalTest::test(const uint8_t* cells, int32_t i, unsigned faceMask,
+                                           std::vector<int32_t>* cut) const {
+  const unsigned room = room_[static_cast<std::size_t>(i)];
+  auto side = [&](int s) { return std::min(static_cast<int>(room >> (2 * s) & 3u), 2); };
+  const int xlo = side(0), xhi = side(1), ylo = side(2), yhi = side(3), zlo = side(4),
+            zhi = side(5);
+  const int below = static_cast<int>(room >> 8 & 3u);  // layers down to the ground, 3: more
+  // Columns dx in [-xlo, xhi] of every row are in the grid.
+  const unsigned columns = (0x1Fu >> (2 - xlo) << (2 - xlo)) & (0x1Fu >> (2 - xhi));
+  Bits occupied = 0;
+  for (int dz = -zlo; dz <= zhi; ++dz) {
+    for (int dy = -ylo; dy <= yhi; ++dy) {
+      const int r = (dy + 2) + 5 * (dz + 2);
+      const int32_t start = i + rowStart_[static_cast<std::size_t>(r)];
+      uint64_t w = 0;
+      if (start >= 0 && start + 8 <= size_) {
+        std::memcpy(&w, cells + start, 8);
+      } else {
+        for (int k = 0; k < 5; ++k) {
+          if (start + k >= 0 && start + k < size_) {
+            w |= static_cast<uint64_t>(cells[start + k]) << (8 * k);
+          }
+        }
+      }
+      occupied |= static_cast<Bits>(rowBits(w) & columns) << (5 * r);
+    }
+  }
+  occupied &= ~(static_cast<Bits>(1) << bit(0, 0, 0));
+  Bits targets = 0;
+  for (unsigned bits = faceMask; bits != 0; bits &= bits - 1) {
+    targets |= static_cast<Bits>(1) << sourceBit_[static_cast<std::size_t>(__builtin_ctz(bits))];
+  }
+  // The grid's bottom layer is the ground: a flood that meets it is not cut off.
+  const Bits ground = below <= 2 ? kMasks.layer[2 - below] : 0;
+  // Each source's part, flooded whole within the box: joined when one part holds every
+  // source or every part meets the ground (which is one piece); cut off when a part stays off
+  // the box's shell and off the ground.
+  bool allGrounded = true;
+  for (Bits pending = targets; pending != 0;) {
+    Bits reached = pending & (~pending + 1);
+    for (;;) {
+      const Bits grown =
+          (reached | (reached & kMasks.notAt[0]) << 1 | (reached & kMasks.notAt[1]) >> 1 |
+           (reached & kMasks.notAt[2]) << 5 | (reached & kMasks.notAt[3]) >> 5 |
+           (reached & kMasks.notAt[4]) << 25 | (reached & kMasks.notAt[5]) >> 25) &
+          occupied;
+      if ((grown & targets) == targets) return Verdict::kJoined;
+      if (grown == reached) break;
+      reached = grown;
+    }
+    if ((reached & (kMasks.shell | ground)) == 0) {
+      for (Bits b = reached; b != 0; b &= b - 1) {
+        const auto low = static_cast<uint64_t>(b);
+        const int k =
+            low != 0 ? __builtin_ctzll(low) : 64 + __builtin_ctzll(static_cast<uint64_t>(b >> 64));
+        cut->push_back(i + offset_[static_cast<std::size_t>(k)]);
+      }
+      return Verdict::kCut;
+    }
+    allGrounded &= (reached & ground) != 0;
+    pending &= ~reached;
+  }
+  return allGrounded ? Verdict::kJoined : Verdict::kUnknown;
+}
+
+}  // namespace swarmbuild
