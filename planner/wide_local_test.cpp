@@ -82,22 +82,28 @@ WideLocalTest::Verdict WideLocalTest::test(const uint8_t* cells, int32_t i, unsi
   const int below = static_cast<int>(room >> 8 & 3u);  // layers down to the ground, 3: more
   // Columns dx in [-xlo, xhi] of every row are in the grid.
   const unsigned columns = (0x1Fu >> (2 - xlo) << (2 - xlo)) & (0x1Fu >> (2 - xhi));
-  Bits occupied = 0;
-  for (int dz = -zlo; dz <= zhi; ++dz) {
-    for (int dy = -ylo; dy <= yhi; ++dy) {
-      const int r = (dy + 2) + 5 * (dz + 2);
-      const int32_t start = i + rowStart_[static_cast<std::size_t>(r)];
-      uint64_t w = 0;
-      if (start >= 0 && start + 8 <= size_) {
-        std::memcpy(&w, cells + start, 8);
-      } else {
-        for (int k = 0; k < 5; ++k) {
-          if (start + k >= 0 && start + k < size_) {
-            w |= static_cast<uint64_t>(cells[start + k]) << (8 * k);
-          }
+  auto load = [&](int r) {
+    const int32_t start = i + rowStart_[static_cast<std::size_t>(r)];
+    uint64_t w = 0;
+    if (start >= 0 && start + 8 <= size_) [[likely]] {
+      std::memcpy(&w, cells + start, 8);
+    } else {
+      for (int k = 0; k < 5; ++k) {
+        if (start + k >= 0 && start + k < size_) {
+          w |= static_cast<uint64_t>(cells[start + k]) << (8 * k);
         }
       }
-      occupied |= static_cast<Bits>(rowBits(w) & columns) << (5 * r);
+    }
+    return static_cast<Bits>(rowBits(w) & columns) << (5 * r);
+  };
+  Bits occupied = 0;
+  if (ylo == 2 && yhi == 2 && zlo == 2 && zhi == 2) {
+    // Every row in the grid, the usual case: unrolled, with constant shifts.
+#pragma GCC unroll 25
+    for (int r = 0; r < 25; ++r) occupied |= load(r);
+  } else {
+    for (int dz = -zlo; dz <= zhi; ++dz) {
+      for (int dy = -ylo; dy <= yhi; ++dy) occupied |= load((dy + 2) + 5 * (dz + 2));
     }
   }
   occupied &= ~(static_cast<Bits>(1) << bit(0, 0, 0));
