@@ -59,7 +59,7 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   layout_ = layout;
   for (Lane& lane : lanes_) {
     lane.cells.assign(layout_.size(), 0);
-    lane.cutOf.assign(layout_.size(), CutPart{});
+    lane.cutOf.clear();  // allocated at the first rejection: most shapes have none
   }
   connectivity_ = ConnectivityChecker(layout_);
   wide_ = WideLocalTest(layout_);
@@ -88,16 +88,18 @@ void SequenceGenerator::reset(const StageSnapshot& snapshot) {
   if (box.min() != layout_.box().min() || box.max() != layout_.box().max()) {
     setLayout(snapshot.layout());  // a new target: a new grid
   }
-  const auto remaining = static_cast<std::size_t>(snapshot.remaining());
-  for (Lane& lane : lanes_) {
-    std::copy(snapshot.cells().begin(), snapshot.cells().end(), lane.cells.begin());
-    if (lane.candidates.size() < remaining + 8) lane.candidates.resize(remaining + 8);
-    if (lane.removed.size() < remaining) lane.removed.resize(remaining);
-  }
+  for (Lane& lane : lanes_) lane.current = false;  // copied from the snapshot when first used
   snapshot_ = &snapshot;
 }
 
-void SequenceGenerator::start(Lane& lane, Rng& rng) const {
+void SequenceGenerator::start(Lane& lane, Rng& rng) {
+  if (!lane.current) {
+    std::copy(snapshot_->cells().begin(), snapshot_->cells().end(), lane.cells.begin());
+    const auto remaining = static_cast<std::size_t>(snapshot_->remaining());
+    if (lane.candidates.size() < remaining + 8) lane.candidates.resize(remaining + 8);
+    if (lane.removed.size() < remaining) lane.removed.resize(remaining);
+    lane.current = true;  // finish() restores it
+  }
   lane.rng = &rng;
   lane.size = 0;
   lane.steps = 0;
@@ -165,6 +167,8 @@ __attribute__((always_inline)) inline bool SequenceGenerator::advance(
           at = j;
           break;
         }
+        if (lane.cutOf.empty()) [[unlikely]]
+          lane.cutOf.resize(lane.cells.size());
         lane.cutOf[static_cast<std::size_t>(c)] = {
             begin, static_cast<int32_t>(lane.cutPool.size()) - begin};
         candidates[j].setRetestAt(cut > std::numeric_limits<int32_t>::max() - step

@@ -89,8 +89,8 @@ class SequenceGenerator {
   SequenceGenerator(const SequenceGenerator&) = delete;
   SequenceGenerator& operator=(const SequenceGenerator&) = delete;
 
-  /// Starts sampling from `snapshot`: O(grid cells) copy per lane, no allocation unless the
-  /// layout changed or the stage has more cubes left than any before.
+  /// Starts sampling from `snapshot`. Each lane copies it (O(grid cells)) when first used; no
+  /// allocation unless the layout changed or the stage has more cubes left than any before.
   void reset(const StageSnapshot& snapshot);
 
   /// One sample. Costs use `rates`; `recordOrder` keeps the whole assembly order.
@@ -146,10 +146,11 @@ class SequenceGenerator {
     double cost = 0;
     int lastK = 0;
     bool stuck = false;
+    bool current = false;  // cells and buffers are ready for this snapshot
   };
 
   void setLayout(const GridLayout& layout);
-  void start(Lane& lane, Rng& rng) const;
+  void start(Lane& lane, Rng& rng);  // copies the snapshot into the lane on first use
   // One removal; false if no candidate is removable (stuck).
   bool advance(Lane& lane, int32_t step, const std::array<double, 4>& expected);
   void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
