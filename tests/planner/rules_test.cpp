@@ -4,6 +4,7 @@
 
 #include "maps/shape_io.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/sampling_planner.hpp"
 #include "planner/wide_local_test.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
@@ -152,6 +153,17 @@ TEST(WideLocalTest, AgreesWithTheExactSearch) {
   states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, "tower"));
   states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}}, "arch of four"));
   states.emplace_back(loadShape("sponge:2"));
+  // Half-built sponges and towers: the first cubes of an assembly order are a shape of their
+  // own, full of open loops and overhangs.
+  for (const char* name : {"sponge:3", "eiffel"}) {
+    const ShapeMap whole = loadShape(name);
+    const auto order = findCompletion(AssemblyState(whole), 5, 1);
+    ASSERT_TRUE(order.has_value()) << name;
+    for (const std::size_t tenths : {3, 6}) {
+      const auto end = order->begin() + static_cast<long>(order->size() * tenths / 10);
+      states.emplace_back(ShapeMap(std::vector<Cell>(order->begin(), end), name));
+    }
+  }
   states.emplace_back(loadShape("arch"));
   int joined = 0, cut = 0, unknown = 0;
   for (const AssemblyState& state : states) {
