@@ -67,15 +67,7 @@ int runAsync(const AsyncOptions& options) {
   writeFile(out / "robots.csv", robots);
 
   const std::size_t placed = run.placements.size();
-  Json summary;
-  summary["swarmbuild"] = SWARMBUILD_VERSION;
-  summary["command"] = "async";
-  summary["shape"] = state.target().source();
-  summary["cubes"] = state.target().size();
-  summary["initially_assembled"] = initiallyBuilt;
-  summary["placed"] = placed;
-  summary["complete"] = run.complete;
-  summary["stop_reason"] = run.stopReason;
+  Json summary = runSummaryHead("async", start, placed, run.complete, run.stopReason);
   summary["dead_states"] = run.deadStates;
   summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
   summary["dead_witness"] = run.deadWitness;

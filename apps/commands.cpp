@@ -72,6 +72,20 @@ RunStart startRun(const PlanningOptions& o, const std::string& outDir) {
   return {std::move(rates), std::move(state), built, std::filesystem::path(outDir)};
 }
 
+Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,
+                    bool complete, const std::string& stopReason) {
+  Json summary;
+  summary["swarmbuild"] = SWARMBUILD_VERSION;
+  summary["command"] = command;
+  summary["shape"] = start.state.target().source();
+  summary["cubes"] = start.state.target().size();
+  summary["initially_assembled"] = start.initiallyBuilt;
+  summary["placed"] = placed;
+  summary["complete"] = complete;
+  summary["stop_reason"] = stopReason;
+  return summary;
+}
+
 int runAssemble(const AssembleOptions& options) {
   const PlanningOptions& o = options.planning;
   o.planner.validate();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "agents/swarm.hpp"
+#include "apps/run_outputs.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace swarmbuild {
@@ -95,6 +97,10 @@ struct RunStart {
 };
 /// Throws Error for bad flags or maps, or an output directory that cannot be made.
 RunStart startRun(const PlanningOptions& o, const std::string& outDir);
+/// The first keys of such a run's summary.json: version, command, shape, cubes, initially
+/// assembled, placed, complete, stop reason.
+Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,
+                    bool complete, const std::string& stopReason);
 
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);

@@ -88,15 +88,7 @@ int runSwarmCommand(const SwarmOptions& options) {
 
   const std::size_t placed = run.placements.size();
   const double total = toSeconds(run.totalTime);
-  Json summary;
-  summary["swarmbuild"] = SWARMBUILD_VERSION;
-  summary["command"] = "swarm";
-  summary["shape"] = state.target().source();
-  summary["cubes"] = state.target().size();
-  summary["initially_assembled"] = initiallyBuilt;
-  summary["placed"] = placed;
-  summary["complete"] = run.complete;
-  summary["stop_reason"] = run.stopReason;
+  Json summary = runSummaryHead("swarm", start, placed, run.complete, run.stopReason);
   summary["total_time"] = total;
   summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
   summary["wall_seconds"] = wall;
