@@ -79,24 +79,29 @@ void literalSampling(benchmark::State& st, const std::string& name) {
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-// Sampling throughput: Algorithm 1 from the empty state, one thread.
+// Sampling throughput: Algorithm 1 from the empty state, one thread, in batches as the planner
+// hands them to a worker.
 void sampling(benchmark::State& st, const std::string& name) {
   const ShapeMap& target = shape(name);
   const AssemblyState state(target);
   const StageSnapshot snapshot(state);
   SequenceGenerator generator(snapshot);
   const AttachmentRates rates = AttachmentRates::experimental();
+  constexpr std::size_t kBatch = SequenceGenerator::kBatch;
+  std::vector<Rng> rngs(kBatch, Rng(0));
+  std::vector<SequenceSample> out(kBatch);
   uint64_t j = 0;
   for (auto _ : st) {
-    Rng rng(deriveSeed(7, j++));
-    benchmark::DoNotOptimize(generator.sample(rng, rates).cost);
+    for (Rng& rng : rngs) rng = Rng(deriveSeed(7, j++));
+    generator.sampleBatch(rngs, rates, out);
+    benchmark::DoNotOptimize(out.data());
   }
   st.counters["cubes"] = static_cast<double>(target.size());
   st.counters["ns_per_removal"] =
       benchmark::Counter(static_cast<double>(generator.removals()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  st.counters["samples_per_s"] =
-      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(st.iterations() * kBatch),
+                                                    benchmark::Counter::kIsRate);
   st.counters["searched_per_removal"] =
       static_cast<double>(generator.searchedCells()) / static_cast<double>(generator.removals());
 }

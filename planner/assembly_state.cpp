@@ -96,6 +96,7 @@ void AssemblyState::rebuildGrid() {
   // Every cell's mask, the margin and ground included (their neighbours may leave the grid:
   // those count as empty), so that the sampler's updates around a removed cube stay exact.
   targetCells_.assign(layout_.size(), 0);
+  targetSealed_ = false;
   for (int32_t i = 0; i < layout_.size(); ++i) {
     const Cell c = layout_.cell(i);
     unsigned cell = 0;
@@ -108,6 +109,7 @@ void AssemblyState::rebuildGrid() {
       if (isCube(states_[i])) cell |= sample_cell::kFlag;  // dormant
     } else if (!reachable[i]) {
       cell |= sample_cell::kFlag;  // sealed
+      targetSealed_ = true;
     }
     targetCells_[i] = static_cast<uint8_t>(cell);
   }

@@ -63,6 +63,8 @@ class AssemblyState {
   /// remaining cells into fixed ones, both occupied, so this is the same at every stage; the
   /// sampler clears the flags of the fixed cubes.
   const std::vector<uint8_t>& targetCells() const { return targetCells_; }
+  /// True if targetCells() has a sealed cell: an empty cell no module from outside can reach.
+  bool targetSealed() const { return targetSealed_; }
 
   /// A copy with `cells` built too, in that order, each an empty target cell touching the
   /// ground, a built cube or an earlier cell of `cells` (aborts otherwise: the caller's
@@ -84,6 +86,7 @@ class AssemblyState {
   std::vector<Cell> assembled_;
   std::vector<int32_t> targetAccessible_;
   std::vector<uint8_t> targetCells_;
+  bool targetSealed_ = false;
 };
 
 }  // namespace swarmbuild

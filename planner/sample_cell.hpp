@@ -34,13 +34,13 @@ constexpr bool isInsertable(uint8_t b) { return (b & (b >> 1) & 0x15) == 0; }
 ///   bits 0-7  the cell's new byte: face bit d ^ 1 cleared, and kFlag cleared when it becomes a
 ///             candidate (a dormant cube, now insertable; it touches the freed cell, which is
 ///             reachable)
-///   bit 14    it is an empty cell still sealed: a cavity to open
-///   bit 15    it becomes a candidate (top bit, so that entry >> 15 counts it)
-constexpr unsigned kOpensCavity = 1u << 14;
-constexpr unsigned kBecomesCandidate = 1u << 15;
+///   bit 8     it is an empty cell still sealed: a cavity to open
+///   bit 16    it becomes a candidate (the only bit above 15, so that entry >> 16 counts it)
+constexpr uint32_t kOpensCavity = 1u << 8;
+constexpr uint32_t kBecomesCandidate = 1u << 16;
 
 struct NeighbourTable {
-  uint16_t entry[6][256];
+  uint32_t entry[6][256];
 };
 
 constexpr NeighbourTable makeNeighbourTable() {
@@ -48,10 +48,10 @@ constexpr NeighbourTable makeNeighbourTable() {
   for (int d = 0; d < 6; ++d) {
     for (int v = 0; v < 256; ++v) {
       auto b = static_cast<uint8_t>(v & ~(1 << (d ^ 1)));
-      unsigned out = b;
+      uint32_t out = b;
       if (isDormant(b) && isInsertable(b)) out = (b & ~kFlag) | kBecomesCandidate;
       if (isSealed(b)) out |= kOpensCavity;
-      t.entry[d][v] = static_cast<uint16_t>(out);
+      t.entry[d][v] = out;
     }
   }
   return t;

@@ -144,12 +144,12 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
   // Sample j draws from its own stream, so batches of any size give the same samples; batches
   // are made small enough that every worker gets one.
   const int count = config_.samples;
-  const int batch = std::clamp(count / ws.pool.threads(), 1, SequenceGenerator::kLanes);
+  const int batch = std::clamp(count / ws.pool.threads(), 1, SequenceGenerator::kBatch);
   std::vector<SequenceSample> samples(static_cast<std::size_t>(count));
   ws.pool.run((count + batch - 1) / batch, [&](int worker, int task) {
     const int first = task * batch;
     const auto n = static_cast<std::size_t>(std::min(batch, count - first));
-    std::array<Rng, SequenceGenerator::kLanes> rngs = {Rng(0), Rng(0), Rng(0), Rng(0)};
+    std::array<Rng, SequenceGenerator::kBatch> rngs = {Rng(0), Rng(0), Rng(0), Rng(0)};
     for (std::size_t l = 0; l < n; ++l) {
       rngs[l] = Rng(deriveSeed(stageSeed, static_cast<uint64_t>(first) + l));
     }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -23,7 +24,10 @@ std::string_view toString(PlanStatus status) {
 }
 
 StageSnapshot::StageSnapshot(const AssemblyState& state)
-    : layout_(&state.layout()), states_(&state.states()), cells_(state.targetCells()) {
+    : layout_(&state.layout()),
+      states_(&state.states()),
+      cells_(state.targetCells()),
+      sealed_(state.targetSealed()) {
   remaining_ = static_cast<int32_t>(state.remainingCount());
   for (const Cell& c : state.assembled()) {
     cells_[static_cast<std::size_t>(layout_->index(c))] &=
@@ -65,21 +69,21 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   wide_ = WideLocalTest(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (unsigned mask = 0; mask < 64; ++mask) {
-    Diagonals& t = diagonals_[mask];
+    MaskRule& t = tables_.rules[mask];
     std::array<int32_t, 3> offset = {0, 0, 0};
     int m = 0;
     for (unsigned bits = mask; bits != 0 && m < 3; bits &= bits - 1) {
       offset[static_cast<std::size_t>(m++)] = face[static_cast<std::size_t>(__builtin_ctz(bits))];
     }
     if (!isInsertableMask(static_cast<uint8_t>(mask))) {
-      t.need = 4;  // never: only insertable cubes are candidates
+      t.need = 4 * sample_cell::kOccupied;  // never: only insertable cubes are candidates
     } else if (m == 2) {
       t.offset.fill(offset[0] + offset[1]);  // the one diagonal, counted three times
-      t.need = 3;
+      t.need = 3 * sample_cell::kOccupied;
     } else if (m == 3) {
       t.offset = {offset[0] + offset[1], offset[0] + offset[2], offset[1] + offset[2]};
-      t.need = 2;  // two joined pairs span all three neighbours
-    }              // zero or one neighbour: nothing to split, need 0
+      t.need = 2 * sample_cell::kOccupied;  // two joined pairs span all three neighbours
+    }                                       // zero or one neighbour: nothing to split, need 0
   }
 }
 
@@ -104,7 +108,6 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) {
   lane.size = 0;
   lane.steps = 0;
   lane.cost = 0;
-  lane.lastK = 0;
   lane.stuck = false;
   lane.cutPool.clear();
   for (int32_t i : snapshot_->accessible()) {
@@ -113,104 +116,265 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) {
   }
 }
 
-__attribute__((always_inline)) inline bool SequenceGenerator::advance(
-    Lane& lane, int32_t step, const std::array<double, 4>& expected) {
+bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
   uint8_t* cells = lane.cells.data();
-  Candidate* candidates = lane.candidates.data();
-  Rng& rng = *lane.rng;
-  // Draw uniformly among the candidates not yet rejected in this step; rejected ones are
-  // swapped to the tail, so the draw is uniform over the removable ones. A candidate known
-  // to cut off a part of c cubes is rejected without a search for the next c steps.
-  auto untested = static_cast<uint64_t>(lane.size);
-  int32_t chosen = -1;
-  std::size_t at = 0;
-  while (untested > 0) {
-    const std::size_t j = rng.uniformBelow(untested);
-    const int32_t c = candidates[j].cell();
-    if (candidates[j].retestAt() <= step) {
-      // Rejected before, for cutting off a part: still not removable while a cube of it is
-      // left, and not for as many steps as there are.
-      const int32_t left = candidates[j].retestAt() != 0 ? cubesLeftInCut(lane, c) : 0;
-      if (left > 0) [[unlikely]] {
-        candidates[j].setRetestAt(step + left);
-      } else {
-        const Diagonals& t = diagonals_[cells[c] & sample_cell::kMask];
-        const int joins = (cells[c + t.offset[0]] >> 7) + (cells[c + t.offset[1]] >> 7) +
-                          (cells[c + t.offset[2]] >> 7);
-        if (joins >= t.need) {
-          chosen = c;
-          at = j;
-          break;
-        }
-        // The 5x5x5 box next, then a search.
-        int32_t cut = 0;
-        const auto begin = static_cast<int32_t>(lane.cutPool.size());
-        const WideLocalTest::Verdict local =
-            wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
-        if (local == WideLocalTest::Verdict::kJoined) {
-          chosen = c;
-          at = j;
-          break;
-        }
-        const SampleCells packed{cells, snapshot_->states().data()};
-        if (local == WideLocalTest::Verdict::kCut) {
-          cut = static_cast<int32_t>(lane.cutPool.size()) - begin;
-          for (std::size_t k = static_cast<std::size_t>(begin); k < lane.cutPool.size(); ++k) {
-            if (packed.base[lane.cutPool[k]] == CellState::kFixed) {
-              cut = std::numeric_limits<int32_t>::max();  // never removable again
-              lane.cutPool.resize(static_cast<std::size_t>(begin));
-              break;
-            }
-          }
-        } else if (connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
-          chosen = c;
-          at = j;
-          break;
-        }
-        if (lane.cutOf.empty()) [[unlikely]]
-          lane.cutOf.resize(lane.cells.size());
-        lane.cutOf[static_cast<std::size_t>(c)] = {
-            begin, static_cast<int32_t>(lane.cutPool.size()) - begin};
-        candidates[j].setRetestAt(cut > std::numeric_limits<int32_t>::max() - step
-                                      ? std::numeric_limits<int32_t>::max()
-                                      : step + cut);
+  Candidate& candidate = lane.candidates[j];
+  const int32_t c = candidate.cell();
+  if (candidate.retestAt() > step) return false;
+  if (candidate.retestAt() != 0) {
+    // Rejected before, for cutting off a part: still not removable while a cube of it is left,
+    // and not for as many steps as there are.
+    const int32_t left = cubesLeftInCut(lane, c);
+    if (left > 0) {
+      candidate.setRetestAt(step + left);
+      return false;
+    }
+    if (diagonalsJoin(cells, c)) return true;
+  }
+  // The 5x5x5 box next, then a search.
+  int32_t cut = 0;
+  const auto begin = static_cast<int32_t>(lane.cutPool.size());
+  const WideLocalTest::Verdict local =
+      wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
+  if (local == WideLocalTest::Verdict::kJoined) return true;
+  const SampleCells packed{cells, snapshot_->states().data()};
+  if (local == WideLocalTest::Verdict::kCut) {
+    cut = static_cast<int32_t>(lane.cutPool.size()) - begin;
+    for (std::size_t k = static_cast<std::size_t>(begin); k < lane.cutPool.size(); ++k) {
+      if (packed.base[lane.cutPool[k]] == CellState::kFixed) {
+        cut = std::numeric_limits<int32_t>::max();  // never removable again
+        lane.cutPool.resize(static_cast<std::size_t>(begin));
+        break;
       }
     }
+  } else if (connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
+    return true;
+  }
+  if (lane.cutOf.empty()) [[unlikely]]
+    lane.cutOf.resize(lane.cells.size());
+  lane.cutOf[static_cast<std::size_t>(c)] = {begin,
+                                             static_cast<int32_t>(lane.cutPool.size()) - begin};
+  candidate.setRetestAt(cut > std::numeric_limits<int32_t>::max() - step
+                            ? std::numeric_limits<int32_t>::max()
+                            : step + cut);
+  return false;
+}
+
+namespace {
+
+// Removes the cube c, candidate j; true if that opens a cavity (looked for only if kSealed:
+// some empty cell is still sealed). Removing a cube only frees space: its neighbours lose a
+// face, and the remaining ones that are now insertable next to the reachable cell it leaves
+// become candidates. The append is branch-free: the buffer has room past the last candidate,
+// and the count grows by the table's bit. Shared by the fast loop and the slow step, so that
+// both do exactly the same. Indices are 64-bit so that none needs widening.
+template <bool kSealed>
+__attribute__((always_inline)) inline bool removeCandidate(const sample_cell::NeighbourTable& table,
+                                                           uint8_t* __restrict cells,
+                                                           uint64_t* __restrict candidates,
+                                                           std::size_t& size, std::size_t j,
+                                                           std::ptrdiff_t c, std::ptrdiff_t sy,
+                                                           std::ptrdiff_t sz) {
+  --size;
+  candidates[j] = candidates[size];
+  cells[c] &= sample_cell::kMask;  // empty and reachable: it was accessible
+  uint32_t seen = 0;
+  const auto update = [&](int d, std::ptrdiff_t n) {
+    const uint32_t t = table.entry[d][cells[n]];
+    cells[n] = static_cast<uint8_t>(t);
+    candidates[size] = static_cast<uint64_t>(n);  // a cell index: never negative
+    size += t >> 16;
+    if constexpr (kSealed) seen |= t;
+  };
+  // kFaceOffsets order: +x, -x, +y, -y, +z, -z.
+  update(0, c + 1);
+  update(1, c - 1);
+  update(2, c + sy);
+  update(3, c - sy);
+  update(4, c + sz);
+  update(5, c - sz);
+  return kSealed && (seen & sample_cell::kOpensCavity) != 0;
+}
+
+}  // namespace
+
+// A sample's state in the hot loop, as locals: the cells are bytes, which may alias anything,
+// so anything kept in the lane would be read again after every store.
+struct SequenceGenerator::Hot {
+  uint8_t* __restrict cells;
+  uint64_t* __restrict candidates;
+  int32_t* __restrict removed;  // the next removal's place
+  int32_t* removedEnd;
+  Rng rng;
+  std::size_t size;
+  double cost;
+
+  Hot(Lane& lane, int32_t total)
+      : cells(lane.cells.data()),
+        candidates(&lane.candidates.data()->bits),
+        removed(lane.removed.data() + lane.steps),
+        removedEnd(lane.removed.data() + total),
+        rng(*lane.rng),
+        size(static_cast<std::size_t>(lane.size)),
+        cost(lane.cost) {}
+
+  void store(Lane& lane) const {
+    *lane.rng = rng;
+    lane.size = static_cast<int32_t>(size);
+    lane.steps = static_cast<int32_t>(removed - lane.removed.data());
+    lane.cost = cost;
+  }
+};
+
+template <bool kSealed>
+__attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator::stepFast(
+    Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const {
+  // One removal whose first draw the diagonals settle. It calls nothing, so that the loops
+  // around it keep their state in registers.
+  if (h.removed == h.removedEnd) return Exit::kDone;
+  if (h.size == 0) [[unlikely]]
+    return Exit::kStuck;
+  const std::size_t j = h.rng.uniformBelow(h.size);
+  // A candidate rejected before has a step in the high half: the slow path's.
+  const uint64_t c = h.candidates[j];
+  if (c >> 32 != 0) [[unlikely]] {
+    lane.pending = j;
+    return Exit::kSlowDraw;
+  }
+  const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
+  if ((h.cells[c + rule.offset[0]] & sample_cell::kOccupied) +
+          (h.cells[c + rule.offset[1]] & sample_cell::kOccupied) +
+          (h.cells[c + rule.offset[2]] & sample_cell::kOccupied) <
+      rule.need) [[unlikely]] {
+    lane.pending = j;
+    return Exit::kSlowDraw;
+  }
+  h.cost += rule.expected;
+  *h.removed++ = static_cast<int32_t>(c);
+  if (removeCandidate<kSealed>(tables_.neighbour, h.cells, h.candidates, h.size, j,
+                               static_cast<std::ptrdiff_t>(c), sy, sz)) [[unlikely]] {
+    return Exit::kCavity;
+  }
+  return Exit::kContinue;
+}
+
+template <bool kSealed>
+__attribute__((noinline)) SequenceGenerator::Exit SequenceGenerator::runFast(Lane& lane,
+                                                                             int32_t total) {
+  Hot h(lane, total);
+  const std::ptrdiff_t sy = layout_.faceStride(2);
+  const std::ptrdiff_t sz = layout_.faceStride(4);
+  Exit exit = Exit::kContinue;
+  while (exit == Exit::kContinue) exit = stepFast<kSealed>(h, lane, sy, sz);
+  h.store(lane);
+  return exit;
+}
+
+template <bool kSealed>
+__attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, int32_t total,
+                                                              Exit& exitA, Exit& exitB) {
+  // Two samples stepped in turn: their chains of loads (draw, candidate, cell, table, count)
+  // are independent, so one core overlaps them. Stops when either needs the slow path. On the
+  // hand two take 20 % less time per removal than one; four, whose state no longer fits in
+  // registers, take more than two. The two states are named, not an array, for the same
+  // reason: as an array they stay in memory.
+  Hot ha(a, total);
+  Hot hb(b, total);
+  const std::ptrdiff_t sy = layout_.faceStride(2);
+  const std::ptrdiff_t sz = layout_.faceStride(4);
+  for (;;) {
+    exitA = stepFast<kSealed>(ha, a, sy, sz);
+    if (exitA != Exit::kContinue) break;
+    exitB = stepFast<kSealed>(hb, b, sy, sz);
+    if (exitB != Exit::kContinue) break;
+  }
+  ha.store(a);
+  hb.store(b);
+}
+
+bool SequenceGenerator::resume(Lane& lane, Exit exit) {
+  switch (exit) {
+    case Exit::kContinue:
+      return true;
+    case Exit::kDone:
+      SWARMBUILD_DEMAND(!std::isnan(lane.cost), "a removable cube has 1 to 3 occupied neighbours");
+      return false;
+    case Exit::kStuck:
+      lane.stuck = true;
+      return false;
+    case Exit::kSlowDraw:
+      if (!stepSlowly(lane)) {
+        lane.stuck = true;
+        return false;
+      }
+      return true;
+    case Exit::kCavity:
+      openAround(lane, lane.removed[static_cast<std::size_t>(lane.steps - 1)]);
+      return true;
+  }
+  return false;
+}
+
+void SequenceGenerator::run(Lane& lane, int32_t total) {
+  const bool sealed = snapshot_->sealed();
+  while (resume(lane, sealed ? runFast<true>(lane, total) : runFast<false>(lane, total))) {
+  }
+}
+
+void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
+  const bool sealed = snapshot_->sealed();
+  bool liveA = true;
+  bool liveB = true;
+  while (liveA && liveB) {
+    Exit exitA = Exit::kContinue;
+    Exit exitB = Exit::kContinue;
+    if (sealed) {
+      runFastPair<true>(a, b, total, exitA, exitB);
+    } else {
+      runFastPair<false>(a, b, total, exitA, exitB);
+    }
+    liveA = resume(a, exitA);
+    liveB = resume(b, exitB);
+  }
+  if (liveA) run(a, total);
+  if (liveB) run(b, total);
+}
+
+bool SequenceGenerator::stepSlowly(Lane& lane) {
+  // The rest of a step whose first draw, lane.pending, the diagonals did not settle: the same
+  // draws and tests as runFast, with the box, the search and rejected candidates.
+  uint8_t* cells = lane.cells.data();
+  Candidate* candidates = lane.candidates.data();
+  const int32_t step = lane.steps;
+  auto untested = static_cast<uint64_t>(lane.size);
+  std::size_t j = lane.pending;
+  for (;;) {
+    const int32_t c = candidates[j].cell();
+    if ((candidates[j].retestAt() == 0 && diagonalsJoin(cells, c)) || testSlowly(lane, j, step)) {
+      break;
+    }
+    // Rejected: swapped to the tail, so that the next draw is uniform over the rest.
     --untested;
     std::swap(candidates[j], candidates[untested]);
+    if (untested == 0) return false;
+    j = lane.rng->uniformBelow(untested);
   }
-  if (chosen < 0) return false;
-  // The configuration the cube has when it is assembled: its occupied neighbours now.
-  const auto mask = static_cast<uint8_t>(cells[chosen] & sample_cell::kMask);
-  const int k = sample_cell::kFaceCount[mask];
-  SWARMBUILD_DEMAND(k >= 1 && k <= 3, "a removable cube has 1 to 3 occupied neighbours");
-  lane.cost += expected[static_cast<std::size_t>(k)];
-  lane.lastK = k;
-  auto size = static_cast<std::size_t>(lane.size - 1);
-  candidates[at] = candidates[size];
-  cells[chosen] = mask;  // empty and reachable: it was accessible
-  lane.removed[static_cast<std::size_t>(step)] = chosen;
-  // Removing a cube only frees space: its neighbours lose a face, and the remaining ones that
-  // are now insertable next to the reachable cell it leaves become candidates. The append is
-  // branch-free (the buffer has room past the last candidate). An empty neighbour still sealed
-  // opens a cavity.
-  unsigned sealed = 0;
-  const std::array<int32_t, 6>& face = layout_.faceStrides();
-  for (int d = 0; d < 6; ++d) {
-    const int32_t n = chosen + face[static_cast<std::size_t>(d)];
-    const unsigned t = sample_cell::kNeighbourTable.entry[d][cells[n]];
-    cells[n] = static_cast<uint8_t>(t);
-    candidates[size] = Candidate::of(n);
-    size += t >> 15;
-    sealed |= t;
-  }
+  const int32_t c = candidates[j].cell();
+  lane.cost += tables_.rules[cells[c] & sample_cell::kMask].expected;
+  lane.removed[static_cast<std::size_t>(step)] = c;
+  lane.steps = step + 1;
+  auto size = static_cast<std::size_t>(lane.size);
+  const bool opens = removeCandidate<true>(tables_.neighbour, cells, &candidates->bits, size, j, c,
+                                           layout_.faceStride(2), layout_.faceStride(4));
   lane.size = static_cast<int32_t>(size);
-  if ((sealed & sample_cell::kOpensCavity) != 0) [[unlikely]] {
-    for (int32_t d : face) {
-      if (sample_cell::isSealed(cells[chosen + d])) openSealed(lane, chosen + d);
-    }
-  }
+  if (opens) openAround(lane, c);
   return true;
+}
+
+void SequenceGenerator::openAround(Lane& lane, int32_t removedCell) {
+  for (int32_t d : layout_.faceStrides()) {
+    if (sample_cell::isSealed(lane.cells[removedCell + d])) openSealed(lane, removedCell + d);
+  }
 }
 
 int32_t SequenceGenerator::cubesLeftInCut(Lane& lane, int32_t candidate) {
@@ -261,7 +425,8 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
   if (!lane.stuck) {
     out.status = PlanStatus::kOk;
     out.first = layout_.cell(lane.removed[static_cast<std::size_t>(steps - 1)]);
-    out.firstConfiguration = lane.lastK;
+    const int32_t last = lane.removed[static_cast<std::size_t>(steps - 1)];
+    out.firstConfiguration = sample_cell::kFaceCount[lane.cells[last] & sample_cell::kMask];
   } else {
     out.status = PlanStatus::kStuck;
     // The candidates left by a stuck sample go back too.
@@ -295,50 +460,45 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
   return out;
 }
 
+void SequenceGenerator::setRates(const AttachmentRates& rates) {
+  for (std::size_t mask = 0; mask < tables_.rules.size(); ++mask) {
+    const int k = sample_cell::kFaceCount[mask];
+    tables_.rules[mask].expected =
+        k >= 1 && k <= 3 ? rates.expectedTime(k) : std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
 void SequenceGenerator::sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
                                     std::span<SequenceSample> out) {
-  SWARMBUILD_DEMAND(rngs.size() == out.size() && rngs.size() <= static_cast<std::size_t>(kLanes),
-                    "sampleBatch: one result per generator, at most kLanes");
+  SWARMBUILD_DEMAND(rngs.size() == out.size(), "sampleBatch: one result per generator");
   const int32_t total = snapshot_->remaining();
   if (total == 0) {
     for (SequenceSample& s : out) s = completeSample();
     return;
   }
-  const std::array<double, 4> expected = {0, rates.expectedTime(1), rates.expectedTime(2),
-                                          rates.expectedTime(3)};
-  const std::size_t lanes = rngs.size();
-  for (std::size_t l = 0; l < lanes; ++l) start(lanes_[l], rngs[l]);
-  std::size_t live = lanes;
-  for (int32_t step = 0; step < total && live > 0; ++step) {
-    for (std::size_t l = 0; l < lanes; ++l) {
-      Lane& lane = lanes_[l];
-      if (lane.stuck) continue;
-      if (advance(lane, step, expected)) {
-        lane.steps = step + 1;
-      } else {
-        lane.stuck = true;
-        --live;
-      }
-    }
+  setRates(rates);
+  std::size_t l = 0;
+  for (; l + 1 < rngs.size(); l += 2) {
+    start(lanes_[0], rngs[l]);
+    start(lanes_[1], rngs[l + 1]);
+    runPair(lanes_[0], lanes_[1], total);
+    out[l] = finish(lanes_[0], false);
+    out[l + 1] = finish(lanes_[1], false);
   }
-  for (std::size_t l = 0; l < lanes; ++l) out[l] = finish(lanes_[l], false);
+  if (l < rngs.size()) {
+    start(lanes_[0], rngs[l]);
+    run(lanes_[0], total);
+    out[l] = finish(lanes_[0], false);
+  }
 }
 
 SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates, bool recordOrder) {
   const int32_t total = snapshot_->remaining();
   if (total == 0) return completeSample();
-  const std::array<double, 4> expected = {0, rates.expectedTime(1), rates.expectedTime(2),
-                                          rates.expectedTime(3)};
-  Lane& lane = lanes_[0];
-  start(lane, rng);
-  for (int32_t step = 0; step < total; ++step) {
-    if (!advance(lane, step, expected)) {
-      lane.stuck = true;
-      break;
-    }
-    lane.steps = step + 1;
-  }
-  return finish(lane, recordOrder);
+  setRates(rates);
+  start(lanes_[0], rng);
+  run(lanes_[0], total);
+  return finish(lanes_[0], recordOrder);
 }
 
 }  // namespace swarmbuild

@@ -6,9 +6,11 @@
 #include "planner/lattice_grid.hpp"
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
+#include "planner/sample_cell.hpp"
 #include "planner/wide_local_test.hpp"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -54,6 +56,9 @@ class StageSnapshot {
   /// Remaining cubes that are accessible now: insertable and next to a reachable cell.
   const std::vector<int32_t>& accessible() const { return accessible_; }
   int32_t remaining() const { return remaining_; }
+  /// True if some empty cell is sealed (a cavity, not reachable from outside): only then can a
+  /// removal open one.
+  bool sealed() const { return sealed_; }
 
  private:
   const GridLayout* layout_;
@@ -61,6 +66,7 @@ class StageSnapshot {
   std::vector<uint8_t> cells_;
   std::vector<int32_t> accessible_;
   int32_t remaining_ = 0;
+  bool sealed_ = false;
 };
 
 /// Algorithm 1, the assembly sequence generator. Each step removes a cube drawn uniformly among
@@ -74,13 +80,12 @@ class StageSnapshot {
 /// cube reports kStuck; it never spins. Owns its scratch state, sized to the grid, and a copy
 /// of the layout: one generator per thread, reusable across stages with reset().
 ///
-/// sampleBatch() steps up to kLanes independent samples in turn, one removal each, each in a
-/// grid of its own, so that one core overlaps their latencies. Every sample's result depends
-/// only on its own generator of random numbers: a batch gives what sample() gives one by one.
+/// The hot loop (run()) keeps its state in registers and settles almost every draw by a table
+/// and three loads; rejected draws, the box and the search go to testSlowly().
 class SequenceGenerator {
  public:
-  /// Samples a batch steps together.
-  static constexpr int kLanes = 4;
+  /// Samples a planner hands a worker at once (sampleBatch), to spread the pool's overhead.
+  static constexpr int kBatch = 4;
 
   /// Ready for reset(); allocates for `layout`.
   explicit SequenceGenerator(const GridLayout& layout);
@@ -96,7 +101,7 @@ class SequenceGenerator {
   /// One sample. Costs use `rates`; `recordOrder` keeps the whole assembly order.
   SequenceSample sample(Rng& rng, const AttachmentRates& rates, bool recordOrder = false);
 
-  /// rngs.size() <= kLanes samples at once: out[l] is drawn with rngs[l] and is what
+  /// Several samples, one after another: out[l] is drawn with rngs[l] and is what
   /// sample(rngs[l], rates) would give. out.size() must equal rngs.size().
   void sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
                    std::span<SequenceSample> out);
@@ -120,11 +125,19 @@ class SequenceGenerator {
       bits = static_cast<uint32_t>(bits) | static_cast<uint64_t>(static_cast<uint32_t>(step)) << 32;
     }
   };
-  // The fast sufficient test that a removal disconnects nothing, by table: for each face mask,
-  // the cell diagonals that join its neighbours pairwise and how many must be occupied.
-  struct Diagonals {
+  // What the sampler needs of a candidate by its face mask, one table line: the fast
+  // sufficient test that its removal disconnects nothing (the cell diagonals that join its
+  // neighbours pairwise, and how many must be occupied) and the expected attachment time of
+  // its configuration (NaN for a configuration no removable cube has).
+  struct alignas(32) MaskRule {
     std::array<int32_t, 3> offset{};
-    int need = 0;
+    int32_t need = 0;  // occupied diagonals needed, times kOccupied (the occupied bit's value)
+    double expected = 0;
+  };
+  // The hot loop's tables, together so that one register addresses both.
+  struct Tables {
+    std::array<MaskRule, 64> rules;
+    sample_cell::NeighbourTable neighbour = sample_cell::kNeighbourTable;
   };
   // The part a rejected candidate would cut off: cubes [begin, begin + size) of the lane's
   // cut pool, those of them still there.
@@ -132,7 +145,7 @@ class SequenceGenerator {
     int32_t begin = 0;
     int32_t size = 0;
   };
-  // One sample in progress: its own copy of the cells and its undo logs.
+  // The sample in progress: its copy of the cells and its undo logs.
   struct Lane {
     std::vector<uint8_t> cells;         // sample_cell bytes, kept up to date
     std::vector<Candidate> candidates;  // capacity: remaining + 8, for branch-free appends
@@ -144,24 +157,55 @@ class SequenceGenerator {
     int32_t size = 0;  // candidates
     int32_t steps = 0;
     double cost = 0;
-    int lastK = 0;
+    std::size_t pending = 0;  // a draw runFast() left to stepSlowly()
     bool stuck = false;
     bool current = false;  // cells and buffers are ready for this snapshot
   };
 
+  // Why the hot loop stopped (kContinue: it did not).
+  enum class Exit { kContinue, kDone, kStuck, kSlowDraw, kCavity };
+  struct Hot;
+
   void setLayout(const GridLayout& layout);
-  void start(Lane& lane, Rng& rng);  // copies the snapshot into the lane on first use
-  // One removal; false if no candidate is removable (stuck).
-  bool advance(Lane& lane, int32_t step, const std::array<double, 4>& expected);
+  void setRates(const AttachmentRates& rates);  // the rules' expected times
+  void start(Lane& lane, Rng& rng);             // copies the snapshot into the lane on first use
+  // A whole sample: removes cubes until none is left or none is removable (lane.stuck).
+  void run(Lane& lane, int32_t total);
+  // Two whole samples, stepped together.
+  void runPair(Lane& a, Lane& b, int32_t total);
+  // The hot loops: removals whose first draw the diagonals settle, with no calls, for one
+  // sample or two in turn. They look for cavities that open only if kSealed (the snapshot has
+  // sealed cells).
+  template <bool kSealed>
+  Exit stepFast(Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const;
+  template <bool kSealed>
+  Exit runFast(Lane& lane, int32_t total);
+  template <bool kSealed>
+  void runFastPair(Lane& a, Lane& b, int32_t total, Exit& exitA, Exit& exitB);
+  // Does what the hot loop stopped for; false once the sample is over.
+  bool resume(Lane& lane, Exit exit);
+  // Finishes the step runFast() stopped at; false if no candidate is removable.
+  bool stepSlowly(Lane& lane);
+  // Whether candidate j is removable at `step`: a candidate rejected before, or one that needs
+  // the box or a search. Records a rejection.
+  bool testSlowly(Lane& lane, std::size_t j, int32_t step);
+  bool diagonalsJoin(const uint8_t* cells, int32_t c) const {
+    const MaskRule& t = tables_.rules[cells[c] & sample_cell::kMask];
+    return (cells[c + t.offset[0]] & sample_cell::kOccupied) +
+               (cells[c + t.offset[1]] & sample_cell::kOccupied) +
+               (cells[c + t.offset[2]] & sample_cell::kOccupied) >=
+           t.need;
+  }
+  void openAround(Lane& lane, int32_t removedCell);       // the cavities a removal opened
   void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
   int32_t cubesLeftInCut(Lane& lane, int32_t candidate);  // of the part it would cut off
   SequenceSample finish(Lane& lane, bool recordOrder);    // the result; back to the snapshot
 
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
-  std::array<Diagonals, 64> diagonals_{};
+  Tables tables_;
   WideLocalTest wide_;
-  std::array<Lane, kLanes> lanes_;
+  std::array<Lane, 2> lanes_;  // two samples stepped together, each in a grid of its own
   std::vector<int32_t> flood_;
   ConnectivityChecker connectivity_;
   uint64_t removals_ = 0;

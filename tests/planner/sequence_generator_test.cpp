@@ -318,7 +318,7 @@ TEST(SequenceGeneratorTest, BatchesGiveWhatSingleSamplesGive) {
   for (const auto& [name, state] : cases) {
     const StageSnapshot snapshot(state);
     SequenceGenerator single(snapshot), batched(snapshot);
-    for (int lanes = 1; lanes <= SequenceGenerator::kLanes; ++lanes) {
+    for (int lanes = 1; lanes <= SequenceGenerator::kBatch; ++lanes) {
       for (uint64_t round = 0; round < 3; ++round) {
         std::vector<Rng> rngs;
         std::vector<SequenceSample> expected;
