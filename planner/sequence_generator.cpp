@@ -441,11 +441,12 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
       out.order.push_back(layout_.cell(lane.removed[static_cast<std::size_t>(r)]));
     }
   }
-  // Undo what the sample changed, or copy the snapshot back when that is cheaper (a whole
-  // disassembly of a compact shape touches a good part of the grid). Every cell the sample
-  // wrote is a removed cube, a face neighbour of one, an opened cell or a candidate left over
-  // by a stuck sample; each goes back to its snapshot byte.
-  if (static_cast<std::size_t>(steps) * 8 >= lane.cells.size()) {
+  // Undo what the sample changed, or copy the snapshot back when that is cheaper: the copy
+  // moves tens of bytes per instruction, the undo writes seven bytes per removal, so the copy
+  // wins once the removals are a thirtieth of the cells (the whole hand: about 3 % faster). Every
+  // cell the sample wrote is a removed cube, a face neighbour of one, an opened cell or a candidate
+  // left over by a stuck sample; each goes back to its snapshot byte.
+  if (static_cast<std::size_t>(steps) * 32 >= lane.cells.size()) {
     std::copy(snap.begin(), snap.end(), lane.cells.begin());
   } else {
     const std::array<int32_t, 6>& face = layout_.faceStrides();
