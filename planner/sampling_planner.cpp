@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <thread>
+#include <utility>
 
 namespace swarmbuild {
 namespace {
@@ -78,6 +79,19 @@ PlannerStatistics SamplingPlanner::statistics() const {
   }
   return total;
 }
+
+namespace {
+
+// N generators, to be seeded (Rng has no default state).
+template <std::size_t N>
+std::array<Rng, N> makeRngs() {
+  return []<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<Rng, N>{(static_cast<void>(I), Rng(0))...};
+  }
+  (std::make_index_sequence<N>{});
+}
+
+}  // namespace
 
 namespace {
 
@@ -149,7 +163,7 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
   ws.pool.run((count + batch - 1) / batch, [&](int worker, int task) {
     const int first = task * batch;
     const auto n = static_cast<std::size_t>(std::min(batch, count - first));
-    std::array<Rng, SequenceGenerator::kBatch> rngs = {Rng(0), Rng(0), Rng(0), Rng(0)};
+    std::array<Rng, SequenceGenerator::kBatch> rngs = makeRngs<SequenceGenerator::kBatch>();
     for (std::size_t l = 0; l < n; ++l) {
       rngs[l] = Rng(deriveSeed(stageSeed, static_cast<uint64_t>(first) + l));
     }

@@ -85,7 +85,7 @@ class StageSnapshot {
 class SequenceGenerator {
  public:
   /// Samples a planner hands a worker at once (sampleBatch), to spread the pool's overhead.
-  static constexpr int kBatch = 4;
+  static constexpr int kBatch = 2;
 
   /// Ready for reset(); allocates for `layout`.
   explicit SequenceGenerator(const GridLayout& layout);

@@ -301,7 +301,7 @@ TEST(SequenceGeneratorTest, ReuseLeavesNoTrace) {
 }
 
 TEST(SequenceGeneratorTest, BatchesGiveWhatSingleSamplesGive) {
-  // Lanes stepped together share nothing but the connectivity checker's scratch: each sample
+  // Samples stepped together share nothing but the connectivity checker's scratch: each sample
   // is what sample() gives with its own generator, for every batch size, on shapes with
   // cavities (the vault, opened by removals), loops (the arch), a partial state and a dead one.
   std::vector<std::pair<std::string, AssemblyState>> cases;
@@ -318,7 +318,8 @@ TEST(SequenceGeneratorTest, BatchesGiveWhatSingleSamplesGive) {
   for (const auto& [name, state] : cases) {
     const StageSnapshot snapshot(state);
     SequenceGenerator single(snapshot), batched(snapshot);
-    for (int lanes = 1; lanes <= SequenceGenerator::kBatch; ++lanes) {
+    // Up to more than two of the generator's batches, so that pairs and a lone sample mix.
+    for (int lanes = 1; lanes <= 2 * SequenceGenerator::kBatch + 1; ++lanes) {
       for (uint64_t round = 0; round < 3; ++round) {
         std::vector<Rng> rngs;
         std::vector<SequenceSample> expected;
