@@ -1,6 +1,5 @@
 // `swarmbuild async`: the asynchronous deposit model (world/async_assembly), with its outputs.
 #include "apps/commands.hpp"
-#include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
 #include "world/async_assembly.hpp"
@@ -9,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -37,25 +35,16 @@ Json asyncConfigJson(const AsyncConfig& c) {
 int runAsync(const AsyncOptions& options) {
   const PlanningOptions& o = options.planning;
   options.config.validate();
-  const RunStart start = startRun(o, options.out);
+  RunStart start = startRun(o, options.out, "async", options.quiet);
   const AttachmentRates& rates = start.rates;
   const AssemblyState& state = start.state;
   const std::size_t initiallyBuilt = start.initiallyBuilt;
   const std::filesystem::path& out = start.out;
-  EventLogWriter log((out / "events.lcm").string());
-  ProgressBar bar("async " + state.target().source(), state.target().size() - initiallyBuilt,
-                  !options.quiet);
-  const auto wallStart = std::chrono::steady_clock::now();
   const AsyncRun run = runAsyncAssembly(
       state, SamplingPlanner(o.planner, rates), options.config, o.seed,
-      [&log](SimTime t, const Message& m) { log.write(t, m); },
-      [&bar, initiallyBuilt](std::size_t placed, std::size_t) {
-        bar.update(placed - initiallyBuilt);
-      });
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-  bar.finish();
-  log.flush();
+      [&start](SimTime t, const Message& m) { start.log.write(t, m); },
+      [&start](std::size_t assembled, std::size_t) { start.progress(assembled); });
+  const double wall = start.finish();
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));
   std::string robots = "robot,trips,deposits,give_ups,failed_at\n";

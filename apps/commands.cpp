@@ -63,13 +63,32 @@ std::pair<std::size_t, std::string> parseStepSpec(const std::string& flag,
 
 }  // namespace
 
-RunStart startRun(const PlanningOptions& o, const std::string& outDir) {
+RunStart startRun(const PlanningOptions& o, const std::string& outDir, std::string_view command,
+                  bool quiet) {
   o.planner.validate();
   AttachmentRates rates = AttachmentRates::parse(o.rates);
   AssemblyState state = loadState(o);
   const std::size_t built = state.assembled().size();
   createOutputDirectory(outDir);
-  return {std::move(rates), std::move(state), built, std::filesystem::path(outDir)};
+  const std::filesystem::path out(outDir);
+  std::string label = fmt::format("{} {}", command, state.target().source());
+  const std::size_t toPlace = state.target().size() - built;
+  // Braced: members made in this order, the log and the bar in place (neither can move).
+  return {std::move(rates),
+          std::move(state),
+          built,
+          out,
+          EventLogWriter((out / "events.lcm").string()),
+          ProgressBar(std::move(label), toPlace, !quiet),
+          std::chrono::steady_clock::now()};
+}
+
+double RunStart::finish() {
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  bar.finish();
+  log.flush();
+  return wall;
 }
 
 Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,

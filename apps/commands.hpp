@@ -1,11 +1,14 @@
 #pragma once
 
 #include "agents/swarm.hpp"
+#include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
+#include "world/event_log.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -88,15 +91,27 @@ struct ReplayCommandOptions {
 AssemblyState loadState(const PlanningOptions& o);
 
 /// What a run of `async` or `swarm` starts from: the planning flags checked, the rates, the
-/// state, and its output directory, created.
+/// state, and its output directory, created; in it the run's event log (events.lcm), open,
+/// then a progress bar on stderr, and the wall clock, started.
 struct RunStart {
   AttachmentRates rates;
   AssemblyState state;
   std::size_t initiallyBuilt = 0;
   std::filesystem::path out;
+  EventLogWriter log;
+  ProgressBar bar;  ///< Counts the cubes the run places, of those not initially built.
+  std::chrono::steady_clock::time_point wallStart;
+
+  /// For the run's progress callback: `assembled` counts the initially built cubes too.
+  void progress(std::size_t assembled) { bar.update(assembled - initiallyBuilt); }
+  /// After the run: clears the progress bar and flushes the log. Returns the wall seconds
+  /// since the start (read before either). Throws Error if the flush fails.
+  double finish();
 };
-/// Throws Error for bad flags or maps, or an output directory that cannot be made.
-RunStart startRun(const PlanningOptions& o, const std::string& outDir);
+/// The progress bar reads "`command` SHAPE" and is drawn unless `quiet`. Throws Error for bad
+/// flags or maps, or an output directory or event log that cannot be made.
+RunStart startRun(const PlanningOptions& o, const std::string& outDir, std::string_view command,
+                  bool quiet);
 /// The first keys of such a run's summary.json: version, command, shape, cubes, initially
 /// assembled, placed, complete, stop reason.
 Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,

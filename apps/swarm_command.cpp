@@ -1,7 +1,6 @@
 // `swarmbuild swarm`: climbing robots building a target (agents/swarm), with its outputs.
 #include "agents/swarm.hpp"
 #include "apps/commands.hpp"
-#include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/shape_io.hpp"
 #include "world/event_log.hpp"
@@ -9,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -54,22 +52,15 @@ Json swarmConfigJson(const SwarmConfig& c) {
 int runSwarmCommand(const SwarmOptions& options) {
   const PlanningOptions& o = options.planning;
   options.config.validate();
-  const RunStart start = startRun(o, options.out);
+  RunStart start = startRun(o, options.out, "swarm", options.quiet);
   const AttachmentRates& rates = start.rates;
   const AssemblyState& state = start.state;
   const std::size_t initiallyBuilt = start.initiallyBuilt;
   const std::filesystem::path& out = start.out;
-  EventLogWriter log((out / "events.lcm").string());
-  ProgressBar bar("swarm " + state.target().source(), state.target().size() - initiallyBuilt,
-                  !options.quiet);
-  const auto wallStart = std::chrono::steady_clock::now();
   const SwarmRun run =
-      runSwarm(state, SamplingPlanner(o.planner, rates), options.config, o.seed, &log,
-               [&bar, initiallyBuilt](std::size_t placed) { bar.update(placed - initiallyBuilt); });
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-  bar.finish();
-  log.flush();
+      runSwarm(state, SamplingPlanner(o.planner, rates), options.config, o.seed, &start.log,
+               [&start](std::size_t assembled) { start.progress(assembled); });
+  const double wall = start.finish();
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));
   std::string robots =

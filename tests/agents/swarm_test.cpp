@@ -28,20 +28,10 @@ SamplingPlanner planner(SiteSafety safety = SiteSafety::kJoint) {
                          AttachmentRates::experimental());
 }
 
-int illegalPlacements(const ShapeMap& target, const SwarmRun& run) {
-  reference::CellSet built;
-  int illegal = 0;
-  for (const DepositRecord& p : run.placements) {
-    if (!reference::legalPlacement(built, target, p.cell)) ++illegal;
-    built.insert(p.cell);
-  }
-  return illegal;
-}
-
 void expectSafe(const ShapeMap& shape, const SwarmRun& run) {
   EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
   EXPECT_EQ(run.invalidPlacements, 0);
-  EXPECT_EQ(illegalPlacements(shape, run), 0);
+  EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
   EXPECT_TRUE(run.complete || run.stopReason == "no robot left") << run.stopReason;
 }
 

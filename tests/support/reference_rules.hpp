@@ -87,6 +87,20 @@ inline bool legalPlacement(const CellSet& built, const ShapeMap& target, Cell c)
          occupiedFaces(built, c) >= 1 && reachable(built, c, target.bounds());
 }
 
+/// Replays a run's deposits in order onto nothing built, checking each with legalPlacement:
+/// the number of illegal ones. `Deposit` is anything with a `cell` (DepositRecord of the
+/// asynchronous model and the swarm), so that the oracle needs no world headers.
+template <typename Deposit>
+int illegalPlacements(const ShapeMap& target, const std::vector<Deposit>& deposits) {
+  CellSet built;
+  int illegal = 0;
+  for (const Deposit& p : deposits) {
+    if (!legalPlacement(built, target, p.cell)) ++illegal;
+    built.insert(p.cell);
+  }
+  return illegal;
+}
+
 /// The exact probability that each remaining cube is assembled first (removed last) when every
 /// disassembly step removes a cube uniformly among the removable remaining ones, with `fixed`
 /// cubes never removed. Also gives the probability of getting stuck (key: none). Enumerates

@@ -23,17 +23,6 @@ SamplingPlanner planner(SiteSafety safety, int sites = 4) {
                          AttachmentRates::experimental());
 }
 
-// Replays the deposits with the reference rules, from nothing: the count of illegal ones.
-int illegalPlacements(const ShapeMap& target, const AsyncRun& run) {
-  reference::CellSet built;
-  int illegal = 0;
-  for (const DepositRecord& p : run.placements) {
-    if (!reference::legalPlacement(built, target, p.cell)) ++illegal;
-    built.insert(p.cell);
-  }
-  return illegal;
-}
-
 TEST(EventQueueTest, RunsByTimeThenBySchedulingOrder) {
   EventQueue dut;
   std::string order;
@@ -65,7 +54,7 @@ TEST(AsyncAssemblyTest, ManyRobotsLossAndDelayCompleteWithoutADeadState) {
     EXPECT_TRUE(run.complete) << "seed " << seed << ": " << run.stopReason;
     EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
     EXPECT_EQ(run.invalidPlacements, 0);
-    EXPECT_EQ(illegalPlacements(shape, run), 0);
+    EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
     EXPECT_GT(run.messagesLost, 0);
     EXPECT_GT(run.messagesDuplicated, 0);
     EXPECT_GT(run.counters.duplicate, 0) << "retries and duplicates reach the planner";
@@ -101,7 +90,7 @@ TEST(AsyncAssemblyTest, TheHandWithAThousandRobots) {
   const AsyncRun run = runAsyncAssembly(AssemblyState(shape), planner(SiteSafety::kJoint), c, 3);
   EXPECT_TRUE(run.complete) << run.stopReason;
   EXPECT_EQ(run.deadStates, 0);
-  EXPECT_EQ(illegalPlacements(shape, run), 0);
+  EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
   EXPECT_GT(run.maxOutstanding, 4) << "sites accumulate beyond N when robots are many";
 }
 
