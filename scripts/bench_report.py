@@ -47,7 +47,17 @@ def main():
 
     with open(a.bench_json) as f:
         bench = json.load(f)
-    by_name = {b["name"].split("/min_time")[0].split("/iterations")[0]: b for b in bench["benchmarks"]}
+    # Each benchmark ran several times (bench.sh: --benchmark_repetitions): the fastest run
+    # stands for it, since this machine's speed drifts and only ever slows a run down.
+    by_name = {}
+    repetitions = {}
+    for b in bench["benchmarks"]:
+        if b.get("run_type") == "aggregate" or "error_occurred" in b:
+            continue
+        key = b.get("run_name", b["name"]).split("/min_time")[0].split("/iterations")[0]
+        repetitions[key] = repetitions.get(key, 0) + 1
+        if key not in by_name or b["real_time"] < by_name[key]["real_time"]:
+            by_name[key] = b
 
     def get(name, key):
         b = by_name.get(name)
@@ -98,6 +108,7 @@ def main():
     results = {
         "machine": {"cpu": cpu_model(), "cores": os.cpu_count(), "system": platform.platform()},
         "benchmark_context": bench.get("context", {}),
+        "repetitions": max(repetitions.values(), default=0),
         "online_assembly_hand": {
             "literal_seconds": literal_hand,
             "product_seconds_1_thread": product_hand1,
@@ -126,7 +137,8 @@ def main():
         return "n/a" if x is None else format(x, spec)
 
     lines = [
-        f"Machine: {results['machine']['cpu']}, {results['machine']['cores']} cores.",
+        f"Machine: {results['machine']['cpu']}, {results['machine']['cores']} cores. "
+        f"Each figure is the fastest of {results['repetitions']} runs.",
         "",
         "| shape | cubes | literal ns/removal | product ns/removal | ratio | samples/s | searched cells/removal |",
         "|---|---:|---:|---:|---:|---:|---:|",
