@@ -11,7 +11,6 @@
 #include <map>
 #include <optional>
 #include <thread>
-#include <utility>
 
 namespace swarmbuild {
 namespace {
@@ -79,19 +78,6 @@ PlannerStatistics SamplingPlanner::statistics() const {
   }
   return total;
 }
-
-namespace {
-
-// N generators, to be seeded (Rng has no default state).
-template <std::size_t N>
-std::array<Rng, N> makeRngs() {
-  return []<std::size_t... I>(std::index_sequence<I...>) {
-    return std::array<Rng, N>{(static_cast<void>(I), Rng(0))...};
-  }
-  (std::make_index_sequence<N>{});
-}
-
-}  // namespace
 
 namespace {
 
@@ -163,10 +149,9 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
   ws.pool.run((count + batch - 1) / batch, [&](int worker, int task) {
     const int first = task * batch;
     const auto n = static_cast<std::size_t>(std::min(batch, count - first));
-    std::array<Rng, SequenceGenerator::kBatch> rngs = makeRngs<SequenceGenerator::kBatch>();
-    for (std::size_t l = 0; l < n; ++l) {
-      rngs[l] = Rng(deriveSeed(stageSeed, static_cast<uint64_t>(first) + l));
-    }
+    static_assert(SequenceGenerator::kBatch == 2);
+    const auto j = static_cast<uint64_t>(first);
+    std::array<Rng, 2> rngs = {Rng(deriveSeed(stageSeed, j)), Rng(deriveSeed(stageSeed, j + 1))};
     ws.generators[static_cast<std::size_t>(worker)]->sampleBatch(
         std::span(rngs.data(), n), rates_, std::span(samples.data() + first, n));
   });

@@ -347,17 +347,14 @@ bool SequenceGenerator::stepSlowly(Lane& lane) {
   Candidate* candidates = lane.candidates.data();
   const int32_t step = lane.steps;
   auto untested = static_cast<uint64_t>(lane.size);
-  std::size_t j = lane.pending;
-  for (;;) {
-    const int32_t c = candidates[j].cell();
-    if ((candidates[j].retestAt() == 0 && diagonalsJoin(cells, c)) || testSlowly(lane, j, step)) {
-      break;
-    }
+  std::size_t j = lane.pending;  // not settled by the diagonals, or rejected before
+  while (!testSlowly(lane, j, step)) {
     // Rejected: swapped to the tail, so that the next draw is uniform over the rest.
     --untested;
     std::swap(candidates[j], candidates[untested]);
     if (untested == 0) return false;
     j = lane.rng->uniformBelow(untested);
+    if (candidates[j].retestAt() == 0 && diagonalsJoin(cells, candidates[j].cell())) break;
   }
   const int32_t c = candidates[j].cell();
   lane.cost += tables_.rules[cells[c] & sample_cell::kMask].expected;
