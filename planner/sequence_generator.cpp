@@ -242,10 +242,7 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
     return Exit::kSlowDraw;
   }
   const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
-  if ((h.cells[c + rule.offset[0]] & sample_cell::kOccupied) +
-          (h.cells[c + rule.offset[1]] & sample_cell::kOccupied) +
-          (h.cells[c + rule.offset[2]] & sample_cell::kOccupied) <
-      rule.need) [[unlikely]] {
+  if (!rule.joins(h.cells, static_cast<std::ptrdiff_t>(c))) [[unlikely]] {
     lane.pending = j;
     return Exit::kSlowDraw;
   }

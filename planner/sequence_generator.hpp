@@ -80,8 +80,9 @@ class StageSnapshot {
 /// cube reports kStuck; it never spins. Owns its scratch state, sized to the grid, and a copy
 /// of the layout: one generator per thread, reusable across stages with reset().
 ///
-/// The hot loop (run()) keeps its state in registers and settles almost every draw by a table
-/// and three loads; rejected draws, the box and the search go to testSlowly().
+/// The hot loop (stepFast()) keeps its state in registers and settles almost every draw by a
+/// table line and three loads, for two samples in turn; rejected draws, the box and the search
+/// go to stepSlowly(). docs/performance.md says why each step is exact.
 class SequenceGenerator {
  public:
   /// Samples a planner hands a worker at once (sampleBatch), to spread the pool's overhead.
@@ -101,7 +102,7 @@ class SequenceGenerator {
   /// One sample. Costs use `rates`; `recordOrder` keeps the whole assembly order.
   SequenceSample sample(Rng& rng, const AttachmentRates& rates, bool recordOrder = false);
 
-  /// Several samples, one after another: out[l] is drawn with rngs[l] and is what
+  /// Several samples, two at a time stepped together: out[l] is drawn with rngs[l] and is what
   /// sample(rngs[l], rates) would give. out.size() must equal rngs.size().
   void sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
                    std::span<SequenceSample> out);
@@ -133,6 +134,15 @@ class SequenceGenerator {
     std::array<int32_t, 3> offset{};
     int32_t need = 0;  // occupied diagonals needed, times kOccupied (the occupied bit's value)
     double expected = 0;
+
+    // True if the diagonals prove that removing cube c, whose face mask this line is for,
+    // disconnects nothing.
+    bool joins(const uint8_t* cells, std::ptrdiff_t c) const {
+      return (cells[c + offset[0]] & sample_cell::kOccupied) +
+                 (cells[c + offset[1]] & sample_cell::kOccupied) +
+                 (cells[c + offset[2]] & sample_cell::kOccupied) >=
+             need;
+    }
   };
   // The hot loop's tables, together so that one register addresses both.
   struct Tables {
@@ -190,11 +200,7 @@ class SequenceGenerator {
   // the box or a search. Records a rejection.
   bool testSlowly(Lane& lane, std::size_t j, int32_t step);
   bool diagonalsJoin(const uint8_t* cells, int32_t c) const {
-    const MaskRule& t = tables_.rules[cells[c] & sample_cell::kMask];
-    return (cells[c + t.offset[0]] & sample_cell::kOccupied) +
-               (cells[c + t.offset[1]] & sample_cell::kOccupied) +
-               (cells[c + t.offset[2]] & sample_cell::kOccupied) >=
-           t.need;
+    return tables_.rules[cells[c] & sample_cell::kMask].joins(cells, c);
   }
   void openAround(Lane& lane, int32_t removedCell);       // the cavities a removal opened
   void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
