@@ -66,6 +66,7 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
     lane.cutOf.clear();  // allocated at the first rejection: most shapes have none
   }
   connectivity_ = ConnectivityChecker(layout_);
+  plane_ = PlaneLocalTest(layout_);
   wide_ = WideLocalTest(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (unsigned mask = 0; mask < 64; ++mask) {
@@ -129,9 +130,9 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
       candidate.setRetestAt(step + left);
       return false;
     }
-    if (diagonalsJoin(cells, c)) return true;
   }
-  // The 5x5x5 box next, then a search.
+  // The diagonals and the rings around them, the 5x5x5 box, the planes, then a search.
+  if (plane_.ringsJoin(cells, c)) return true;
   int32_t cut = 0;
   const auto begin = static_cast<int32_t>(lane.cutPool.size());
   const WideLocalTest::Verdict local =
@@ -147,7 +148,8 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
         break;
       }
     }
-  } else if (connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
+  } else if (plane_.planesJoin(cells, c) ||
+             connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
     return true;
   }
   if (lane.cutOf.empty()) [[unlikely]]
@@ -243,8 +245,10 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   }
   const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
   if (!rule.joins(h.cells, static_cast<std::ptrdiff_t>(c))) [[unlikely]] {
-    lane.pending = j;
-    return Exit::kSlowDraw;
+    if (!plane_.ringsJoin(h.cells, static_cast<int32_t>(c))) {
+      lane.pending = j;
+      return Exit::kSlowDraw;
+    }
   }
   h.cost += rule.expected;
   *h.removed++ = static_cast<int32_t>(c);

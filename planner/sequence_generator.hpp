@@ -210,6 +210,7 @@ class SequenceGenerator {
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
   Tables tables_;
+  PlaneLocalTest plane_;
   WideLocalTest wide_;
   std::array<Lane, 2> lanes_;  // two samples stepped together, each in a grid of its own
   std::vector<int32_t> flood_;

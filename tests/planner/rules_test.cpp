@@ -140,10 +140,44 @@ TEST(RulesTest, AgreesWithReferenceOnRandomShapes) {
   EXPECT_GT(globalSearches, 50) << "the random shapes must exercise the global search";
 }
 
-TEST(WideLocalTest, AgreesWithTheExactSearch) {
-  // On random shapes (cubes next to the grid's edges, loops, parts hanging on one cube) and on
-  // tunnelled built-in shapes: "joined" only where the removal is safe, "cut" only where it
-  // is not, with the cut cells a set of cubes that all lie in the part the removal cuts off.
+// `parts` - 1 shapes on the way from `whole` to nothing: cubes drawn at random are taken away
+// while insertable and disconnecting nothing, by the exact search alone (not the local tests
+// under test, nor the sampler that uses them).
+std::vector<ShapeMap> peeled(const ShapeMap& whole, int parts, uint64_t seed) {
+  Grid grid(whole.cells());
+  ConnectivityChecker exact(grid.layout);
+  std::vector<Cell> left = whole.cells();
+  std::vector<ShapeMap> out;
+  Rng rng(seed);
+  const std::size_t total = left.size();
+  for (int part = parts - 1; part >= 1; --part) {
+    const std::size_t keep =
+        total * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts);
+    for (std::size_t misses = 0; left.size() > keep;) {
+      const std::size_t k = rng.uniformBelow(left.size());
+      const int32_t i = grid.at(left[k]);
+      if (!isInsertable(grid.layout, grid.states.data(), i) ||
+          !exact.removalKeepsConnected(grid.states.data(), i)) {
+        if (++misses > 100 * left.size()) {
+          ADD_FAILURE() << "no removable cube left in " << whole.source();
+          return out;
+        }
+        continue;
+      }
+      misses = 0;
+      grid.states[i] = CellState::kEmpty;
+      left[k] = left.back();
+      left.pop_back();
+    }
+    out.emplace_back(left, whole.source());
+  }
+  return out;
+}
+
+// Random shapes (cubes next to the grid's edges, loops, parts hanging on one cube), thin
+// towers and tunnelled built-in shapes, whole and half built: what the local tests are checked
+// on against the exact search.
+std::vector<AssemblyState> tunnelledAndRandomStates() {
   Rng rng(11);
   std::vector<AssemblyState> states;
   for (int trial = 0; trial < 60; ++trial) {
@@ -153,18 +187,20 @@ TEST(WideLocalTest, AgreesWithTheExactSearch) {
   states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}, "tower"));
   states.emplace_back(ShapeMap({{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}}, "arch of four"));
   states.emplace_back(loadShape("sponge:2"));
-  // Half-built sponges and towers: the first cubes of an assembly order are a shape of their
-  // own, full of open loops and overhangs.
-  for (const char* name : {"sponge:3", "eiffel"}) {
-    const ShapeMap whole = loadShape(name);
-    const auto order = findCompletion(AssemblyState(whole), 5, 1);
-    ASSERT_TRUE(order.has_value()) << name;
-    for (const std::size_t tenths : {3, 6}) {
-      const auto end = order->begin() + static_cast<long>(order->size() * tenths / 10);
-      states.emplace_back(ShapeMap(std::vector<Cell>(order->begin(), end), name));
-    }
+  // Sponges and towers part taken apart: full of open loops, broken tunnel walls and
+  // overhangs, as the sampler sees them. Every fiftieth of the way for the sponge, whose
+  // tunnels give the ring and plane tests their cases, every tenth for the tower.
+  for (const auto& [name, parts] : {std::pair{"sponge:3", 50}, std::pair{"eiffel", 10}}) {
+    for (ShapeMap& part : peeled(loadShape(name), parts, 5)) states.emplace_back(std::move(part));
   }
   states.emplace_back(loadShape("arch"));
+  return states;
+}
+
+TEST(WideLocalTest, AgreesWithTheExactSearch) {
+  // "joined" only where the removal is safe, "cut" only where it is not, with the cut cells a
+  // set of cubes that all lie in the part the removal cuts off.
+  const std::vector<AssemblyState> states = tunnelledAndRandomStates();
   int joined = 0, cut = 0, unknown = 0;
   for (const AssemblyState& state : states) {
     const GridLayout& layout = state.layout();
@@ -202,6 +238,65 @@ TEST(WideLocalTest, AgreesWithTheExactSearch) {
   EXPECT_GT(joined, 100);
   EXPECT_GT(cut, 50);
   EXPECT_GT(unknown, 20);
+}
+
+TEST(PlaneLocalTest, AgreesWithTheExactSearch) {
+  // The rings and the planes say "joined" only where the removal is safe, on every insertable
+  // cube. Each must also settle cases the cheaper tests before it leave open, or it is dead
+  // weight: the ring where a diagonal is missing, the plane where the ring is broken.
+  int ringsOnly = 0, planesOnly = 0, neither = 0;
+  for (const AssemblyState& state : tunnelledAndRandomStates()) {
+    const GridLayout& layout = state.layout();
+    const PlaneLocalTest dut(layout);
+    ConnectivityChecker exact(layout);
+    const std::vector<uint8_t>& cells = state.targetCells();
+    for (const Cell& c : state.target().cells()) {
+      const int32_t i = layout.index(c);
+      if (!isInsertable(layout, state.states().data(), i)) continue;
+      const bool safe = exact.removalKeepsConnected(state.states().data(), i);
+      const bool rings = dut.ringsJoin(cells.data(), i);
+      const bool planes = dut.planesJoin(cells.data(), i);
+      SCOPED_TRACE(::testing::Message() << toString(c) << " in " << state.target().source());
+      EXPECT_TRUE(safe || !rings) << "the ring test must be sound";
+      EXPECT_TRUE(safe || !planes) << "the plane test must be sound";
+      EXPECT_TRUE(planes || !rings) << "the plane's window holds every ring";
+      const bool diagonals = removalIsLocallySafe(layout, state.states().data(), i);
+      ringsOnly += rings && !diagonals;
+      planesOnly += planes && !rings;
+      neither += safe && !planes;
+    }
+  }
+  // 664, 29 and 53 when written.
+  EXPECT_GT(ringsOnly, 300);
+  EXPECT_GT(planesOnly, 12);
+  EXPECT_GT(neither, 20) << "some safe removals need the search";
+}
+
+TEST(PlaneLocalTest, GoesAroundTunnels) {
+  // A wall in the x-z plane standing on the ground, w + 2 wide and tall, with a square tunnel
+  // through it along y, w wide, just below and beside its top-left corner cube c. The
+  // neighbours of c (to its right and below it) are joined only the long way round the tunnel,
+  // which reaches w + 1 cells away from c along each axis: inside the ring for w = 1, inside
+  // the plane's window (6 cells) up to w = 5.
+  for (const int w : {1, 2, 3, 5, 6}) {
+    const int top = w + 1;
+    std::vector<Cell> cells;
+    for (int x = 0; x <= w + 1; ++x) {
+      for (int z = 0; z <= top; ++z) {
+        const bool tunnel = x >= 1 && x <= w && z >= top - w && z <= top - 1;
+        if (!tunnel) cells.push_back({x, 0, z});
+      }
+    }
+    const AssemblyState state(ShapeMap(cells, "wall"));
+    const int32_t c = state.layout().index({0, 0, top});
+    ConnectivityChecker exact(state.layout());
+    SCOPED_TRACE(::testing::Message() << "tunnel " << w << " wide");
+    ASSERT_TRUE(isInsertable(state.layout(), state.states().data(), c));
+    ASSERT_TRUE(exact.removalKeepsConnected(state.states().data(), c));
+    const PlaneLocalTest dut(state.layout());
+    EXPECT_EQ(dut.ringsJoin(state.targetCells().data(), c), w == 1);
+    EXPECT_EQ(dut.planesJoin(state.targetCells().data(), c), w <= 5);
+  }
 }
 
 }  // namespace
