@@ -216,7 +216,15 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
   // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case). The
   // joined and exhausted tests run only when a merge or an empty queue can change them.
+  //
+  // A cell's six faces are handled without a branch on what they hold (the branches would
+  // be mispredicted about every other face): every neighbour's mark is rewritten, as it was
+  // unless it is a cube new to the searches, and every neighbour is written to the queue,
+  // whose tail moves on only for a new cube. Only meeting another search is a branch, and a
+  // rare one. The ground is met only below a cube of the grid's second layer (z == 0), and
+  // only that face can reach a ground cell, the grid's first layer.
   const std::array<int32_t, 6> face = layout_->faceStrides();
+  const int32_t groundEnd = layout_->faceStride(4);  // cells of the ground layer
   bool merged = true;
   while (true) {
     if (merged && joined()) return true;
@@ -227,25 +235,40 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
       if (head[s] == tail[s]) continue;
       const int32_t c = queue[s][head[s]++];
       ++searched_;
-      // Only the occupied faces: with the masks at hand, empty neighbours cost nothing.
-      for (unsigned bits = view.mask(c); bits != 0; bits &= bits - 1) {
-        const int32_t n = c + face[static_cast<std::size_t>(__builtin_ctz(bits))];
-        if (view.occupant(n) == CellState::kGround) {  // a mask bit: ground or a cube
-          merged |= unite(src, kGround);
-          continue;
-        }
+      if (tail[s] + 6 > queue_[s].size()) [[unlikely]] {
+        queue_[s].resize(2 * queue_[s].size());
+        queue[s] = queue_[s].data();
+      }
+      const unsigned mask = view.mask(c);
+      if (c < 2 * groundEnd && (mask & 32u) != 0) merged |= unite(src, kGround);
+      const auto mine = static_cast<uint16_t>(visited | src);
+      int32_t* q = queue[s];
+      std::size_t t = tail[s];
+      unsigned meets = 0;  // bit d: the cube in direction d is another search's
+      // Bitwise, not logical, operators throughout, so that nothing becomes a branch.
+      const auto expand = [&](int d, unsigned cube) {
+        const int32_t n = c + face[static_cast<std::size_t>(d)];
         const unsigned mark = mark_[n];
-        if ((mark & ~7u) != visited) {
-          mark_[n] = static_cast<uint16_t>(visited | src);
-          if (tail[s] == queue_[s].size()) [[unlikely]] {
-            queue_[s].resize(2 * tail[s]);
-            queue[s] = queue_[s].data();
-          }
-          queue[s][tail[s]++] = n;
-        } else if (const int owner = static_cast<int>(mark & 7u);
-                   owner != src && owner != kBlocked) {
-          merged |= unite(src, owner);
-        }
+        const unsigned seen = static_cast<unsigned>((mark & ~7u) == visited);
+        const unsigned fresh = cube & (seen ^ 1u);
+        mark_[n] = static_cast<uint16_t>(mark ^ ((mark ^ mine) & (0u - fresh)));
+        q[t] = n;
+        t += fresh;
+        const unsigned owner = mark & 7u;
+        meets |= (cube & seen & static_cast<unsigned>(owner != static_cast<unsigned>(src)) &
+                  static_cast<unsigned>(owner != kBlocked))
+                 << d;
+      };
+      expand(0, mask & 1u);
+      expand(1, mask >> 1 & 1u);
+      expand(2, mask >> 2 & 1u);
+      expand(3, mask >> 3 & 1u);
+      expand(4, mask >> 4 & 1u);
+      expand(5, mask >> 5 & static_cast<unsigned>(c >= 2 * groundEnd));
+      tail[s] = t;
+      for (; meets != 0; meets &= meets - 1) {
+        const int32_t n = c + face[static_cast<std::size_t>(__builtin_ctz(meets))];
+        merged |= unite(src, static_cast<int>(mark_[n] & 7u));
       }
       drained |= head[s] == tail[s];
     }
