@@ -130,13 +130,18 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
       candidate.setRetestAt(step + left);
       return false;
     }
+    if (quicklyJoined(cells, c)) return true;
   }
-  // The diagonals and the rings around them, the 5x5x5 box, the planes, then a search.
-  if (plane_.ringsJoin(cells, c)) return true;
+  // Past the quick tests (a fresh candidate comes here only once it failed them): a hanging
+  // neighbour, the 5x5x5 box, the planes, then a search.
   int32_t cut = 0;
   const auto begin = static_cast<int32_t>(lane.cutPool.size());
-  const WideLocalTest::Verdict local =
-      wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
+  WideLocalTest::Verdict local = WideLocalTest::Verdict::kCut;
+  if (const int32_t hanging = hangingNeighbour(cells, c); hanging >= 0) {
+    lane.cutPool.push_back(hanging);
+  } else {
+    local = wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
+  }
   if (local == WideLocalTest::Verdict::kJoined) return true;
   const SampleCells packed{cells, snapshot_->states().data()};
   if (local == WideLocalTest::Verdict::kCut) {
@@ -160,6 +165,16 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
                             ? std::numeric_limits<int32_t>::max()
                             : step + cut);
   return false;
+}
+
+int32_t SequenceGenerator::hangingNeighbour(const uint8_t* cells, int32_t c) const {
+  // The ground never hangs: its cells' masks hold their ground neighbours, two at least.
+  for (unsigned bits = cells[c] & sample_cell::kMask; bits != 0; bits &= bits - 1) {
+    const int32_t n = c + layout_.faceStride(__builtin_ctz(bits));
+    const unsigned faces = cells[n] & sample_cell::kMask;  // c's face among them
+    if ((faces & (faces - 1)) == 0) return n;
+  }
+  return -1;
 }
 
 namespace {
@@ -245,6 +260,7 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   }
   const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
   if (!rule.joins(h.cells, static_cast<std::ptrdiff_t>(c))) [[unlikely]] {
+    // A missing diagonal: the sponge's tunnels, which the rings mostly settle.
     if (!plane_.ringsJoin(h.cells, static_cast<int32_t>(c))) {
       lane.pending = j;
       return Exit::kSlowDraw;
@@ -355,7 +371,7 @@ bool SequenceGenerator::stepSlowly(Lane& lane) {
     std::swap(candidates[j], candidates[untested]);
     if (untested == 0) return false;
     j = lane.rng->uniformBelow(untested);
-    if (candidates[j].retestAt() == 0 && diagonalsJoin(cells, candidates[j].cell())) break;
+    if (candidates[j].retestAt() == 0 && quicklyJoined(cells, candidates[j].cell())) break;
   }
   const int32_t c = candidates[j].cell();
   lane.cost += tables_.rules[cells[c] & sample_cell::kMask].expected;

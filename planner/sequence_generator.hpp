@@ -199,9 +199,14 @@ class SequenceGenerator {
   // Whether candidate j is removable at `step`: a candidate rejected before, or one that needs
   // the box or a search. Records a rejection.
   bool testSlowly(Lane& lane, std::size_t j, int32_t step);
-  bool diagonalsJoin(const uint8_t* cells, int32_t c) const {
-    return tables_.rules[cells[c] & sample_cell::kMask].joins(cells, c);
+  // The quick tests of the hot loop: the diagonals, then the rings around missing ones.
+  bool quicklyJoined(const uint8_t* cells, int32_t c) const {
+    return tables_.rules[cells[c] & sample_cell::kMask].joins(cells, c) ||
+           plane_.ringsJoin(cells, c);
   }
+  // A cube neighbour of c that hangs on c alone (its only occupied face), or -1: then c cuts
+  // it off. Most cuts on the sponge are such a cube.
+  int32_t hangingNeighbour(const uint8_t* cells, int32_t c) const;
   void openAround(Lane& lane, int32_t removedCell);       // the cavities a removal opened
   void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
   int32_t cubesLeftInCut(Lane& lane, int32_t candidate);  // of the part it would cut off
