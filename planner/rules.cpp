@@ -171,18 +171,24 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
   }
   const auto visited = static_cast<uint16_t>(epoch_ << 3);  // this search's marks: | owner
   mark_[i] = static_cast<uint16_t>(visited | kBlocked);     // the removed cube blocks paths
-  // One queue a source, in buffers kept across searches: tail[src] cells in queue_[src],
-  // head[src] of them expanded. A buffer grows when full.
-  std::array<int32_t*, 6> queue{};
-  std::array<std::size_t, 6> head{}, tail{};
+  // Each source searches depth first: a stack of the cells found and not yet expanded
+  // (top[src] of them in stack_[src]) and the list of those expanded (done[src] in
+  // done_[src]), in buffers kept across searches that grow when full. Once a part's stacks
+  // are empty, its lists hold the whole part.
+  std::array<int32_t*, 6> stack{};
+  std::array<int32_t*, 6> done{};
+  std::array<std::size_t, 6> top{}, expanded{};
   int sources = 0;
   for (int32_t d : layout_->faceStrides()) {
     const int32_t n = i + d;
     if (!isCube(view.kind(n))) continue;
-    if (queue_[sources].size() < 64) queue_[sources].resize(64);
-    queue[sources] = queue_[sources].data();
-    queue[sources][0] = n;
-    tail[sources] = 1;
+    for (auto* buffer : {&stack_[sources], &done_[sources]}) {
+      if (buffer->size() < 64) buffer->resize(64);
+    }
+    stack[sources] = stack_[sources].data();
+    done[sources] = done_[sources].data();
+    stack[sources][0] = n;
+    top[sources] = 1;
     mark_[n] = static_cast<uint16_t>(visited | sources);
     ++sources;
   }
@@ -215,12 +221,17 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
 
   // Round robin: expand one cell of each live source in turn, so the cost is bounded by the
   // smaller part when the removal does disconnect (the paper's Fig. 2(c) worst case). The
-  // joined and exhausted tests run only when a merge or an empty queue can change them.
+  // joined and exhausted tests run only when a merge or an empty stack can change them.
+  //
+  // Depth first, downwards first: a search that heads for the ground meets it, or the other
+  // searches on their way down, in far fewer cells than a breadth-first one on tall
+  // tunnelled shapes (a third on the sponge). So the face below is pushed last, and popped
+  // first; the face above first.
   //
   // A cell's six faces are handled without a branch on what they hold (the branches would
   // be mispredicted about every other face): every neighbour's mark is rewritten, as it was
-  // unless it is a cube new to the searches, and every neighbour is written to the queue,
-  // whose tail moves on only for a new cube. Only meeting another search is a branch, and a
+  // unless it is a cube new to the searches, and every neighbour is written to the stack,
+  // whose top moves on only for a new cube. Only meeting another search is a branch, and a
   // rare one. The ground is met only below a cube of the grid's second layer (z == 0), and
   // only that face can reach a ground cell, the grid's first layer.
   const std::array<int32_t, 6> face = layout_->faceStrides();
@@ -232,18 +243,23 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
     bool drained = false;
     for (int src = 0; src < sources; ++src) {
       const auto s = static_cast<std::size_t>(src);
-      if (head[s] == tail[s]) continue;
-      const int32_t c = queue[s][head[s]++];
+      if (top[s] == 0) continue;
+      const int32_t c = stack[s][--top[s]];
       ++searched_;
-      if (tail[s] + 6 > queue_[s].size()) [[unlikely]] {
-        queue_[s].resize(2 * queue_[s].size());
-        queue[s] = queue_[s].data();
+      if (top[s] + 6 > stack_[s].size()) [[unlikely]] {
+        stack_[s].resize(2 * stack_[s].size());
+        stack[s] = stack_[s].data();
       }
+      if (expanded[s] == done_[s].size()) [[unlikely]] {
+        done_[s].resize(2 * done_[s].size());
+        done[s] = done_[s].data();
+      }
+      done[s][expanded[s]++] = c;
       const unsigned mask = view.mask(c);
       if (c < 2 * groundEnd && (mask & 32u) != 0) merged |= unite(src, kGround);
       const auto mine = static_cast<uint16_t>(visited | src);
-      int32_t* q = queue[s];
-      std::size_t t = tail[s];
+      int32_t* st = stack[s];
+      std::size_t t = top[s];
       unsigned meets = 0;  // bit d: the cube in direction d is another search's
       // Bitwise, not logical, operators throughout, so that nothing becomes a branch.
       const auto expand = [&](int d, unsigned cube) {
@@ -252,25 +268,26 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
         const unsigned seen = static_cast<unsigned>((mark & ~7u) == visited);
         const unsigned fresh = cube & (seen ^ 1u);
         mark_[n] = static_cast<uint16_t>(mark ^ ((mark ^ mine) & (0u - fresh)));
-        q[t] = n;
+        st[t] = n;
         t += fresh;
         const unsigned owner = mark & 7u;
         meets |= (cube & seen & static_cast<unsigned>(owner != static_cast<unsigned>(src)) &
                   static_cast<unsigned>(owner != kBlocked))
                  << d;
       };
+      // kFaceOffsets order: +x, -x, +y, -y, +z, -z.
+      expand(4, mask >> 4 & 1u);
       expand(0, mask & 1u);
       expand(1, mask >> 1 & 1u);
       expand(2, mask >> 2 & 1u);
       expand(3, mask >> 3 & 1u);
-      expand(4, mask >> 4 & 1u);
       expand(5, mask >> 5 & static_cast<unsigned>(c >= 2 * groundEnd));
-      tail[s] = t;
+      top[s] = t;
       for (; meets != 0; meets &= meets - 1) {
         const int32_t n = c + face[static_cast<std::size_t>(__builtin_ctz(meets))];
         merged |= unite(src, static_cast<int>(mark_[n] & 7u));
       }
-      drained |= head[s] == tail[s];
+      drained |= top[s] == 0;
     }
     if (!drained) continue;
     if (merged && joined()) return true;
@@ -281,8 +298,7 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
       if (root == find(kGround)) continue;
       bool alive = false;
       for (int other = 0; other < sources; ++other) {
-        if (find(other) == root &&
-            head[static_cast<std::size_t>(other)] < tail[static_cast<std::size_t>(other)]) {
+        if (find(other) == root && top[static_cast<std::size_t>(other)] > 0) {
           alive = true;
         }
       }
@@ -295,9 +311,9 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
         for (int other = 0; other < sources; ++other) {
           if (find(other) != root) continue;
           const auto o = static_cast<std::size_t>(other);
-          cubes += static_cast<int64_t>(tail[o]);
-          for (std::size_t k = 0; k < tail[o]; ++k) {
-            fixed |= view.occupant(queue[o][k]) == CellState::kFixed;
+          cubes += static_cast<int64_t>(expanded[o]);
+          for (std::size_t k = 0; k < expanded[o]; ++k) {
+            fixed |= view.occupant(done[o][k]) == CellState::kFixed;
           }
         }
         *cutRemaining = fixed ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
@@ -305,7 +321,7 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
           for (int other = 0; other < sources; ++other) {
             if (find(other) != root) continue;
             const auto o = static_cast<std::size_t>(other);
-            cutCells->insert(cutCells->end(), queue[o], queue[o] + tail[o]);
+            cutCells->insert(cutCells->end(), done[o], done[o] + expanded[o]);
           }
         }
       }

@@ -42,8 +42,8 @@ bool removalIsLocallySafe(const GridLayout& layout, const CellState* s, int32_t 
 
 /// Exact test whether removing the cube at i keeps every other cube connected to the ground.
 /// Tries removalIsLocallySafe first, then searches from all occupied neighbours at once, in
-/// lock step, stopping as soon as they are known connected or one part is exhausted. Owns its
-/// scratch buffers: one checker per thread.
+/// lock step, depth first and downwards first, stopping as soon as they are known connected or
+/// one part is exhausted. Owns its scratch buffers: one checker per thread.
 class ConnectivityChecker {
  public:
   explicit ConnectivityChecker(const GridLayout& layout);
@@ -71,7 +71,8 @@ class ConnectivityChecker {
 
   const GridLayout* layout_;
   std::vector<uint16_t> mark_;  // epoch_ * 8 + the source that reached the cell first
-  std::array<std::vector<int32_t>, 6> queue_;  // one search per cube neighbour
+  std::array<std::vector<int32_t>, 6> stack_;  // one search per cube neighbour: to expand
+  std::array<std::vector<int32_t>, 6> done_;   // and expanded
   uint32_t epoch_ = 0;
   uint64_t searched_ = 0;
 };

@@ -80,9 +80,10 @@ class PlaneLocalTest {
       int32_t joined = 0;
       for (std::size_t k = 0; k < static_cast<std::size_t>(pairs); ++k) {
         const std::array<int32_t, 6>& p = pair[k];
-        auto occupied = [&](std::size_t r) { return (cells[i + p[r]] & 0x80u) != 0; };
-        joined += occupied(0) ||
-                  (occupied(1) && occupied(2) && occupied(3) && occupied(4) && occupied(5));
+        auto cell = [&](std::size_t r) { return static_cast<unsigned>(cells[i + p[r]]); };
+        // The ring's five cells with `&`, not `&&`: one branch fewer to mispredict.
+        joined += (cell(0) & 0x80u) != 0 ||
+                  (cell(1) & cell(2) & cell(3) & cell(4) & cell(5) & 0x80u) != 0;
       }
       return joined >= need;
     }
