@@ -63,7 +63,6 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   layout_ = layout;
   for (Lane& lane : lanes_) {
     lane.cells.assign(layout_.size(), 0);
-    lane.cutOf.clear();  // allocated at the first rejection: most shapes have none
   }
   connectivity_ = ConnectivityChecker(layout_);
   plane_ = PlaneLocalTest(layout_);
@@ -110,6 +109,7 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) {
   lane.steps = 0;
   lane.cost = 0;
   lane.stuck = false;
+  lane.rejections.clear();
   lane.cutPool.clear();
   for (int32_t i : snapshot_->accessible()) {
     lane.cells[i] &= static_cast<uint8_t>(~sample_cell::kFlag);
@@ -121,13 +121,14 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
   uint8_t* cells = lane.cells.data();
   Candidate& candidate = lane.candidates[j];
   const int32_t c = candidate.cell();
-  if (candidate.retestAt() > step) return false;
-  if (candidate.retestAt() != 0) {
+  if (candidate.rejected()) {
     // Rejected before, for cutting off a part: still not removable while a cube of it is left,
     // and not for as many steps as there are.
-    const int32_t left = cubesLeftInCut(lane, c);
+    Rejection& why = lane.rejections[candidate.rejection()];
+    if (why.retestAt > step) return false;
+    const int32_t left = cubesLeftInCut(lane, why);
     if (left > 0) {
-      candidate.setRetestAt(step + left);
+      why.retestAt = step + left;
       return false;
     }
     if (quicklyJoined(cells, c)) return true;
@@ -157,13 +158,16 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
              connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
     return true;
   }
-  if (lane.cutOf.empty()) [[unlikely]]
-    lane.cutOf.resize(lane.cells.size());
-  lane.cutOf[static_cast<std::size_t>(c)] = {begin,
-                                             static_cast<int32_t>(lane.cutPool.size()) - begin};
-  candidate.setRetestAt(cut > std::numeric_limits<int32_t>::max() - step
-                            ? std::numeric_limits<int32_t>::max()
-                            : step + cut);
+  const Rejection why = {cut > std::numeric_limits<int32_t>::max() - step
+                             ? std::numeric_limits<int32_t>::max()
+                             : step + cut,
+                         begin, static_cast<int32_t>(lane.cutPool.size()) - begin};
+  if (candidate.rejected()) {
+    lane.rejections[candidate.rejection()] = why;
+  } else {
+    candidate.setRejection(lane.rejections.size());
+    lane.rejections.push_back(why);
+  }
   return false;
 }
 
@@ -252,7 +256,7 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   if (h.size == 0) [[unlikely]]
     return Exit::kStuck;
   const std::size_t j = h.rng.uniformBelow(h.size);
-  // A candidate rejected before has a step in the high half: the slow path's.
+  // A candidate rejected before has its rejection in the high half: the slow path's.
   const uint64_t c = h.candidates[j];
   if (c >> 32 != 0) [[unlikely]] {
     lane.pending = j;
@@ -371,7 +375,7 @@ bool SequenceGenerator::stepSlowly(Lane& lane) {
     std::swap(candidates[j], candidates[untested]);
     if (untested == 0) return false;
     j = lane.rng->uniformBelow(untested);
-    if (candidates[j].retestAt() == 0 && quicklyJoined(cells, candidates[j].cell())) break;
+    if (!candidates[j].rejected() && quicklyJoined(cells, candidates[j].cell())) break;
   }
   const int32_t c = candidates[j].cell();
   lane.cost += tables_.rules[cells[c] & sample_cell::kMask].expected;
@@ -391,16 +395,15 @@ void SequenceGenerator::openAround(Lane& lane, int32_t removedCell) {
   }
 }
 
-int32_t SequenceGenerator::cubesLeftInCut(Lane& lane, int32_t candidate) {
+int32_t SequenceGenerator::cubesLeftInCut(Lane& lane, Rejection& why) {
   // Keeps the cubes still there, so that the next count reads only those.
-  CutPart& part = lane.cutOf[static_cast<std::size_t>(candidate)];
-  int32_t* cubes = lane.cutPool.data() + part.begin;
+  int32_t* cubes = lane.cutPool.data() + why.begin;
   int32_t left = 0;
-  for (int32_t k = 0; k < part.size; ++k) {
+  for (int32_t k = 0; k < why.size; ++k) {
     cubes[left] = cubes[k];
     left += lane.cells[static_cast<std::size_t>(cubes[k])] >> 7;
   }
-  part.size = left;
+  why.size = left;
   return left;
 }
 

@@ -113,17 +113,17 @@ class SequenceGenerator {
   uint64_t searchedCells() const { return connectivity_.searchedCells(); }
 
  private:
-  // An accessible remaining cube, and the step before which it is known not removable (it cuts
-  // off a part that is not gone yet).
+  // An accessible remaining cube, and whether it was rejected in this sample.
   struct Candidate {
-    // One word, so that an append is one store: the cell in the low half, the step in the
-    // high half (0 for a cube never rejected).
+    // One word, so that an append is one store: the cell in the low half; in the high half 0
+    // for a cube never rejected, else 1 + the index of its rejection in the lane.
     uint64_t bits;
     static Candidate of(int32_t cell) { return {static_cast<uint32_t>(cell)}; }
     int32_t cell() const { return static_cast<int32_t>(static_cast<uint32_t>(bits)); }
-    int32_t retestAt() const { return static_cast<int32_t>(bits >> 32); }
-    void setRetestAt(int32_t step) {
-      bits = static_cast<uint32_t>(bits) | static_cast<uint64_t>(static_cast<uint32_t>(step)) << 32;
+    bool rejected() const { return bits >> 32 != 0; }
+    std::size_t rejection() const { return static_cast<std::size_t>(bits >> 32) - 1; }
+    void setRejection(std::size_t r) {
+      bits = static_cast<uint32_t>(bits) | static_cast<uint64_t>(r + 1) << 32;
     }
   };
   // What the sampler needs of a candidate by its face mask, one table line: the fast
@@ -149,9 +149,12 @@ class SequenceGenerator {
     std::array<MaskRule, 64> rules;
     sample_cell::NeighbourTable neighbour = sample_cell::kNeighbourTable;
   };
-  // The part a rejected candidate would cut off: cubes [begin, begin + size) of the lane's
-  // cut pool, those of them still there.
-  struct CutPart {
+  // Why a candidate is not removable yet: the step before which it is known not to be (it
+  // cuts off a part that is not gone yet), and that part: cubes [begin, begin + size) of the
+  // lane's cut pool, those of them still there. The records of a sample lie together, so
+  // that a rejected candidate drawn again costs no cache miss.
+  struct Rejection {
+    int32_t retestAt = 0;
     int32_t begin = 0;
     int32_t size = 0;
   };
@@ -161,7 +164,7 @@ class SequenceGenerator {
     std::vector<Candidate> candidates;  // capacity: remaining + 8, for branch-free appends
     std::vector<int32_t> removed;       // removal order; undo log (capacity: remaining)
     std::vector<int32_t> opened;        // undo log: sealed cells opened
-    std::vector<CutPart> cutOf;         // by cell, for candidates rejected in this sample
+    std::vector<Rejection> rejections;  // of candidates rejected in this sample
     std::vector<int32_t> cutPool;
     Rng* rng = nullptr;
     int32_t size = 0;  // candidates
@@ -207,10 +210,10 @@ class SequenceGenerator {
   // A cube neighbour of c that hangs on c alone (its only occupied face), or -1: then c cuts
   // it off. Most cuts on the sponge are such a cube.
   int32_t hangingNeighbour(const uint8_t* cells, int32_t c) const;
-  void openAround(Lane& lane, int32_t removedCell);       // the cavities a removal opened
-  void openSealed(Lane& lane, int32_t first);             // floods a cavity a removal opened
-  int32_t cubesLeftInCut(Lane& lane, int32_t candidate);  // of the part it would cut off
-  SequenceSample finish(Lane& lane, bool recordOrder);    // the result; back to the snapshot
+  void openAround(Lane& lane, int32_t removedCell);     // the cavities a removal opened
+  void openSealed(Lane& lane, int32_t first);           // floods a cavity a removal opened
+  int32_t cubesLeftInCut(Lane& lane, Rejection& why);   // of the part it would cut off
+  SequenceSample finish(Lane& lane, bool recordOrder);  // the result; back to the snapshot
 
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
