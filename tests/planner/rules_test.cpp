@@ -5,6 +5,7 @@
 #include "maps/shape_io.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
+#include "planner/sequence_generator.hpp"
 #include "planner/wide_local_test.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
@@ -238,6 +239,51 @@ TEST(WideLocalTest, AgreesWithTheExactSearch) {
   EXPECT_GT(joined, 100);
   EXPECT_GT(cut, 50);
   EXPECT_GT(unknown, 20);
+}
+
+TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
+  // Over the sampler's cells, a removal that disconnects reports the part it cuts off: a set
+  // of remaining cubes, none on the ground, closed (every occupied neighbour of one is in it
+  // or is the removed cube), as many as its count says. Half-built states too: their fixed
+  // cubes reach the ground through fixed cubes, so no part holds one.
+  std::vector<AssemblyState> states = tunnelledAndRandomStates();
+  Rng rng(3);
+  for (int trial = 0; trial < 30; ++trial) {
+    const ShapeMap shape = test_support::randomShape(rng, 20 + trial * 4, 3 + trial % 5, "random");
+    const auto order = findCompletion(AssemblyState(shape), 7, 3);
+    if (!order) continue;
+    states.emplace_back(
+        shape,
+        std::vector<Cell>(order->begin(), order->begin() + static_cast<long>(order->size() / 2)));
+  }
+  int cuts = 0;
+  for (const AssemblyState& state : states) {
+    const GridLayout& layout = state.layout();
+    const StageSnapshot snapshot(state);
+    const SampleCells cells{snapshot.cells().data(), state.states().data()};
+    ConnectivityChecker dut(layout);
+    for (const Cell& c : state.target().cells()) {
+      const int32_t i = layout.index(c);
+      if (state.states()[i] != CellState::kRemaining) continue;
+      int32_t count = 0;
+      std::vector<int32_t> part;
+      if (dut.removalKeepsConnected(cells, i, &count, &part)) continue;
+      SCOPED_TRACE(::testing::Message() << toString(c) << " in " << state.target().source());
+      ++cuts;
+      ASSERT_EQ(static_cast<std::size_t>(count), part.size());
+      const std::set<int32_t> inPart(part.begin(), part.end());
+      EXPECT_EQ(inPart.size(), part.size()) << "a cell listed twice";
+      for (int32_t p : part) {
+        EXPECT_EQ(state.states()[p], CellState::kRemaining);
+        for (int32_t d : layout.faceStrides()) {
+          const int32_t n = p + d;
+          if (n == i || !isOccupied(state.states()[n])) continue;
+          EXPECT_TRUE(inPart.count(n) == 1) << "the part is open, or on the ground";
+        }
+      }
+    }
+  }
+  EXPECT_GT(cuts, 200);
 }
 
 TEST(PlaneLocalTest, AgreesWithTheExactSearch) {
