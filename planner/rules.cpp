@@ -225,8 +225,8 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
   //
   // Depth first, downwards first: a search that heads for the ground meets it, or the other
   // searches on their way down, in far fewer cells than a breadth-first one on tall
-  // tunnelled shapes (a third on the sponge). So the face below is pushed last, and popped
-  // first; the face above first.
+  // tunnelled shapes (40 % of the cells on the sponge). So the face below is pushed last, and
+  // popped first; the face above first.
   //
   // A cell's six faces are handled without a branch on what they hold (the branches would
   // be mispredicted about every other face): every neighbour's mark is rewritten, as it was
@@ -256,7 +256,7 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
       }
       done[s][expanded[s]++] = c;
       const unsigned mask = view.mask(c);
-      if (c < 2 * groundEnd && (mask & 32u) != 0) merged |= unite(src, kGround);
+      if (c < 2 * groundEnd) merged |= unite(src, kGround);  // a cube on the ground
       const auto mine = static_cast<uint16_t>(visited | src);
       int32_t* st = stack[s];
       std::size_t t = top[s];

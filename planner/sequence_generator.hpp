@@ -186,7 +186,7 @@ class SequenceGenerator {
   void run(Lane& lane, int32_t total);
   // Two whole samples, stepped together.
   void runPair(Lane& a, Lane& b, int32_t total);
-  // The hot loops: removals whose first draw the diagonals settle, with no calls, for one
+  // The hot loops: removals whose first draw the quick tests settle, with no calls, for one
   // sample or two in turn. They look for cavities that open only if kSealed (the snapshot has
   // sealed cells).
   template <bool kSealed>

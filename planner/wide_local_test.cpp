@@ -171,7 +171,7 @@ PlaneLocalTest::PlaneLocalTest(const GridLayout& layout) : stride_(layout.faceSt
 }
 
 bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
-  const unsigned mask = cells[i] & 0x3Fu;
+  const unsigned mask = cells[i] & sample_cell::kMask;
   std::array<int, 6> dir{};
   int m = 0;
   for (unsigned bits = mask; bits != 0; bits &= bits - 1) {
@@ -190,7 +190,8 @@ bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
 bool PlaneLocalTest::pairJoins(const uint8_t* cells, int32_t i, int da, int db) const {
   const int32_t sa = stride_[static_cast<std::size_t>(da)];
   const int32_t sb = stride_[static_cast<std::size_t>(db)];
-  if ((cells[i + sa + sb] & 0x80u) != 0) return true;  // the diagonal (a ground cell too)
+  if ((cells[i + sa + sb] & sample_cell::kOccupied) != 0)
+    return true;  // the diagonal (a ground cell too)
   // The window, clipped to the grid: u runs along a, v along b. u = -1 and v = -1 are always
   // in it, as every neighbour of a cube is (GridLayout); the far side may not be.
   const std::array<int32_t, 3> at = {i % extent_[0], i / extent_[0] % extent_[1],

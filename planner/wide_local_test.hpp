@@ -1,6 +1,7 @@
 #pragma once
 
 #include "planner/lattice_grid.hpp"
+#include "planner/sample_cell.hpp"
 
 #include <array>
 #include <cstdint>
@@ -61,7 +62,7 @@ class PlaneLocalTest {
   /// around the diagonal on its far side (c + 2a, c + 2a + b, c + 2a + 2b, c + a + 2b, c + 2b).
   /// At most 18 loads.
   bool ringsJoin(const uint8_t* cells, int32_t i) const {
-    return rings_[cells[i] & 0x3F].joins(cells, i);
+    return rings_[cells[i] & sample_cell::kMask].joins(cells, i);
   }
 
   /// Each pair by its diagonal or a path inside the 8x8 window of its plane, c + u a + v b for
@@ -82,8 +83,8 @@ class PlaneLocalTest {
         const std::array<int32_t, 6>& p = pair[k];
         auto cell = [&](std::size_t r) { return static_cast<unsigned>(cells[i + p[r]]); };
         // The ring's five cells with `&`, not `&&`: one branch fewer to mispredict.
-        joined += (cell(0) & 0x80u) != 0 ||
-                  (cell(1) & cell(2) & cell(3) & cell(4) & cell(5) & 0x80u) != 0;
+        joined += (cell(0) & sample_cell::kOccupied) != 0 ||
+                  (cell(1) & cell(2) & cell(3) & cell(4) & cell(5) & sample_cell::kOccupied) != 0;
       }
       return joined >= need;
     }
