@@ -267,13 +267,12 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
         const unsigned mark = mark_[n];
         const unsigned seen = static_cast<unsigned>((mark & ~7u) == visited);
         const unsigned fresh = cube & (seen ^ 1u);
-        mark_[n] = static_cast<uint16_t>(mark ^ ((mark ^ mine) & (0u - fresh)));
+        mark_[n] = fresh != 0 ? mine : static_cast<uint16_t>(mark);
         st[t] = n;
         t += fresh;
-        const unsigned owner = mark & 7u;
-        meets |= (cube & seen & static_cast<unsigned>(owner != static_cast<unsigned>(src)) &
-                  static_cast<unsigned>(owner != kBlocked))
-                 << d;
+        // Another search's cell, or the removed cube (owner kBlocked, next to every source):
+        // told apart below.
+        meets |= (cube & seen & static_cast<unsigned>(mark != mine)) << d;
       };
       // kFaceOffsets order: +x, -x, +y, -y, +z, -z.
       expand(4, mask >> 4 & 1u);
@@ -285,7 +284,8 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
       top[s] = t;
       for (; meets != 0; meets &= meets - 1) {
         const int32_t n = c + face[static_cast<std::size_t>(__builtin_ctz(meets))];
-        merged |= unite(src, static_cast<int>(mark_[n] & 7u));
+        const auto owner = static_cast<int>(mark_[n] & 7u);
+        if (owner != kBlocked) merged |= unite(src, owner);
       }
       drained |= top[s] == 0;
     }
