@@ -188,6 +188,9 @@ bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
 }
 
 bool PlaneLocalTest::pairJoins(const uint8_t* cells, int32_t i, int da, int db) const {
+  // The flood is the same either way round, so x, if it is one of the pair's axes, is made u:
+  // then a row of the window is eight cells side by side in memory, one load.
+  if (db / 2 == 0) std::swap(da, db);
   const int32_t sa = stride_[static_cast<std::size_t>(da)];
   const int32_t sb = stride_[static_cast<std::size_t>(db)];
   if ((cells[i + sa + sb] & sample_cell::kOccupied) != 0)
@@ -203,12 +206,27 @@ bool PlaneLocalTest::pairJoins(const uint8_t* cells, int32_t i, int da, int db) 
   };
   const int uhi = reach(da), vhi = reach(db);
   auto bit = [](int u, int v) { return uint64_t{1} << ((u + 1) + 8 * (v + 1)); };
+  const int32_t size = extent_[0] * extent_[1] * extent_[2];
+  const uint64_t columns = (uint64_t{2} << (uhi + 1)) - 1;  // bits of u in [-1, uhi]
   uint64_t occupied = 0;
   for (int v = -1; v <= vhi; ++v) {
     const int32_t row = i + v * sb;
-    for (int u = -1; u <= uhi; ++u) {
-      occupied |= static_cast<uint64_t>(cells[row + u * sa] >> 7) << ((u + 1) + 8 * (v + 1));
+    // Along +x, u = -1..6 lie at row - 1..row + 6; along -x, at row + 1 down to row - 6, so
+    // the bytes come reversed.
+    const int32_t first = da == 0 ? row - 1 : row - 6;
+    uint64_t bits = 0;
+    if (da / 2 == 0 && first >= 0 && first + 8 <= size) {
+      uint64_t w = 0;
+      std::memcpy(&w, cells + first, 8);
+      if (da == 1) w = __builtin_bswap64(w);
+      // The occupied bit (bit 7) of each byte, gathered by one multiplication.
+      bits = (((w & 0x8080808080808080ULL) * 0x0002040810204081ULL) >> 56) & columns;
+    } else {
+      for (int u = -1; u <= uhi; ++u) {
+        bits |= static_cast<uint64_t>(cells[row + u * sa] >> 7) << (u + 1);
+      }
     }
+    occupied |= bits << (8 * (v + 1));
   }
   occupied &= ~bit(0, 0);  // paths avoid the cube itself
   // Flood from c + a until c + b is reached or the flood stops growing. A shift along u that
