@@ -65,6 +65,9 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
     lane.cells.assign(layout_.size(), 0);
   }
   connectivity_ = ConnectivityChecker(layout_);
+  ringsInLoop_ = false;
+  ringDraws_ = 0;
+  gridRemovals_ = 0;
   plane_ = PlaneLocalTest(layout_);
   wide_ = WideLocalTest(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
@@ -247,7 +250,7 @@ struct SequenceGenerator::Hot {
   }
 };
 
-template <bool kSealed>
+template <bool kSealed, bool kRings>
 __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator::stepFast(
     Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const {
   // One removal whose first draw the diagonals or the rings settle. It calls nothing, so that the
@@ -265,7 +268,7 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
   if (!rule.joins(h.cells, static_cast<std::ptrdiff_t>(c))) [[unlikely]] {
     // A missing diagonal: the sponge's tunnels, which the rings mostly settle.
-    if (!plane_.ringsJoin(h.cells, static_cast<int32_t>(c))) {
+    if (!kRings || !plane_.ringsJoin(h.cells, static_cast<int32_t>(c))) {
       lane.pending = j;
       return Exit::kSlowDraw;
     }
@@ -279,19 +282,19 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   return Exit::kContinue;
 }
 
-template <bool kSealed>
+template <bool kSealed, bool kRings>
 __attribute__((noinline)) SequenceGenerator::Exit SequenceGenerator::runFast(Lane& lane,
                                                                              int32_t total) {
   Hot h(lane, total);
   const std::ptrdiff_t sy = layout_.faceStride(2);
   const std::ptrdiff_t sz = layout_.faceStride(4);
   Exit exit = Exit::kContinue;
-  while (exit == Exit::kContinue) exit = stepFast<kSealed>(h, lane, sy, sz);
+  while (exit == Exit::kContinue) exit = stepFast<kSealed, kRings>(h, lane, sy, sz);
   h.store(lane);
   return exit;
 }
 
-template <bool kSealed>
+template <bool kSealed, bool kRings>
 __attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, int32_t total,
                                                               Exit& exitA, Exit& exitB) {
   // Two samples stepped in turn: their chains of loads (draw, candidate, cell, table, count)
@@ -304,9 +307,9 @@ __attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, 
   const std::ptrdiff_t sy = layout_.faceStride(2);
   const std::ptrdiff_t sz = layout_.faceStride(4);
   for (;;) {
-    exitA = stepFast<kSealed>(ha, a, sy, sz);
+    exitA = stepFast<kSealed, kRings>(ha, a, sy, sz);
     if (exitA != Exit::kContinue) break;
-    exitB = stepFast<kSealed>(hb, b, sy, sz);
+    exitB = stepFast<kSealed, kRings>(hb, b, sy, sz);
     if (exitB != Exit::kContinue) break;
   }
   ha.store(a);
@@ -336,24 +339,34 @@ bool SequenceGenerator::resume(Lane& lane, Exit exit) {
   return false;
 }
 
-void SequenceGenerator::run(Lane& lane, int32_t total) {
+SequenceGenerator::Exit SequenceGenerator::runFastOnce(Lane& lane, int32_t total) {
   const bool sealed = snapshot_->sealed();
-  while (resume(lane, sealed ? runFast<true>(lane, total) : runFast<false>(lane, total))) {
+  if (sealed && ringsInLoop_) return runFast<true, true>(lane, total);
+  if (sealed) return runFast<true, false>(lane, total);
+  if (ringsInLoop_) return runFast<false, true>(lane, total);
+  return runFast<false, false>(lane, total);
+}
+
+void SequenceGenerator::run(Lane& lane, int32_t total) {
+  while (resume(lane, runFastOnce(lane, total))) {
   }
 }
 
-void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
+void SequenceGenerator::runFastPairOnce(Lane& a, Lane& b, int32_t total, Exit& exitA, Exit& exitB) {
   const bool sealed = snapshot_->sealed();
+  if (sealed && ringsInLoop_) return runFastPair<true, true>(a, b, total, exitA, exitB);
+  if (sealed) return runFastPair<true, false>(a, b, total, exitA, exitB);
+  if (ringsInLoop_) return runFastPair<false, true>(a, b, total, exitA, exitB);
+  runFastPair<false, false>(a, b, total, exitA, exitB);
+}
+
+void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
   bool liveA = true;
   bool liveB = true;
   while (liveA && liveB) {
     Exit exitA = Exit::kContinue;
     Exit exitB = Exit::kContinue;
-    if (sealed) {
-      runFastPair<true>(a, b, total, exitA, exitB);
-    } else {
-      runFastPair<false>(a, b, total, exitA, exitB);
-    }
+    runFastPairOnce(a, b, total, exitA, exitB);
     liveA = resume(a, exitA);
     liveB = resume(b, exitB);
   }
@@ -369,7 +382,11 @@ bool SequenceGenerator::stepSlowly(Lane& lane) {
   const int32_t step = lane.steps;
   auto untested = static_cast<uint64_t>(lane.size);
   std::size_t j = lane.pending;  // not settled by the quick tests, or rejected before
-  while (!testSlowly(lane, j, step)) {
+  // Without the rings in the loop, a fresh first draw has not been given them yet.
+  const bool byRings =
+      !ringsInLoop_ && !candidates[j].rejected() && plane_.ringsJoin(cells, candidates[j].cell());
+  ringDraws_ += byRings ? 1 : 0;
+  while (!byRings && !testSlowly(lane, j, step)) {
     // Rejected: swapped to the tail, so that the next draw is uniform over the rest.
     --untested;
     std::swap(candidates[j], candidates[untested]);
@@ -438,6 +455,10 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
   out.steps = steps;
   out.cost = lane.cost;
   removals_ += static_cast<uint64_t>(steps);
+  gridRemovals_ += static_cast<uint64_t>(steps);
+  if (!ringsInLoop_ && gridRemovals_ >= 1024 && ringDraws_ * 50 > gridRemovals_) {
+    ringsInLoop_ = true;
+  }
   const std::vector<uint8_t>& snap = snapshot_->cells();
   if (!lane.stuck) {
     out.status = PlanStatus::kOk;

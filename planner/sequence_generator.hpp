@@ -111,6 +111,8 @@ class SequenceGenerator {
   uint64_t removals() const { return removals_; }
   /// Cells expanded by global connectivity searches so far (for benchmarks).
   uint64_t searchedCells() const { return connectivity_.searchedCells(); }
+  /// Whether the hot loop tries the rings itself on this grid (see ringsInLoop_; for tests).
+  bool ringsInLoop() const { return ringsInLoop_; }
 
  private:
   // An accessible remaining cube, and whether it was rejected in this sample.
@@ -186,15 +188,18 @@ class SequenceGenerator {
   void run(Lane& lane, int32_t total);
   // Two whole samples, stepped together.
   void runPair(Lane& a, Lane& b, int32_t total);
-  // The hot loops: removals whose first draw the quick tests settle, with no calls, for one
+  // The hot loops: removals whose first draw the diagonals settle, with no calls, for one
   // sample or two in turn. They look for cavities that open only if kSealed (the snapshot has
-  // sealed cells).
-  template <bool kSealed>
+  // sealed cells), and try the rings where a diagonal is missing only if kRings (ringsInLoop_).
+  template <bool kSealed, bool kRings>
   Exit stepFast(Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const;
-  template <bool kSealed>
+  template <bool kSealed, bool kRings>
   Exit runFast(Lane& lane, int32_t total);
-  template <bool kSealed>
+  template <bool kSealed, bool kRings>
   void runFastPair(Lane& a, Lane& b, int32_t total, Exit& exitA, Exit& exitB);
+  // runFast and runFastPair with the snapshot's kSealed and the grid's kRings.
+  Exit runFastOnce(Lane& lane, int32_t total);
+  void runFastPairOnce(Lane& a, Lane& b, int32_t total, Exit& exitA, Exit& exitB);
   // Does what the hot loop stopped for; false once the sample is over.
   bool resume(Lane& lane, Exit exit);
   // Finishes the step runFast() stopped at; false if no candidate is removable.
@@ -224,6 +229,14 @@ class SequenceGenerator {
   std::vector<int32_t> flood_;
   ConnectivityChecker connectivity_;
   uint64_t removals_ = 0;
+  // The rings in the hot loop pay on tunnelled shapes (a tenth of the sponge's draws, which
+  // would otherwise leave the loop) and cost a solid shape 4 %, whose loop then has fewer
+  // registers. So the loop starts without them on each grid, the slow step counts the draws
+  // they settle, and once those are a fiftieth of the removals the loop takes them in. The
+  // samples are the same either way: the same draws get the same answers.
+  bool ringsInLoop_ = false;
+  uint64_t ringDraws_ = 0;     // first draws the rings settled in the slow step, on this grid
+  uint64_t gridRemovals_ = 0;  // removals on this grid
 };
 
 }  // namespace swarmbuild

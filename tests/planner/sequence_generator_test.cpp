@@ -3,6 +3,7 @@
 #include "planner/sequence_generator.hpp"
 
 #include "maps/builtin_shapes.hpp"
+#include "maps/shape_io.hpp"
 #include "planner/sampling_planner.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
@@ -295,6 +296,29 @@ TEST(SequenceGeneratorTest, ReuseLeavesNoTrace) {
   }
   for (uint64_t j = 100; j < 105; ++j) {
     SequenceGenerator fresh(b);
+    Rng r1(j), r2(j);
+    EXPECT_EQ(used.sample(r1, kUnit, true).order, fresh.sample(r2, kUnit, true).order);
+  }
+}
+
+TEST(SequenceGeneratorTest, RingsInTheLoopChangeNoSample) {
+  // The hot loop takes the rings in once they settle enough draws on a grid (a tunnelled
+  // shape), and not on a solid one. Either way every sample is the same.
+  const AssemblyState sponge(loadShape("sponge:2"));
+  const AssemblyState pyramid(loadShape("pyramid"));
+  const StageSnapshot tunnelled(sponge), solid(pyramid);
+  SequenceGenerator used(tunnelled);
+  SequenceGenerator usedSolid(solid);
+  for (uint64_t j = 0; j < 6; ++j) {
+    Rng r1(j), r2(j);
+    used.sample(r1, kUnit);
+    usedSolid.sample(r2, kUnit);
+  }
+  EXPECT_TRUE(used.ringsInLoop());
+  EXPECT_FALSE(usedSolid.ringsInLoop());
+  for (uint64_t j = 100; j < 104; ++j) {
+    SequenceGenerator fresh(tunnelled);
+    ASSERT_FALSE(fresh.ringsInLoop());
     Rng r1(j), r2(j);
     EXPECT_EQ(used.sample(r1, kUnit, true).order, fresh.sample(r2, kUnit, true).order);
   }
