@@ -10,8 +10,10 @@ out=${1:-$root/out/bench}
 mkdir -p "$out"
 "$root/scripts/install_deps.sh"
 "$root/scripts/build.sh" "$root/build" -DSWARMBUILD_BUILD_BENCHMARKS=ON
-# Three runs of each benchmark: the report keeps the fastest (the machine's speed drifts).
-"$root/build/bin/planner_bench" --benchmark_format=console --benchmark_repetitions=3 \
+# Five runs of each benchmark, shuffled among the others' runs: the report keeps the fastest.
+# The machine's speed drifts in phases of minutes, so runs side by side would share a phase.
+"$root/build/bin/planner_bench" --benchmark_format=console --benchmark_repetitions=5 \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_out="$out/planner_bench.json" --benchmark_out_format=json
 python3 "$root/scripts/bench_report.py" --binary "$root/build/bin/swarmbuild" \
   --bench-json "$out/planner_bench.json" --out "$out"
