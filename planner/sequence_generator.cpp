@@ -253,8 +253,8 @@ struct SequenceGenerator::Hot {
 template <bool kSealed, bool kRings>
 __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator::stepFast(
     Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const {
-  // One removal whose first draw the diagonals or the rings settle. It calls nothing, so that the
-  // loops around it keep their state in registers.
+  // One removal whose first draw the diagonals (or, with kRings, the rings) settle. It calls
+  // nothing, so that the loops around it keep their state in registers.
   if (h.removed == h.removedEnd) return Exit::kDone;
   if (h.size == 0) [[unlikely]]
     return Exit::kStuck;
@@ -375,13 +375,13 @@ void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
 }
 
 bool SequenceGenerator::stepSlowly(Lane& lane) {
-  // The rest of a step whose first draw, lane.pending, the quick tests did not settle: the same
+  // The rest of a step whose first draw, lane.pending, the hot loop did not settle: the same
   // draws and tests as runFast, with the box, the search and rejected candidates.
   uint8_t* cells = lane.cells.data();
   Candidate* candidates = lane.candidates.data();
   const int32_t step = lane.steps;
   auto untested = static_cast<uint64_t>(lane.size);
-  std::size_t j = lane.pending;  // not settled by the quick tests, or rejected before
+  std::size_t j = lane.pending;  // not settled by the hot loop's tests, or rejected before
   // Without the rings in the loop, a fresh first draw has not been given them yet.
   const bool byRings =
       !ringsInLoop_ && !candidates[j].rejected() && plane_.ringsJoin(cells, candidates[j].cell());

@@ -207,7 +207,8 @@ class SequenceGenerator {
   // Whether candidate j is removable at `step`: a candidate rejected before, or one that needs
   // the box or a search. Records a rejection.
   bool testSlowly(Lane& lane, std::size_t j, int32_t step);
-  // The quick tests of the hot loop: the diagonals, then the rings around missing ones.
+  // The quick tests: the diagonals, then the rings around missing ones (the hot loop tries
+  // both on a tunnelled grid, the diagonals alone elsewhere).
   bool quicklyJoined(const uint8_t* cells, int32_t c) const {
     return tables_.rules[cells[c] & sample_cell::kMask].joins(cells, c) ||
            plane_.ringsJoin(cells, c);
