@@ -155,8 +155,8 @@ PlaneLocalTest::PlaneLocalTest(const GridLayout& layout) : stride_(layout.faceSt
       offset[static_cast<std::size_t>(m++)] =
           stride_[static_cast<std::size_t>(__builtin_ctz(bits))];
     }
-    if (m > 3 || (mask & mask >> 1 & 0x15u) != 0) {
-      rule.need = 1;  // not insertable, never a candidate: nothing joins
+    if (!sample_cell::isInsertable(static_cast<uint8_t>(mask))) {  // at most one face an axis
+      rule.need = 1;  // never a candidate: nothing joins
       continue;
     }
     rule.pairs = m == 3 ? 3 : m == 2 ? 1 : 0;
@@ -177,7 +177,7 @@ bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
   for (unsigned bits = mask; bits != 0; bits &= bits - 1) {
     dir[static_cast<std::size_t>(m++)] = __builtin_ctz(bits);
   }
-  if (m > 3 || (mask & mask >> 1 & 0x15u) != 0) return false;  // not insertable
+  if (!sample_cell::isInsertable(static_cast<uint8_t>(mask))) return false;
   auto pair = [&](std::size_t a, std::size_t b) { return pairJoins(cells, i, dir[a], dir[b]); };
   if (m < 2) return true;
   if (m == 2) return pair(0, 1);
