@@ -50,7 +50,7 @@ class WideLocalTest {
 /// other that stays in their plane through c and avoids c. Enough pairs joined to span every
 /// neighbour (one of two, two of three) prove the removal safe, as in WideLocalTest. They
 /// settle what the diagonals and the box leave on tunnelled shapes: the ring goes around a
-/// 1-wide tunnel, the plane around a tunnel up to four wide. Neither ever says a removal is
+/// 1-wide tunnel, the plane around a tunnel up to five wide. Neither ever says a removal is
 /// unsafe: false means "unknown". Read the sampler's packed cells (bit 7 occupied, bits 0-5
 /// the face mask) of an insertable cube i, whose occupied neighbours lie on distinct axes.
 class PlaneLocalTest {
