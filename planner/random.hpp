@@ -30,6 +30,23 @@ constexpr uint64_t deriveSeed(uint64_t seed, uint64_t index) {
   return splitMix64(splitMix64(seed) ^ (index * 0xD1B54A32D192ED03ULL + 1));
 }
 
+/// A uniform integer in [0, n), n > 0, from the 64-bit draws of `gen`, without modulo bias
+/// (Lemire's method: one multiplication, and a division only in the rare case that may be
+/// biased).
+template <class Generator>
+uint64_t uniformBelowWith(Generator& gen, uint64_t n) {
+  Uint128 m = static_cast<Uint128>(gen.next()) * n;
+  auto low = static_cast<uint64_t>(m);
+  if (low < n) {
+    const uint64_t threshold = (0 - n) % n;
+    while (low < threshold) {
+      m = static_cast<Uint128>(gen.next()) * n;
+      low = static_cast<uint64_t>(m);
+    }
+  }
+  return static_cast<uint64_t>(m >> 64);
+}
+
 /// xoshiro256** pseudo-random generator with our own distributions, so that a seed gives the
 /// same numbers with every standard library. Not thread safe: one generator per stream.
 class Rng {
@@ -52,18 +69,7 @@ class Rng {
   }
 
   /// Uniform integer in [0, n), n > 0, without modulo bias (Lemire's method).
-  uint64_t uniformBelow(uint64_t n) {
-    Uint128 m = static_cast<Uint128>(next()) * n;
-    auto low = static_cast<uint64_t>(m);
-    if (low < n) {
-      const uint64_t threshold = (0 - n) % n;
-      while (low < threshold) {
-        m = static_cast<Uint128>(next()) * n;
-        low = static_cast<uint64_t>(m);
-      }
-    }
-    return static_cast<uint64_t>(m >> 64);
-  }
+  uint64_t uniformBelow(uint64_t n) { return uniformBelowWith(*this, n); }
 
   /// Uniform double in [0, 1) with 53 random bits.
   double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
@@ -74,6 +80,34 @@ class Rng {
  private:
   static constexpr uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
+};
+
+/// xoroshiro128++ (Blackman and Vigna), the generator of the sampler's draws: two words of
+/// state instead of four, because its hot loop keeps two samples' state in registers and has
+/// too few of them. Seeded from an Rng stream, so that a sample still has a seed of its own.
+class SmallRng {
+ public:
+  SmallRng() = default;
+  explicit SmallRng(Rng& seed) : s0_(seed.next()), s1_(seed.next()) {
+    if ((s0_ | s1_) == 0) s1_ = 1;  // the one state it must not have
+  }
+
+  uint64_t next() {
+    const uint64_t s0 = s0_;
+    uint64_t s1 = s1_;
+    const uint64_t result = rotl(s0 + s1, 17) + s0;
+    s1 ^= s0;
+    s0_ = rotl(s0, 49) ^ s1 ^ (s1 << 21);
+    s1_ = rotl(s1, 28);
+    return result;
+  }
+
+  uint64_t uniformBelow(uint64_t n) { return uniformBelowWith(*this, n); }
+
+ private:
+  static constexpr uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  uint64_t s0_ = 0;
+  uint64_t s1_ = 1;
 };
 
 }  // namespace swarmbuild

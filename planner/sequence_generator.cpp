@@ -107,70 +107,54 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) {
     if (lane.removed.size() < remaining) lane.removed.resize(remaining);
     lane.current = true;  // finish() restores it
   }
-  lane.rng = &rng;
+  lane.rng = SmallRng(rng);
+  lane.redrawsAt = nullptr;
+  lane.redraws = 0;
   lane.size = 0;
   lane.steps = 0;
   lane.cost = 0;
   lane.stuck = false;
-  lane.rejections.clear();
-  lane.cutPool.clear();
   for (int32_t i : snapshot_->accessible()) {
     lane.cells[i] &= static_cast<uint8_t>(~sample_cell::kFlag);
     lane.candidates[static_cast<std::size_t>(lane.size++)] = Candidate::of(i);
   }
 }
 
-bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j, int32_t step) {
+bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j) {
   uint8_t* cells = lane.cells.data();
   Candidate& candidate = lane.candidates[j];
   const int32_t c = candidate.cell();
-  if (candidate.rejected()) {
-    // Rejected before, for cutting off a part: still not removable while a cube of it is left,
-    // and not for as many steps as there are.
-    Rejection& why = lane.rejections[candidate.rejection()];
-    if (why.retestAt > step) return false;
-    const int32_t left = cubesLeftInCut(lane, why);
-    if (left > 0) {
-      why.retestAt = step + left;
-      return false;
-    }
+  if (candidate.contacts() != 0) {
+    // Refused before, for cutting off a part: still not removable while it touches the part.
+    if ((cells[c] & candidate.contacts()) != 0) return false;
+    candidate = Candidate::of(c);  // the part is gone: a candidate like any other
     if (quicklyJoined(cells, c)) return true;
   }
   // Past the quick tests (a fresh candidate comes here only once it failed them): a hanging
   // neighbour, the 5x5x5 box, the planes, then a search.
-  int32_t cut = 0;
-  const auto begin = static_cast<int32_t>(lane.cutPool.size());
-  WideLocalTest::Verdict local = WideLocalTest::Verdict::kCut;
+  const unsigned faces = cells[c] & sample_cell::kMask;
+  unsigned contacts = 0;
   if (const int32_t hanging = hangingNeighbour(cells, c); hanging >= 0) {
-    lane.cutPool.push_back(hanging);
+    contacts = 1u << layout_.faceOf(hanging - c);
   } else {
-    local = wide_.test(cells, c, cells[c] & sample_cell::kMask, &lane.cutPool);
-  }
-  if (local == WideLocalTest::Verdict::kJoined) return true;
-  const SampleCells packed{cells, snapshot_->states().data()};
-  if (local == WideLocalTest::Verdict::kCut) {
-    cut = static_cast<int32_t>(lane.cutPool.size()) - begin;
-    for (std::size_t k = static_cast<std::size_t>(begin); k < lane.cutPool.size(); ++k) {
-      if (packed.base[lane.cutPool[k]] == CellState::kFixed) {
-        cut = std::numeric_limits<int32_t>::max();  // never removable again
-        lane.cutPool.resize(static_cast<std::size_t>(begin));
-        break;
-      }
+    cut_.clear();
+    const WideLocalTest::Verdict local = wide_.test(cells, c, faces, &cut_);
+    if (local == WideLocalTest::Verdict::kJoined) return true;
+    int32_t cut = 0;
+    if (local == WideLocalTest::Verdict::kUnknown &&
+        (plane_.planesJoin(cells, c) ||
+         connectivity_.removalKeepsConnected(SampleCells{cells, snapshot_->states().data()}, c,
+                                             &cut, &cut_))) {
+      return true;
     }
-  } else if (plane_.planesJoin(cells, c) ||
-             connectivity_.removalKeepsConnected(packed, c, &cut, &lane.cutPool)) {
-    return true;
+    // The faces of c that touch the part. The search does not list a part that holds a fixed
+    // cube, which never goes: then every face of c, and c is never removable.
+    contacts = cut_.empty() ? faces : 0;
+    for (const int32_t cube : cut_) {
+      if (const int d = layout_.faceOf(cube - c); d >= 0) contacts |= 1u << d;
+    }
   }
-  const Rejection why = {cut > std::numeric_limits<int32_t>::max() - step
-                             ? std::numeric_limits<int32_t>::max()
-                             : step + cut,
-                         begin, static_cast<int32_t>(lane.cutPool.size()) - begin};
-  if (candidate.rejected()) {
-    lane.rejections[candidate.rejection()] = why;
-  } else {
-    candidate.setRejection(lane.rejections.size());
-    lane.rejections.push_back(why);
-  }
+  candidate.bits |= static_cast<uint64_t>(contacts) << 32;
   return false;
 }
 
@@ -229,7 +213,7 @@ struct SequenceGenerator::Hot {
   uint64_t* __restrict candidates;
   int32_t* __restrict removed;  // the next removal's place
   int32_t* removedEnd;
-  Rng rng;
+  SmallRng rng;
   std::size_t size;
   double cost;
 
@@ -238,12 +222,12 @@ struct SequenceGenerator::Hot {
         candidates(&lane.candidates.data()->bits),
         removed(lane.removed.data() + lane.steps),
         removedEnd(lane.removed.data() + total),
-        rng(*lane.rng),
+        rng(lane.rng),
         size(static_cast<std::size_t>(lane.size)),
         cost(lane.cost) {}
 
   void store(Lane& lane) const {
-    *lane.rng = rng;
+    lane.rng = rng;
     lane.size = static_cast<int32_t>(size);
     lane.steps = static_cast<int32_t>(removed - lane.removed.data());
     lane.cost = cost;
@@ -259,9 +243,20 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   if (h.size == 0) [[unlikely]]
     return Exit::kStuck;
   const std::size_t j = h.rng.uniformBelow(h.size);
-  // A candidate rejected before has its rejection in the high half: the slow path's.
   const uint64_t c = h.candidates[j];
   if (c >> 32 != 0) [[unlikely]] {
+    // Refused before: not removable while it touches the part it would cut off, whose faces
+    // are the high half (see Candidate). Then the step draws again, with replacement, as the
+    // paper's loop does: the draw stays uniform over the removable cubes. After kRedraws in one
+    // step, stepSlowly() goes on without replacement, so that a stuck sample ends. Once the
+    // part is gone, stepSlowly() tests the cube again.
+    if ((h.cells[static_cast<uint32_t>(c)] & (c >> 32)) != 0) {
+      if (lane.redrawsAt != h.removed) {
+        lane.redrawsAt = h.removed;
+        lane.redraws = 0;
+      }
+      if (++lane.redraws <= kRedraws) return Exit::kContinue;
+    }
     lane.pending = j;
     return Exit::kSlowDraw;
   }
@@ -306,14 +301,18 @@ __attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, 
   Hot hb(b, total);
   const std::ptrdiff_t sy = layout_.faceStride(2);
   const std::ptrdiff_t sz = layout_.faceStride(4);
+  Exit ea = Exit::kContinue;
+  Exit eb = Exit::kContinue;
   for (;;) {
-    exitA = stepFast<kSealed, kRings>(ha, a, sy, sz);
-    if (exitA != Exit::kContinue) break;
-    exitB = stepFast<kSealed, kRings>(hb, b, sy, sz);
-    if (exitB != Exit::kContinue) break;
+    ea = stepFast<kSealed, kRings>(ha, a, sy, sz);
+    if (ea != Exit::kContinue) break;
+    eb = stepFast<kSealed, kRings>(hb, b, sy, sz);
+    if (eb != Exit::kContinue) break;
   }
   ha.store(a);
   hb.store(b);
+  exitA = ea;  // written once: a reference would be stored to at every step
+  exitB = eb;
 }
 
 bool SequenceGenerator::resume(Lane& lane, Exit exit) {
@@ -375,29 +374,27 @@ void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
 }
 
 bool SequenceGenerator::stepSlowly(Lane& lane) {
-  // The rest of a step whose first draw, lane.pending, the hot loop did not settle: the same
-  // draws and tests as runFast, with the box, the search and rejected candidates.
+  // The rest of a step whose draw, lane.pending, the hot loop did not settle: the same draws
+  // and tests as runFast, with the box, the search and refused cubes, now without replacement.
   uint8_t* cells = lane.cells.data();
   Candidate* candidates = lane.candidates.data();
-  const int32_t step = lane.steps;
   auto untested = static_cast<uint64_t>(lane.size);
-  std::size_t j = lane.pending;  // not settled by the hot loop's tests, or rejected before
-  // Without the rings in the loop, a fresh first draw has not been given them yet.
-  const bool byRings =
-      !ringsInLoop_ && !candidates[j].rejected() && plane_.ringsJoin(cells, candidates[j].cell());
+  std::size_t j = lane.pending;  // not settled by the hot loop's tests, or refused
+  // Without the rings in the loop, a fresh draw has not been given them yet.
+  const bool byRings = !ringsInLoop_ && candidates[j].contacts() == 0 &&
+                       plane_.ringsJoin(cells, candidates[j].cell());
   ringDraws_ += byRings ? 1 : 0;
-  while (!byRings && !testSlowly(lane, j, step)) {
-    // Rejected: swapped to the tail, so that the next draw is uniform over the rest.
+  while (!byRings && !testSlowly(lane, j)) {
+    // Not removable: swapped to the tail, so that the next draw is uniform over the rest.
     --untested;
     std::swap(candidates[j], candidates[untested]);
     if (untested == 0) return false;
-    j = lane.rng->uniformBelow(untested);
-    if (!candidates[j].rejected() && quicklyJoined(cells, candidates[j].cell())) break;
+    j = lane.rng.uniformBelow(untested);
+    if (candidates[j].contacts() == 0 && quicklyJoined(cells, candidates[j].cell())) break;
   }
   const int32_t c = candidates[j].cell();
   lane.cost += tables_.rules[cells[c] & sample_cell::kMask].expected;
-  lane.removed[static_cast<std::size_t>(step)] = c;
-  lane.steps = step + 1;
+  lane.removed[static_cast<std::size_t>(lane.steps++)] = c;
   auto size = static_cast<std::size_t>(lane.size);
   const bool opens = removeCandidate<true>(tables_.neighbour, cells, &candidates->bits, size, j, c,
                                            layout_.faceStride(2), layout_.faceStride(4));
@@ -410,18 +407,6 @@ void SequenceGenerator::openAround(Lane& lane, int32_t removedCell) {
   for (int32_t d : layout_.faceStrides()) {
     if (sample_cell::isSealed(lane.cells[removedCell + d])) openSealed(lane, removedCell + d);
   }
-}
-
-int32_t SequenceGenerator::cubesLeftInCut(Lane& lane, Rejection& why) {
-  // Keeps the cubes still there, so that the next count reads only those.
-  int32_t* cubes = lane.cutPool.data() + why.begin;
-  int32_t left = 0;
-  for (int32_t k = 0; k < why.size; ++k) {
-    cubes[left] = cubes[k];
-    left += lane.cells[static_cast<std::size_t>(cubes[k])] >> 7;
-  }
-  why.size = left;
-  return left;
 }
 
 void SequenceGenerator::openSealed(Lane& lane, int32_t first) {

@@ -71,18 +71,18 @@ class StageSnapshot {
 
 /// Algorithm 1, the assembly sequence generator. Each step removes a cube drawn uniformly among
 /// the currently removable remaining cubes (accessible and not disconnecting), the distribution
-/// of the paper's rejection loop: it draws among the accessible cubes and redraws, without
-/// replacement, when the draw would disconnect the structure. Accessible cubes are kept
-/// incrementally (only the neighbours of a removed cube and of newly reachable cells change).
-/// A cube found to cut off a part A is not removable while a cube of A is left (removals never
-/// add connections): it is passed over without a search for as many steps as A has cubes left,
-/// then A is counted again, and only once A is gone is it searched again. A run with no removable
-/// cube reports kStuck; it never spins. Owns its scratch state, sized to the grid, and a copy
-/// of the layout: one generator per thread, reusable across stages with reset().
+/// of the paper's rejection loop: it draws among the accessible cubes and redraws when the draw
+/// would disconnect the structure. Accessible cubes are kept incrementally (only the neighbours
+/// of a removed cube and of newly reachable cells change). A cube found to cut off a part A is
+/// not removable while a cube of A is left (removals never add connections), and A is gone once
+/// the cubes of A next to it are: so it keeps their faces, and its draws are refused by its own
+/// cell's byte until they are empty. A run with no removable cube reports kStuck; it never
+/// spins. Owns its scratch state, sized to the grid, and a copy of the layout: one generator
+/// per thread, reusable across stages with reset().
 ///
 /// The hot loop (stepFast()) keeps its state in registers and settles almost every draw by a
-/// table line and three loads, for two samples in turn; rejected draws, the box and the search
-/// go to stepSlowly(). docs/performance.md says why each step is exact.
+/// table line and three loads, for two samples in turn; the box and the search go to
+/// stepSlowly(). docs/performance.md says why each step is exact.
 class SequenceGenerator {
  public:
   /// Samples a planner hands a worker at once (sampleBatch), to spread the pool's overhead.
@@ -115,19 +115,19 @@ class SequenceGenerator {
   bool ringsInLoop() const { return ringsInLoop_; }
 
  private:
-  // An accessible remaining cube, and whether it was rejected in this sample.
+  // An accessible remaining cube, and what is known of it, in one word so that an append is
+  // one store: the cell in the low half; in the high half 0, or for a cube refused because its
+  // removal would cut off a part A, A's contacts: the faces of the cube that touch A, a face
+  // mask. It stays refused while one of them is occupied (docs/performance.md says why).
   struct Candidate {
-    // One word, so that an append is one store: the cell in the low half; in the high half 0
-    // for a cube never rejected, else 1 + the index of its rejection in the lane.
     uint64_t bits;
     static Candidate of(int32_t cell) { return {static_cast<uint32_t>(cell)}; }
     int32_t cell() const { return static_cast<int32_t>(static_cast<uint32_t>(bits)); }
-    bool rejected() const { return bits >> 32 != 0; }
-    std::size_t rejection() const { return static_cast<std::size_t>(bits >> 32) - 1; }
-    void setRejection(std::size_t r) {
-      bits = static_cast<uint32_t>(bits) | static_cast<uint64_t>(r + 1) << 32;
-    }
+    unsigned contacts() const { return static_cast<unsigned>(bits >> 32); }
   };
+  // Draws of refused cubes that the hot loop makes again in one step, with replacement,
+  // before it leaves the step to stepSlowly(), which draws without.
+  static constexpr int kRedraws = 16;
   // What the sampler needs of a candidate by its face mask, one table line: the fast
   // sufficient test that its removal disconnects nothing (the cell diagonals that join its
   // neighbours pairwise, and how many must be occupied) and the expected attachment time of
@@ -151,28 +151,19 @@ class SequenceGenerator {
     std::array<MaskRule, 64> rules;
     sample_cell::NeighbourTable neighbour = sample_cell::kNeighbourTable;
   };
-  // Why a candidate is not removable yet: the step before which it is known not to be (it
-  // cuts off a part that is not gone yet), and that part: cubes [begin, begin + size) of the
-  // lane's cut pool, those of them still there. The records of a sample lie together, so
-  // that a rejected candidate drawn again costs no cache miss.
-  struct Rejection {
-    int32_t retestAt = 0;
-    int32_t begin = 0;
-    int32_t size = 0;
-  };
   // The sample in progress: its copy of the cells and its undo logs.
   struct Lane {
     std::vector<uint8_t> cells;         // sample_cell bytes, kept up to date
     std::vector<Candidate> candidates;  // capacity: remaining + 8, for branch-free appends
     std::vector<int32_t> removed;       // removal order; undo log (capacity: remaining)
     std::vector<int32_t> opened;        // undo log: sealed cells opened
-    std::vector<Rejection> rejections;  // of candidates rejected in this sample
-    std::vector<int32_t> cutPool;
-    Rng* rng = nullptr;
-    int32_t size = 0;  // candidates
+    SmallRng rng;                       // the sample's draws, seeded from its Rng at start()
+    int32_t size = 0;                   // candidates
     int32_t steps = 0;
     double cost = 0;
-    std::size_t pending = 0;  // a draw runFast() left to stepSlowly()
+    std::size_t pending = 0;             // a draw runFast() left to stepSlowly()
+    const int32_t* redrawsAt = nullptr;  // the step (its place in `removed`) of the redraws
+    int redraws = 0;                     // draws of refused cubes in that step
     bool stuck = false;
     bool current = false;  // cells and buffers are ready for this snapshot
   };
@@ -204,9 +195,9 @@ class SequenceGenerator {
   bool resume(Lane& lane, Exit exit);
   // Finishes the step runFast() stopped at; false if no candidate is removable.
   bool stepSlowly(Lane& lane);
-  // Whether candidate j is removable at `step`: a candidate rejected before, or one that needs
-  // the box or a search. Records a rejection.
-  bool testSlowly(Lane& lane, std::size_t j, int32_t step);
+  // Whether candidate j is removable: a cube refused before, or one that needs the box or a
+  // search. Records a refusal.
+  bool testSlowly(Lane& lane, std::size_t j);
   // The quick tests: the diagonals, then the rings around missing ones (the hot loop tries
   // both on a tunnelled grid, the diagonals alone elsewhere).
   bool quicklyJoined(const uint8_t* cells, int32_t c) const {
@@ -218,7 +209,6 @@ class SequenceGenerator {
   int32_t hangingNeighbour(const uint8_t* cells, int32_t c) const;
   void openAround(Lane& lane, int32_t removedCell);     // the cavities a removal opened
   void openSealed(Lane& lane, int32_t first);           // floods a cavity a removal opened
-  int32_t cubesLeftInCut(Lane& lane, Rejection& why);   // of the part it would cut off
   SequenceSample finish(Lane& lane, bool recordOrder);  // the result; back to the snapshot
 
   const StageSnapshot* snapshot_ = nullptr;
@@ -228,6 +218,7 @@ class SequenceGenerator {
   WideLocalTest wide_;
   std::array<Lane, 2> lanes_;  // two samples stepped together, each in a grid of its own
   std::vector<int32_t> flood_;
+  std::vector<int32_t> cut_;  // the part a removal would cut off, from the box or the search
   ConnectivityChecker connectivity_;
   uint64_t removals_ = 0;
   // The rings in the hot loop pay on tunnelled shapes (a tenth of the sponge's draws, which

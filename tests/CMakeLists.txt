@@ -15,6 +15,7 @@ function(swarmbuild_test name source label)
 endfunction()
 
 swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
+swarmbuild_test(random_test planner/random_test.cpp unit swarmbuild::planner Boost::headers)
 swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
 swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
                 swarmbuild::planner Boost::headers)

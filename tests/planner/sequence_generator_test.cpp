@@ -37,6 +37,122 @@ int countIllegal(const ShapeMap& target, const std::vector<Cell>& built,
   return illegal;
 }
 
+// The cubes of `present` that do not reach the ground through face-adjacent cubes.
+reference::CellSet cutOff(const reference::CellSet& present) {
+  reference::CellSet seen;
+  std::vector<Cell> stack;
+  for (const Cell& c : present) {
+    if (c.z == 0 && seen.insert(c).second) stack.push_back(c);
+  }
+  while (!stack.empty()) {
+    const Cell c = stack.back();
+    stack.pop_back();
+    for (const Cell& d : kFaceOffsets) {
+      if (present.count(c + d) && seen.insert(c + d).second) stack.push_back(c + d);
+    }
+  }
+  reference::CellSet cut;
+  for (const Cell& c : present) {
+    if (!seen.count(c)) cut.insert(c);
+  }
+  return cut;
+}
+
+TEST(SequenceGeneratorTest, ARefusedCubeIsFreeOnceTheCubesOfItsPartNextToItAreGone) {
+  // What the sampler's refusals rest on (SequenceGenerator::Candidate), checked with the
+  // reference rules along random disassemblies: when removing y would cut off a part A, y
+  // stays unremovable while one of A's cubes next to it (its contacts) is left, and once those
+  // are gone, so is all of A. So y's own face mask tells when to test it again.
+  Rng rng(2024);
+  struct Refusal {
+    Cell cube;
+    reference::CellSet part;
+    std::vector<Cell> contacts;
+  };
+  int freed = 0;
+  int freedMulti = 0;  // with two contacts or more: where "A is gone" is not just "k is gone"
+  int checks = 0;
+  std::vector<ShapeMap> shapes;
+  for (int trial = 0; trial < 60; ++trial) {
+    shapes.push_back(test_support::randomShape(rng, 20 + trial % 40, 3 + trial % 5, "random"));
+  }
+  // Tables: a slab on one leg at its corner, and random cubes around. The leg's top touches
+  // the slab on two faces, so the part it holds has two contacts.
+  for (int trial = 0; trial < 30; ++trial) {
+    const int side = 2 + trial % 3;
+    const int height = 1 + trial % 4;
+    std::vector<Cell> cells;
+    for (int z = 0; z < height; ++z) cells.push_back({0, 0, z});
+    for (int x = 0; x < side; ++x) {
+      for (int y = 0; y < side; ++y) {
+        if (x + y > 0) cells.push_back({x, y, height - 1});
+      }
+    }
+    const ShapeMap extra = test_support::randomShape(rng, trial % 12, 4, "extra");
+    for (const Cell& c : extra.cells()) {
+      const Cell moved = c + Cell{side + 1, 0, 0};
+      cells.push_back(moved);
+    }
+    shapes.emplace_back(cells, "table");
+  }
+  for (std::size_t trial = 0; trial < shapes.size(); ++trial) {
+    const ShapeMap& shape = shapes[trial];
+    reference::CellSet present(shape.cells().begin(), shape.cells().end());
+    std::vector<Refusal> refusals;
+    while (!present.empty()) {
+      // Every refusal still open: y cuts off a cube while a contact is left; A is gone when
+      // none is.
+      for (auto it = refusals.begin(); it != refusals.end();) {
+        const bool touching = std::any_of(it->contacts.begin(), it->contacts.end(),
+                                          [&](Cell k) { return present.count(k) > 0; });
+        reference::CellSet rest = present;
+        rest.erase(it->cube);
+        if (touching) {
+          ASSERT_FALSE(reference::connected(rest)) << "trial " << trial;
+          ++checks;
+          ++it;
+        } else {
+          for (const Cell& a : it->part) ASSERT_EQ(present.count(a), 0u) << "trial " << trial;
+          ++freed;
+          freedMulti += it->contacts.size() > 1 ? 1 : 0;
+          it = refusals.erase(it);
+        }
+      }
+      // New refusals: cubes whose removal cuts a part off, and are not refused yet.
+      std::vector<Cell> removable;
+      for (const Cell& y : present) {
+        reference::CellSet rest = present;
+        rest.erase(y);
+        const reference::CellSet part = cutOff(rest);
+        if (part.empty()) {
+          if (reference::removable(present, y, shape.bounds())) removable.push_back(y);
+          continue;
+        }
+        if (std::any_of(refusals.begin(), refusals.end(),
+                        [&](const Refusal& r) { return r.cube == y; })) {
+          continue;
+        }
+        Refusal r{y, part, {}};
+        for (const Cell& d : kFaceOffsets) {
+          if (part.count(y + d)) r.contacts.push_back(y + d);
+        }
+        ASSERT_FALSE(r.contacts.empty());
+        refusals.push_back(r);
+      }
+      if (removable.empty()) break;  // stuck (a shape the rules cannot take apart)
+      const Cell y = removable[rng.uniformBelow(removable.size())];
+      refusals.erase(std::remove_if(refusals.begin(), refusals.end(),
+                                    [&](const Refusal& r) { return r.cube == y; }),
+                     refusals.end());
+      present.erase(y);
+    }
+  }
+  // The check has to meet refusals that end, and many that do not yet.
+  EXPECT_GT(freed, 200);
+  EXPECT_GT(freedMulti, 30);
+  EXPECT_GT(checks, 2000);
+}
+
 TEST(SequenceGeneratorTest, SequencesAreLegalOnRandomShapesAndPartialStates) {
   Rng rng(7);
   int checked = 0;

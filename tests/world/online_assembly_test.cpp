@@ -81,21 +81,25 @@ TEST(OnlineAssemblyTest, SameSeedSameRun) {
 
 TEST(OnlineAssemblyTest, HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive) {
   // The paper's section 6.1 finding on the hand with case 2 (k = 2 costs 100 s): quickest
-  // paths is fastest and avoids the expensive configuration; most paths seeks it out. Fixed
-  // seeds; the margins are several standard errors of three runs (measured: quickest 3171 s,
-  // random 3780 s, most 4721 s; k = 2 placements 130, 145, 189).
+  // paths is fastest and avoids the expensive configuration; most paths seeks it out. Means
+  // of 24 runs at fixed seeds. Over 100 other seeds a run's time has a standard deviation of
+  // about 370 s, so the mean of 24 has a standard error of 75 s, and the k = 2 count one of
+  // under 2. The means measured over those seeds: quickest 3511 s and 135 k = 2
+  // placements, random 3893 s and 148, most 4675 s and 182. So the differences below are 3.5
+  // or more standard errors of a difference: another random stream keeps them.
   const ShapeMap hand = builtin("hand");
+  constexpr int kRuns = 24;
   std::map<SiteHeuristic, double> time;
-  std::map<SiteHeuristic, int> expensive;
+  std::map<SiteHeuristic, double> expensive;
   for (SiteHeuristic h : {SiteHeuristic::kQuickest, SiteHeuristic::kRandom, SiteHeuristic::kMost}) {
-    for (uint64_t seed = 1; seed <= 3; ++seed) {
+    for (uint64_t seed = 1; seed <= kRuns; ++seed) {
       const AssemblyRun run = assemble(hand, seed, {40, 4, h}, {}, AttachmentRates::testCase(2));
       ASSERT_TRUE(run.complete);
-      time[h] += toSeconds(run.totalTime);
-      expensive[h] += run.configurationCounts[1];
+      time[h] += toSeconds(run.totalTime) / kRuns;
+      expensive[h] += static_cast<double>(run.configurationCounts[1]) / kRuns;
     }
   }
-  EXPECT_LT(time[SiteHeuristic::kQuickest], 0.95 * time[SiteHeuristic::kRandom]);
+  EXPECT_LT(time[SiteHeuristic::kQuickest], time[SiteHeuristic::kRandom]);
   EXPECT_GT(time[SiteHeuristic::kMost], time[SiteHeuristic::kRandom]);
   EXPECT_LT(expensive[SiteHeuristic::kQuickest], expensive[SiteHeuristic::kRandom]);
   EXPECT_GT(expensive[SiteHeuristic::kMost], expensive[SiteHeuristic::kRandom]);
