@@ -243,22 +243,23 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   if (h.size == 0) [[unlikely]]
     return Exit::kStuck;
   const std::size_t j = h.rng.uniformBelow(h.size);
-  const uint64_t c = h.candidates[j];
+  uint64_t c = h.candidates[j];
   if (c >> 32 != 0) [[unlikely]] {
     // Refused before: not removable while it touches the part it would cut off, whose faces
     // are the high half (see Candidate). Then the step draws again, with replacement, as the
     // paper's loop does: the draw stays uniform over the removable cubes. After kRedraws in one
-    // step, stepSlowly() goes on without replacement, so that a stuck sample ends. Once the
-    // part is gone, stepSlowly() tests the cube again.
+    // step, stepSlowly() goes on without replacement, so that a stuck sample ends.
     if ((h.cells[static_cast<uint32_t>(c)] & (c >> 32)) != 0) {
       if (lane.redrawsAt != h.removed) {
         lane.redrawsAt = h.removed;
         lane.redraws = 0;
       }
       if (++lane.redraws <= kRedraws) return Exit::kContinue;
+      lane.pending = j;
+      return Exit::kSlowDraw;
     }
-    lane.pending = j;
-    return Exit::kSlowDraw;
+    c = static_cast<uint32_t>(c);  // the part is gone: a candidate like any other
+    h.candidates[j] = c;
   }
   const MaskRule& rule = tables_.rules[h.cells[c] & sample_cell::kMask];
   if (!rule.joins(h.cells, static_cast<std::ptrdiff_t>(c))) [[unlikely]] {
