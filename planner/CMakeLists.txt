@@ -8,7 +8,7 @@ add_library(swarmbuild_planner
   sampling_planner.cpp
   site_safety.cpp
   sequence_generator.cpp
-  wide_local_test.cpp
+  plane_local_test.cpp
   time_estimate.cpp
   worker_pool.cpp)
 add_library(swarmbuild::planner ALIAS swarmbuild_planner)

@@ -149,20 +149,20 @@ bool ConnectivityChecker::removalKeepsConnected(const CellState* s, int32_t i,
                                                 int32_t* cutRemaining) {
   const StateView view{layout_, s};
   if (locallySafe(*layout_, view, i, static_cast<uint8_t>(view.mask(i)))) return true;
-  return keepsConnected(view, i, cutRemaining, nullptr);
+  return keepsConnected(view, i, cutRemaining, nullptr, nullptr);
 }
 
 bool ConnectivityChecker::removalKeepsConnected(const SampleCells& cells, int32_t i,
-                                                int32_t* cutRemaining,
+                                                unsigned* cutFaces,
                                                 std::vector<int32_t>* cutCells) {
   // The sampler has tried the diagonals already; the 3x3x3 test rarely succeeds where they
   // fail, and the search below finds local connections within a few cells anyway.
-  return keepsConnected(PackedView{cells.cells, cells.base}, i, cutRemaining, cutCells);
+  return keepsConnected(PackedView{cells.cells, cells.base}, i, nullptr, cutFaces, cutCells);
 }
 
 template <class View>
 bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* cutRemaining,
-                                         std::vector<int32_t>* cutCells) {
+                                         unsigned* cutFaces, std::vector<int32_t>* cutCells) {
   // Sources: the cube neighbours of i. The ground is one more part that every cube at z == 0
   // touches; it never needs searching, it is only met.
   if (++epoch_ == kMaxEpoch) {  // wrapped: clear the marks once every 2^13 searches
@@ -178,10 +178,12 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
   std::array<int32_t*, 6> stack{};
   std::array<int32_t*, 6> done{};
   std::array<std::size_t, 6> top{}, expanded{};
+  std::array<int, 6> sourceFace{};
   int sources = 0;
-  for (int32_t d : layout_->faceStrides()) {
-    const int32_t n = i + d;
+  for (int f = 0; f < 6; ++f) {
+    const int32_t n = i + layout_->faceStride(f);
     if (!isCube(view.kind(n))) continue;
+    sourceFace[static_cast<std::size_t>(sources)] = f;
     for (auto* buffer : {&stack_[sources], &done_[sources]}) {
       if (buffer->size() < 64) buffer->resize(64);
     }
@@ -303,7 +305,13 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
         }
       }
       if (alive) continue;
-      if (cutRemaining) {
+      if (cutFaces) {
+        *cutFaces = 0;
+        for (int other = 0; other < sources; ++other) {
+          if (find(other) == root) *cutFaces |= 1u << sourceFace[static_cast<std::size_t>(other)];
+        }
+      }
+      if (cutRemaining || cutCells) {
         // The cut-off part: every cell its searches visited. Its remaining cubes must all go
         // before i can be removed; with a fixed cube in it, never.
         int64_t cubes = 0;
@@ -316,7 +324,9 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
             fixed |= view.occupant(done[o][k]) == CellState::kFixed;
           }
         }
-        *cutRemaining = fixed ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
+        if (cutRemaining) {
+          *cutRemaining = fixed ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(cubes);
+        }
         if (cutCells && !fixed) {
           for (int other = 0; other < sources; ++other) {
             if (find(other) != root) continue;

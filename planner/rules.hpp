@@ -56,9 +56,11 @@ class ConnectivityChecker {
   bool removalKeepsConnected(const CellState* s, int32_t i, int32_t* cutRemaining = nullptr);
   /// The same over the sampler's packed cells (planner/sample_cell.hpp) on top of the stage's
   /// states: a cell is occupied by its kOccupied bit, and then is what `base` says. Skips the
-  /// local test: the caller has tried the cheap case. When false and the cut-off part holds no
-  /// fixed cube, its cubes are appended to `cutCells` (if given).
-  bool removalKeepsConnected(const SampleCells& cells, int32_t i, int32_t* cutRemaining,
+  /// local test: the caller has tried the cheap case. When false, `cutFaces` (if given)
+  /// receives the faces of i that touch the part cut off (bit d: the cube at
+  /// i + faceStride(d)), and if that part holds no fixed cube its cubes are appended to
+  /// `cutCells` (if given).
+  bool removalKeepsConnected(const SampleCells& cells, int32_t i, unsigned* cutFaces,
                              std::vector<int32_t>* cutCells = nullptr);
 
   /// Cells expanded by global searches so far (a cost counter for benchmarks).
@@ -66,7 +68,7 @@ class ConnectivityChecker {
 
  private:
   template <class View>
-  bool keepsConnected(const View& view, int32_t i, int32_t* cutRemaining,
+  bool keepsConnected(const View& view, int32_t i, int32_t* cutRemaining, unsigned* cutFaces,
                       std::vector<int32_t>* cutCells);
 
   const GridLayout* layout_;

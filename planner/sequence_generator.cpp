@@ -68,8 +68,10 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   ringsInLoop_ = false;
   ringDraws_ = 0;
   gridRemovals_ = 0;
+  planesOn_ = true;
+  planesTried_ = 0;
+  planesJoined_ = 0;
   plane_ = PlaneLocalTest(layout_);
-  wide_ = WideLocalTest(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (unsigned mask = 0; mask < 64; ++mask) {
     MaskRule& t = tables_.rules[mask];
@@ -131,31 +133,25 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j) {
     if (quicklyJoined(cells, c)) return true;
   }
   // Past the quick tests (a fresh candidate comes here only once it failed them): a hanging
-  // neighbour, the 5x5x5 box, the planes, then a search.
-  const unsigned faces = cells[c] & sample_cell::kMask;
+  // neighbour, the planes, then a search. A refusal keeps the faces of c that touch the part.
   unsigned contacts = 0;
   if (const int32_t hanging = hangingNeighbour(cells, c); hanging >= 0) {
     contacts = 1u << layout_.faceOf(hanging - c);
-  } else {
-    cut_.clear();
-    const WideLocalTest::Verdict local = wide_.test(cells, c, faces, &cut_);
-    if (local == WideLocalTest::Verdict::kJoined) return true;
-    int32_t cut = 0;
-    if (local == WideLocalTest::Verdict::kUnknown &&
-        (plane_.planesJoin(cells, c) ||
-         connectivity_.removalKeepsConnected(SampleCells{cells, snapshot_->states().data()}, c,
-                                             &cut, &cut_))) {
-      return true;
-    }
-    // The faces of c that touch the part. The search does not list a part that holds a fixed
-    // cube, which never goes: then every face of c, and c is never removable.
-    contacts = cut_.empty() ? faces : 0;
-    for (const int32_t cube : cut_) {
-      if (const int d = layout_.faceOf(cube - c); d >= 0) contacts |= 1u << d;
-    }
+  } else if (planesJoin(cells, c) ||
+             connectivity_.removalKeepsConnected(SampleCells{cells, snapshot_->states().data()}, c,
+                                                 &contacts)) {
+    return true;
   }
   candidate.bits |= static_cast<uint64_t>(contacts) << 32;
   return false;
+}
+
+bool SequenceGenerator::planesJoin(const uint8_t* cells, int32_t c) {
+  if (!planesOn_) return false;
+  const bool joined = plane_.planesJoin(cells, c);
+  planesJoined_ += joined ? 1 : 0;
+  if (++planesTried_ == kPlanesTrial && planesJoined_ * 16 < planesTried_) planesOn_ = false;
+  return joined;
 }
 
 int32_t SequenceGenerator::hangingNeighbour(const uint8_t* cells, int32_t c) const {
@@ -376,7 +372,8 @@ void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
 
 bool SequenceGenerator::stepSlowly(Lane& lane) {
   // The rest of a step whose draw, lane.pending, the hot loop did not settle: the same draws
-  // and tests as runFast, with the box, the search and refused cubes, now without replacement.
+  // and tests as runFast, with the planes, the search and refused cubes, now without
+  // replacement.
   uint8_t* cells = lane.cells.data();
   Candidate* candidates = lane.candidates.data();
   auto untested = static_cast<uint64_t>(lane.size);

@@ -4,10 +4,10 @@
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/lattice_grid.hpp"
+#include "planner/plane_local_test.hpp"
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "planner/sample_cell.hpp"
-#include "planner/wide_local_test.hpp"
 
 #include <array>
 #include <cstddef>
@@ -81,7 +81,7 @@ class StageSnapshot {
 /// per thread, reusable across stages with reset().
 ///
 /// The hot loop (stepFast()) keeps its state in registers and settles almost every draw by a
-/// table line and three loads, for two samples in turn; the box and the search go to
+/// table line and three loads, for two samples in turn; the planes and the search go to
 /// stepSlowly(). docs/performance.md says why each step is exact.
 class SequenceGenerator {
  public:
@@ -113,6 +113,8 @@ class SequenceGenerator {
   uint64_t searchedCells() const { return connectivity_.searchedCells(); }
   /// Whether the hot loop tries the rings itself on this grid (see ringsInLoop_; for tests).
   bool ringsInLoop() const { return ringsInLoop_; }
+  /// Whether the slow path still tries the planes on this grid (see planesOn_; for tests).
+  bool planesOn() const { return planesOn_; }
 
  private:
   // An accessible remaining cube, and what is known of it, in one word so that an append is
@@ -195,8 +197,8 @@ class SequenceGenerator {
   bool resume(Lane& lane, Exit exit);
   // Finishes the step runFast() stopped at; false if no candidate is removable.
   bool stepSlowly(Lane& lane);
-  // Whether candidate j is removable: a cube refused before, or one that needs the box or a
-  // search. Records a refusal.
+  // Whether candidate j is removable: a cube refused before, or one that needs the planes or
+  // a search. Records a refusal.
   bool testSlowly(Lane& lane, std::size_t j);
   // The quick tests: the diagonals, then the rings around missing ones (the hot loop tries
   // both on a tunnelled grid, the diagonals alone elsewhere).
@@ -204,6 +206,8 @@ class SequenceGenerator {
     return tables_.rules[cells[c] & sample_cell::kMask].joins(cells, c) ||
            plane_.ringsJoin(cells, c);
   }
+  // The planes, where they pay (see planesOn_).
+  bool planesJoin(const uint8_t* cells, int32_t c);
   // A cube neighbour of c that hangs on c alone (its only occupied face), or -1: then c cuts
   // it off. Most cuts on the sponge are such a cube.
   int32_t hangingNeighbour(const uint8_t* cells, int32_t c) const;
@@ -215,10 +219,8 @@ class SequenceGenerator {
   GridLayout layout_;
   Tables tables_;
   PlaneLocalTest plane_;
-  WideLocalTest wide_;
   std::array<Lane, 2> lanes_;  // two samples stepped together, each in a grid of its own
   std::vector<int32_t> flood_;
-  std::vector<int32_t> cut_;  // the part a removal would cut off, from the box or the search
   ConnectivityChecker connectivity_;
   uint64_t removals_ = 0;
   // The rings in the hot loop pay on tunnelled shapes (a tenth of the sponge's draws, which
@@ -229,6 +231,14 @@ class SequenceGenerator {
   bool ringsInLoop_ = false;
   uint64_t ringDraws_ = 0;     // first draws the rings settled in the slow step, on this grid
   uint64_t gridRemovals_ = 0;  // removals on this grid
+  // The planes join half of what reaches them on the sponge, and nothing on the hand, where
+  // they cost 2 % of an assembly: they are dropped on a grid where they join less than a
+  // sixteenth of their first kPlanesTrial tries. The samples are the same either way: the
+  // search gives the same answers.
+  static constexpr uint64_t kPlanesTrial = 1024;
+  bool planesOn_ = true;
+  uint64_t planesTried_ = 0;
+  uint64_t planesJoined_ = 0;
 };
 
 }  // namespace swarmbuild

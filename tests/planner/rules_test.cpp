@@ -4,9 +4,9 @@
 
 #include "maps/shape_io.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/plane_local_test.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sequence_generator.hpp"
-#include "planner/wide_local_test.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 
@@ -198,54 +198,11 @@ std::vector<AssemblyState> tunnelledAndRandomStates() {
   return states;
 }
 
-TEST(WideLocalTest, AgreesWithTheExactSearch) {
-  // "joined" only where the removal is safe, "cut" only where it is not, with the cut cells a
-  // set of cubes that all lie in the part the removal cuts off.
-  const std::vector<AssemblyState> states = tunnelledAndRandomStates();
-  int joined = 0, cut = 0, unknown = 0;
-  for (const AssemblyState& state : states) {
-    const GridLayout& layout = state.layout();
-    const WideLocalTest dut(layout);
-    ConnectivityChecker exact(layout);
-    const std::vector<uint8_t>& cells = state.targetCells();
-    for (const Cell& c : state.target().cells()) {
-      const int32_t i = layout.index(c);
-      std::vector<int32_t> part;
-      const WideLocalTest::Verdict verdict = dut.test(cells.data(), i, cells[i] & 0x3F, &part);
-      const bool safe = exact.removalKeepsConnected(state.states().data(), i);
-      if (verdict == WideLocalTest::Verdict::kJoined) {
-        ++joined;
-        EXPECT_TRUE(safe) << toString(c) << " in " << state.target().source();
-      } else if (verdict == WideLocalTest::Verdict::kCut) {
-        ++cut;
-        EXPECT_FALSE(safe) << toString(c) << " in " << state.target().source();
-        // The part is closed: its cells are cubes whose occupied neighbours are in it or c.
-        ASSERT_FALSE(part.empty());
-        std::set<int32_t> inPart(part.begin(), part.end());
-        for (int32_t p : part) {
-          EXPECT_TRUE(isCube(state.states()[p]));
-          for (int32_t d : layout.faceStrides()) {
-            const int32_t n = p + d;
-            if (n == i || !isOccupied(state.states()[n])) continue;
-            EXPECT_TRUE(inPart.count(n) == 1) << "the part of " << toString(c) << " is open";
-          }
-        }
-      } else {
-        ++unknown;
-      }
-    }
-  }
-  // The shapes must exercise every verdict.
-  EXPECT_GT(joined, 100);
-  EXPECT_GT(cut, 50);
-  EXPECT_GT(unknown, 20);
-}
-
 TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
   // Over the sampler's cells, a removal that disconnects reports the part it cuts off: a set
   // of remaining cubes, none on the ground, closed (every occupied neighbour of one is in it
-  // or is the removed cube), as many as its count says. Half-built states too: their fixed
-  // cubes reach the ground through fixed cubes, so no part holds one.
+  // or is the removed cube), and the faces of the removed cube that touch it. Half-built
+  // states too: their fixed cubes reach the ground through fixed cubes, so no part holds one.
   std::vector<AssemblyState> states = tunnelledAndRandomStates();
   Rng rng(3);
   for (int trial = 0; trial < 30; ++trial) {
@@ -257,6 +214,7 @@ TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
         std::vector<Cell>(order->begin(), order->begin() + static_cast<long>(order->size() / 2)));
   }
   int cuts = 0;
+  int multiContact = 0;
   for (const AssemblyState& state : states) {
     const GridLayout& layout = state.layout();
     const StageSnapshot snapshot(state);
@@ -265,14 +223,20 @@ TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
     for (const Cell& c : state.target().cells()) {
       const int32_t i = layout.index(c);
       if (state.states()[i] != CellState::kRemaining) continue;
-      int32_t count = 0;
+      unsigned faces = 0;
       std::vector<int32_t> part;
-      if (dut.removalKeepsConnected(cells, i, &count, &part)) continue;
+      if (dut.removalKeepsConnected(cells, i, &faces, &part)) continue;
       SCOPED_TRACE(::testing::Message() << toString(c) << " in " << state.target().source());
       ++cuts;
-      ASSERT_EQ(static_cast<std::size_t>(count), part.size());
+      ASSERT_FALSE(part.empty());
       const std::set<int32_t> inPart(part.begin(), part.end());
       EXPECT_EQ(inPart.size(), part.size()) << "a cell listed twice";
+      unsigned touching = 0;
+      for (int d = 0; d < 6; ++d) {
+        if (inPart.count(i + layout.faceStride(d)) != 0) touching |= 1u << d;
+      }
+      EXPECT_EQ(faces, touching) << "the faces that touch the part";
+      multiContact += (faces & (faces - 1)) != 0 ? 1 : 0;
       for (int32_t p : part) {
         EXPECT_EQ(state.states()[p], CellState::kRemaining);
         for (int32_t d : layout.faceStrides()) {
@@ -284,6 +248,7 @@ TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
     }
   }
   EXPECT_GT(cuts, 200);
+  EXPECT_GT(multiContact, 15);  // parts that touch it on two faces (34 when written)
 }
 
 TEST(PlaneLocalTest, AgreesWithTheExactSearch) {

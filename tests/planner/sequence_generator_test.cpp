@@ -417,26 +417,40 @@ TEST(SequenceGeneratorTest, ReuseLeavesNoTrace) {
   }
 }
 
-TEST(SequenceGeneratorTest, RingsInTheLoopChangeNoSample) {
+TEST(SequenceGeneratorTest, SwitchingTestsOnAndOffChangesNoSample) {
   // The hot loop takes the rings in once they settle enough draws on a grid (a tunnelled
-  // shape), and not on a solid one. Either way every sample is the same.
+  // shape), and not on a solid one; the slow path drops the planes where they join little
+  // (the hand, half built, whose cuts are fingers and a thumb). Either way every sample is
+  // the same as a fresh generator's.
   const AssemblyState sponge(loadShape("sponge:2"));
   const AssemblyState pyramid(loadShape("pyramid"));
-  const StageSnapshot tunnelled(sponge), solid(pyramid);
+  const ShapeMap handShape = loadShape("hand");
+  const auto order = findCompletion(AssemblyState(handShape), 5, 1);
+  ASSERT_TRUE(order.has_value());
+  const AssemblyState hand(handShape, std::vector<Cell>(order->begin(), order->begin() + 300));
+  const StageSnapshot tunnelled(sponge), solid(pyramid), fingers(hand);
   SequenceGenerator used(tunnelled);
   SequenceGenerator usedSolid(solid);
-  for (uint64_t j = 0; j < 6; ++j) {
-    Rng r1(j), r2(j);
+  SequenceGenerator usedFingers(fingers);
+  for (uint64_t j = 0; j < 1500; ++j) {  // the planes are judged on their first 1024 tries
+    Rng r1(j), r2(j), r3(j);
     used.sample(r1, kUnit);
-    usedSolid.sample(r2, kUnit);
+    if (j < 6) usedSolid.sample(r2, kUnit);
+    usedFingers.sample(r3, kUnit);
   }
   EXPECT_TRUE(used.ringsInLoop());
+  EXPECT_TRUE(used.planesOn());
   EXPECT_FALSE(usedSolid.ringsInLoop());
+  EXPECT_FALSE(usedFingers.planesOn());
   for (uint64_t j = 100; j < 104; ++j) {
     SequenceGenerator fresh(tunnelled);
+    SequenceGenerator freshFingers(fingers);
     ASSERT_FALSE(fresh.ringsInLoop());
-    Rng r1(j), r2(j);
+    ASSERT_TRUE(freshFingers.planesOn());
+    Rng r1(j), r2(j), r3(j), r4(j);
     EXPECT_EQ(used.sample(r1, kUnit, true).order, fresh.sample(r2, kUnit, true).order);
+    EXPECT_EQ(usedFingers.sample(r3, kUnit, true).order,
+              freshFingers.sample(r4, kUnit, true).order);
   }
 }
 
