@@ -5,15 +5,15 @@
 
 #include <array>
 #include <cstdint>
-#include <vector>
 
 namespace swarmbuild {
 
 /// Sufficient tests that removing a cube disconnects nothing, in the planes of its pairs of
 /// face neighbours: for neighbours c + a and c + b, a path of occupied cells from one to the
 /// other that stays in their plane through c and avoids c. Enough pairs joined to span every
-/// neighbour (one of two, two of three) prove the removal safe, as in WideLocalTest. They
-/// settle what the diagonals and the box leave on tunnelled shapes: the ring goes around a
+/// neighbour (one of two, two of three) prove the removal safe: every part that hung on the
+/// cube then hangs on another of its neighbours, and one of them reaches the ground without
+/// the cube. They settle what the diagonals leave on tunnelled shapes: the ring goes around a
 /// 1-wide tunnel, the plane around a tunnel up to five wide. Neither ever says a removal is
 /// unsafe: false means "unknown". Read the sampler's packed cells (bit 7 occupied, bits 0-5
 /// the face mask) of an insertable cube i, whose occupied neighbours lie on distinct axes.

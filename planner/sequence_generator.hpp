@@ -231,7 +231,7 @@ class SequenceGenerator {
   bool ringsInLoop_ = false;
   uint64_t ringDraws_ = 0;     // first draws the rings settled in the slow step, on this grid
   uint64_t gridRemovals_ = 0;  // removals on this grid
-  // The planes join half of what reaches them on the sponge, and nothing on the hand, where
+  // The planes join a third of what reaches them on the sponge, and nothing on the hand, where
   // they cost 2 % of an assembly: they are dropped on a grid where they join less than a
   // sixteenth of their first kPlanesTrial tries. The samples are the same either way: the
   // search gives the same answers.
