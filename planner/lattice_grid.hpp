@@ -48,13 +48,6 @@ class GridLayout {
   /// Offset of the face neighbour in direction d (kFaceOffsets order).
   int32_t faceStride(int d) const { return faceStride_[d]; }
   const std::array<int32_t, 6>& faceStrides() const { return faceStride_; }
-  /// The face d whose stride is `offset` (kFaceOffsets order), or -1 if none is.
-  int faceOf(int32_t offset) const {
-    for (int d = 0; d < 6; ++d) {
-      if (faceStride_[d] == offset) return d;
-    }
-    return -1;
-  }
   /// Offset of neighbour (dx, dy, dz), each in {-1, 0, 1}.
   int32_t stride(int dx, int dy, int dz) const { return dx + nx_ * (dy + ny_ * dz); }
   /// Offsets of the 3x3x3 neighbourhood, position p = (dx+1) + 3 (dy+1) + 9 (dz+1); p = 13 is

@@ -135,8 +135,8 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j) {
   // Past the quick tests (a fresh candidate comes here only once it failed them): a hanging
   // neighbour, the planes, then a search. A refusal keeps the faces of c that touch the part.
   unsigned contacts = 0;
-  if (const int32_t hanging = hangingNeighbour(cells, c); hanging >= 0) {
-    contacts = 1u << layout_.faceOf(hanging - c);
+  if (const int hanging = hangingFace(cells, c); hanging >= 0) {
+    contacts = 1u << hanging;
   } else if (planesJoin(cells, c) ||
              connectivity_.removalKeepsConnected(SampleCells{cells, snapshot_->states().data()}, c,
                                                  &contacts)) {
@@ -154,12 +154,12 @@ bool SequenceGenerator::planesJoin(const uint8_t* cells, int32_t c) {
   return joined;
 }
 
-int32_t SequenceGenerator::hangingNeighbour(const uint8_t* cells, int32_t c) const {
+int SequenceGenerator::hangingFace(const uint8_t* cells, int32_t c) const {
   // The ground never hangs: its cells' masks hold their ground neighbours, two at least.
   for (unsigned bits = cells[c] & sample_cell::kMask; bits != 0; bits &= bits - 1) {
-    const int32_t n = c + layout_.faceStride(__builtin_ctz(bits));
-    const unsigned faces = cells[n] & sample_cell::kMask;  // c's face among them
-    if ((faces & (faces - 1)) == 0) return n;
+    const int d = __builtin_ctz(bits);
+    const unsigned faces = cells[c + layout_.faceStride(d)] & sample_cell::kMask;  // c's among them
+    if ((faces & (faces - 1)) == 0) return d;
   }
   return -1;
 }

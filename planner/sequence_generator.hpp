@@ -208,9 +208,9 @@ class SequenceGenerator {
   }
   // The planes, where they pay (see planesOn_).
   bool planesJoin(const uint8_t* cells, int32_t c);
-  // A cube neighbour of c that hangs on c alone (its only occupied face), or -1: then c cuts
-  // it off. Most cuts on the sponge are such a cube.
-  int32_t hangingNeighbour(const uint8_t* cells, int32_t c) const;
+  // The face of c whose cube neighbour hangs on c alone (its only occupied face), or -1: then
+  // c cuts it off. Most cuts on the sponge are such a cube.
+  int hangingFace(const uint8_t* cells, int32_t c) const;
   void openAround(Lane& lane, int32_t removedCell);     // the cavities a removal opened
   void openSealed(Lane& lane, int32_t first);           // floods a cavity a removal opened
   SequenceSample finish(Lane& lane, bool recordOrder);  // the result; back to the snapshot
