@@ -37,27 +37,6 @@ int countIllegal(const ShapeMap& target, const std::vector<Cell>& built,
   return illegal;
 }
 
-// The cubes of `present` that do not reach the ground through face-adjacent cubes.
-reference::CellSet cutOff(const reference::CellSet& present) {
-  reference::CellSet seen;
-  std::vector<Cell> stack;
-  for (const Cell& c : present) {
-    if (c.z == 0 && seen.insert(c).second) stack.push_back(c);
-  }
-  while (!stack.empty()) {
-    const Cell c = stack.back();
-    stack.pop_back();
-    for (const Cell& d : kFaceOffsets) {
-      if (present.count(c + d) && seen.insert(c + d).second) stack.push_back(c + d);
-    }
-  }
-  reference::CellSet cut;
-  for (const Cell& c : present) {
-    if (!seen.count(c)) cut.insert(c);
-  }
-  return cut;
-}
-
 TEST(SequenceGeneratorTest, ARefusedCubeIsFreeOnceTheCubesOfItsPartNextToItAreGone) {
   // What the sampler's refusals rest on (SequenceGenerator::Candidate), checked with the
   // reference rules along random disassemblies: when removing y would cut off a part A, y
@@ -123,7 +102,7 @@ TEST(SequenceGeneratorTest, ARefusedCubeIsFreeOnceTheCubesOfItsPartNextToItAreGo
       for (const Cell& y : present) {
         reference::CellSet rest = present;
         rest.erase(y);
-        const reference::CellSet part = cutOff(rest);
+        const reference::CellSet part = reference::cutOff(rest);
         if (part.empty()) {
           if (reference::removable(present, y, shape.bounds())) removable.push_back(y);
           continue;

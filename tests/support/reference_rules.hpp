@@ -35,8 +35,8 @@ inline bool insertable(const CellSet& present, Cell c) {
   return true;
 }
 
-/// Every cube of `present` reaches the ground (z == -1) through face-adjacent cubes.
-inline bool connected(const CellSet& present) {
+/// The cubes of `present` that do not reach the ground (z == -1) through face-adjacent cubes.
+inline CellSet cutOff(const CellSet& present) {
   CellSet seen;
   std::deque<Cell> queue;
   for (const Cell& c : present) {
@@ -53,8 +53,15 @@ inline bool connected(const CellSet& present) {
       if (present.count(n) && seen.insert(n).second) queue.push_back(n);
     }
   }
-  return seen.size() == present.size();
+  CellSet cut;
+  for (const Cell& c : present) {
+    if (!seen.count(c)) cut.insert(c);
+  }
+  return cut;
 }
+
+/// Every cube of `present` reaches the ground through face-adjacent cubes.
+inline bool connected(const CellSet& present) { return cutOff(present).empty(); }
 
 /// A free path of empty cells (z >= 0) from c to outside `box` (the target's bounding box).
 inline bool reachable(const CellSet& present, Cell c, const Eigen::AlignedBox3i& box) {
