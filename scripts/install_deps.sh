@@ -12,7 +12,7 @@ packages=(
   # well-kept helpers: flags, JSON, formatting, Boost.Math distributions
   libcli11-dev nlohmann-json3-dev libfmt-dev libboost-dev
   # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   # scripts (study tables and plots)
   python3
   python3-matplotlib

@@ -29,6 +29,10 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+# Golden hashes of one run of each simulator (OpenSSL's SHA-256).
+find_package(OpenSSL REQUIRED)
+swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
+add_dependencies(golden_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/message_codec_test.cpp unit swarmbuild::world)
 swarmbuild_test(event_log_test world/event_log_test.cpp unit swarmbuild::world PkgConfig::LCM)

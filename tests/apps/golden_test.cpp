@@ -1,0 +1,89 @@
+// Golden hashes (Box2D's determinism test): for fixed seeds, the SHA-256 of placements.csv and
+// events.lcm of one run of each simulator, as the program writes them. A change that must
+// change a run's outputs updates the hashes here in the same commit and says why in it; every
+// other change keeps them.
+#include "tests/support/program.hpp"
+
+#include <gtest/gtest.h>
+#include <openssl/evp.h>
+
+#include <array>
+#include <filesystem>
+#include <ostream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using swarmbuild::testing::runProgram;
+using swarmbuild::testing::slurp;
+
+std::string sha256(const std::string& bytes) {
+  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+  unsigned int length = 0;
+  EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) {
+    hex += kHex[digest[i] >> 4];
+    hex += kHex[digest[i] & 15];
+  }
+  return hex;
+}
+
+struct Golden {
+  const char* name;
+  const char* args;        ///< The run, less --out.
+  const char* placements;  ///< SHA-256 of placements.csv.
+  const char* events;      ///< SHA-256 of events.lcm.
+};
+
+// Names the run in test output instead of printing its bytes.
+void PrintTo(const Golden& g, std::ostream* os) { *os << g.name; }
+
+class GoldenTest : public ::testing::TestWithParam<Golden> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / (std::string("swarmbuild_golden_") + GetParam().name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_P(GoldenTest, OutputsKeepTheirHashes) {
+  const Golden& g = GetParam();
+  const fs::path out = dir_ / "run";
+  const auto r = runProgram(std::string(g.args) + " --quiet --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string placements = slurp(out / "placements.csv");
+  const std::string events = slurp(out / "events.lcm");
+  ASSERT_GT(placements.size(), 100u);
+  ASSERT_GT(events.size(), 1000u);
+  EXPECT_EQ(sha256(placements), g.placements) << g.args;
+  EXPECT_EQ(sha256(events), g.events) << g.args;
+}
+
+TEST(Sha256, MatchesThePublishedTestVector) {
+  // FIPS 180-2, appendix B.1: the test cannot pass with a broken digest.
+  EXPECT_EQ(sha256("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Runs, GoldenTest,
+    ::testing::Values(Golden{"assemble_hand", "assemble --shape hand --seed 1",
+                             "a199b24472b3b89b5ddf126dc1e25403e928bda394e78af6708dd46a3105b4e1",
+                             "f71c31adcdf40e65ea712e7d0d9e8016577cf25b4568720d984fe11b8a5c9cd8"},
+                      Golden{"async_wall",
+                             "async --shape wall --robots 50 --message-loss 0.2 --message-delay 2 "
+                             "--duplication 0.1 --seed 1",
+
+                             "3e7e5b9161094c46573b4347ade5ed60c668c26330894e7b722e8b6cac495e02",
+                             "10b639db0167d26198be71fc2b28ce9a10255bc14b693d9a818be8bb98943235"},
+                      Golden{"swarm_hand", "swarm --shape hand --robots 100 --seed 1",
+                             "2d6fedd1a1268fda876c5367e450ce36faccc3699a8b583e8e7107a117f0026f",
+                             "7eed9ad420bfc74ff5ccf075d1eaf7f3577db847c1eb0ccf712c3822097ca87d"}),
+    [](const ::testing::TestParamInfo<Golden>& run) { return std::string(run.param.name); });
+
+}  // namespace
