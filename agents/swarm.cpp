@@ -4,11 +4,11 @@
 #include "maps/error.hpp"
 #include "planner/random.hpp"
 #include "world/async_assembly.hpp"
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/message_bus.hpp"
+#include "world/bus/planner_node.hpp"
+#include "world/bus/planner_service.hpp"
 #include "world/event_queue.hpp"
-#include "world/message_bus.hpp"
-#include "world/planner_node.hpp"
-#include "world/planner_service.hpp"
 
 #include <fmt/format.h>
 

@@ -5,8 +5,8 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
+#include "planner/sim_time.hpp"
 #include "world/async_assembly.hpp"
-#include "world/sim_time.hpp"
 
 #include <cstdint>
 #include <functional>

@@ -3,7 +3,7 @@
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
 #include "world/async_assembly.hpp"
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
 
 #include <fmt/format.h>
 

@@ -5,12 +5,12 @@
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
 #include "maps/shape_io.hpp"
-#include "world/event_log.hpp"
-#include "world/gillespie_reporter.hpp"
-#include "world/log_replay.hpp"
-#include "world/message_bus.hpp"
-#include "world/planner_node.hpp"
-#include "world/planner_service.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/gillespie_reporter.hpp"
+#include "world/bus/log_replay.hpp"
+#include "world/bus/message_bus.hpp"
+#include "world/bus/planner_node.hpp"
+#include "world/bus/planner_service.hpp"
 
 #include <fmt/format.h>
 

@@ -9,8 +9,8 @@
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "world/arrival_model.hpp"
-#include "world/assembly_logger.hpp"
-#include "world/event_log.hpp"
+#include "world/bus/assembly_logger.hpp"
+#include "world/bus/event_log.hpp"
 #include "world/online_assembly.hpp"
 
 #include <fmt/format.h>

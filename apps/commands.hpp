@@ -6,7 +6,7 @@
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
 
 #include <chrono>
 #include <cstdint>

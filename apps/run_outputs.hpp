@@ -1,10 +1,10 @@
 #pragma once
 
+#include "planner/assembly_run.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/sampling_planner.hpp"
+#include "planner/sim_time.hpp"
 #include "world/async_assembly.hpp"
-#include "world/online_assembly.hpp"
-#include "world/sim_time.hpp"
 
 #include <nlohmann/json.hpp>
 

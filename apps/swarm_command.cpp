@@ -3,7 +3,7 @@
 #include "apps/commands.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/shape_io.hpp"
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 # swarmbuild::lcmtypes — the LCM message types (package swarmbuild_v1; the version is part of
 # the name so that logs stay readable after the types change). C++ headers are generated with
-# lcm-gen at build time into the build tree, never committed. Only world/message_codec.cpp
-# includes them: the rest of the code sees our own types (world/messages.hpp).
+# lcm-gen at build time into the build tree, never committed. Only world/bus/message_codec.cpp
+# includes them: the rest of the code sees our own types (world/bus/messages.hpp).
 file(GLOB SWARMBUILD_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 set(SWARMBUILD_LCM_HPATH ${CMAKE_CURRENT_BINARY_DIR}/include)
 set(SWARMBUILD_LCM_HEADERS)

@@ -1,6 +1,7 @@
 # swarmbuild::planner — the assembly rules and the on-line sampling planner of Tolley & Lipson
 # (Algorithms 1 and 2, site heuristics, time estimates). Knows nothing of how cubes arrive.
 add_library(swarmbuild_planner
+  assembly_run.cpp
   assembly_state.cpp
   attachment_rates.cpp
   lattice_grid.cpp

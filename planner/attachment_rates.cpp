@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace swarmbuild {
 
@@ -50,6 +51,28 @@ AttachmentRates AttachmentRates::parse(std::string_view text) {
     start = comma + 1;
   }
   return r;
+}
+
+Arrival drawArrival(std::span<const int> configurations, const AttachmentRates& rates, Rng& rng) {
+  SWARMBUILD_DEMAND(!configurations.empty(), "an arrival needs at least one promoted site");
+  double total = 0;
+  std::vector<double> cumulative;
+  cumulative.reserve(configurations.size());
+  for (const int k : configurations) {
+    total += rates.rate(k);
+    cumulative.push_back(total);
+  }
+  Arrival a;
+  a.delay = rng.exponential(total);
+  const double pick = rng.uniform01() * total;
+  a.site = configurations.size() - 1;
+  for (std::size_t i = 0; i < cumulative.size(); ++i) {
+    if (pick < cumulative[i]) {
+      a.site = i;
+      break;
+    }
+  }
+  return a;
 }
 
 }  // namespace swarmbuild

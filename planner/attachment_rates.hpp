@@ -1,6 +1,10 @@
 #pragma once
 
+#include "planner/random.hpp"
+
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -32,5 +36,18 @@ struct AttachmentRates {
   /// Test case n in {1, 2, 3}: configuration n takes 100 s, the other two 1 s (section 6.1).
   static AttachmentRates testCase(int n);
 };
+
+/// The next module arrival: which promoted site gets it, and after how long.
+struct Arrival {
+  std::size_t site = 0;  ///< Index into the promoted sites.
+  double delay = 0;      ///< Seconds after the current time, >= 0.
+};
+
+/// The paper's arrival draw (section 5, Gillespie 1977) among sites whose configurations are
+/// `configurations` (non-empty, each in {1, 2, 3}): site i receives modules at rate
+/// rates.rate(k_i); the delay is exponential in the summed rate, then the site is drawn in
+/// proportion to its rate (two draws from `rng`, in that order). Every Gillespie arrival of
+/// the project (the `assemble` loop, the bus reporter) is this one draw.
+Arrival drawArrival(std::span<const int> configurations, const AttachmentRates& rates, Rng& rng);
 
 }  // namespace swarmbuild

@@ -34,11 +34,11 @@ find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
-swarmbuild_test(message_codec_test world/message_codec_test.cpp unit swarmbuild::world)
-swarmbuild_test(event_log_test world/event_log_test.cpp unit swarmbuild::world PkgConfig::LCM)
-swarmbuild_test(message_bus_test world/message_bus_test.cpp unit swarmbuild::world)
-swarmbuild_test(planner_node_test world/planner_node_test.cpp scenario swarmbuild::world)
-swarmbuild_test(log_replay_test world/log_replay_test.cpp scenario swarmbuild::world)
+swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)
+swarmbuild_test(event_log_test world/bus/event_log_test.cpp unit swarmbuild::bus PkgConfig::LCM)
+swarmbuild_test(message_bus_test world/bus/message_bus_test.cpp unit swarmbuild::bus)
+swarmbuild_test(planner_node_test world/bus/planner_node_test.cpp scenario swarmbuild::world)
+swarmbuild_test(log_replay_test world/bus/log_replay_test.cpp scenario swarmbuild::world)
 # Planner node and reporter as processes over udpm://, inside a network namespace of its own.
 swarmbuild_test(planner_process_test apps/planner_process_test.cpp scenario
                 nlohmann_json::nlohmann_json)

@@ -10,12 +10,6 @@
 
 namespace swarmbuild {
 
-/// The next module arrival: which promoted site gets it, and after how long.
-struct Arrival {
-  std::size_t site = 0;  ///< Index into the promoted sites.
-  double delay = 0;      ///< Seconds after the current time, >= 0.
-};
-
 /// How cubes arrive at promoted sites: the paper's stochastic process, later robots or Box2D
 /// physics. The planner does not know which one feeds it.
 class ArrivalModel {

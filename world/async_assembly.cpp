@@ -3,8 +3,8 @@
 #include "maps/error.hpp"
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
+#include "world/bus/planner_node.hpp"
 #include "world/event_queue.hpp"
-#include "world/planner_node.hpp"
 
 #include <fmt/format.h>
 

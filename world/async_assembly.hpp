@@ -3,8 +3,8 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
-#include "world/messages.hpp"
-#include "world/sim_time.hpp"
+#include "planner/sim_time.hpp"
+#include "world/bus/messages.hpp"
 
 #include <cstdint>
 #include <functional>

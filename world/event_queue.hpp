@@ -1,6 +1,6 @@
 #pragma once
 
-#include "world/sim_time.hpp"
+#include "planner/sim_time.hpp"
 
 #include <cstdint>
 #include <functional>

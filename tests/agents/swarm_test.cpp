@@ -6,8 +6,8 @@
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "tests/support/reference_rules.hpp"
-#include "world/event_log.hpp"
-#include "world/log_replay.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/log_replay.hpp"
 
 #include <gtest/gtest.h>
 

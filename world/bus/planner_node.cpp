@@ -1,4 +1,4 @@
-#include "world/planner_node.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include "maps/error.hpp"
 

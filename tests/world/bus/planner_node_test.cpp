@@ -1,18 +1,18 @@
 // The planner node over memq://: every kind of bad report is handled, counted and shown in the
 // status; changes and censuses; a restart from the log (or a census) resumes exactly; and a
 // node with one reporter in lock step makes the same run as OnlineAssembly.
-#include "world/planner_node.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "world/arrival_model.hpp"
-#include "world/event_log.hpp"
-#include "world/gillespie_reporter.hpp"
-#include "world/log_replay.hpp"
-#include "world/message_bus.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/gillespie_reporter.hpp"
+#include "world/bus/log_replay.hpp"
+#include "world/bus/message_bus.hpp"
+#include "world/bus/message_codec.hpp"
+#include "world/bus/planner_service.hpp"
 #include "world/online_assembly.hpp"
-#include "world/planner_service.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // Logged runs: an OnlineAssembly run's log replays with every site set reproduced, the same
 // seed gives the same bytes, and a log that was tampered with or cut is caught.
-#include "world/log_replay.hpp"
+#include "world/bus/log_replay.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "world/arrival_model.hpp"
-#include "world/assembly_logger.hpp"
-#include "world/event_log.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/assembly_logger.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/message_codec.hpp"
 #include "world/online_assembly.hpp"
 
 #include <gtest/gtest.h>

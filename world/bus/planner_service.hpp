@@ -1,8 +1,8 @@
 #pragma once
 
-#include "world/event_log.hpp"
-#include "world/message_bus.hpp"
-#include "world/planner_node.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/message_bus.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,6 +1,6 @@
 // The message bus over memq://: typed delivery, bad bytes delivered as errors (never thrown),
 // handler exceptions surfacing from handle(), and no silent drops under load.
-#include "world/message_bus.hpp"
+#include "world/bus/message_bus.hpp"
 
 #include "maps/error.hpp"
 

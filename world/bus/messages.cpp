@@ -1,4 +1,4 @@
-#include "world/messages.hpp"
+#include "world/bus/messages.hpp"
 
 #include <type_traits>
 

@@ -1,4 +1,4 @@
-#include "world/gillespie_reporter.hpp"
+#include "world/bus/gillespie_reporter.hpp"
 
 #include <utility>
 #include <variant>
@@ -14,26 +14,14 @@ std::optional<PlacementReport> GillespieReporter::respond(const SiteSet& sites) 
     return std::nullopt;
   }
   // The draw of GillespieArrivals::next, with k from the site set instead of the state (the
-  // same number: the planner computed it on the state it planned for). Same order of draws.
-  double total = 0;
-  std::vector<double> cumulative;
-  cumulative.reserve(sites.sites.size());
-  for (const Candidate& site : sites.sites) {
-    total += rates_.rate(site.configuration);
-    cumulative.push_back(total);
-  }
-  const double delay = rng_.exponential(total);
-  const double pick = rng_.uniform01() * total;
-  std::size_t chosen = sites.sites.size() - 1;
-  for (std::size_t i = 0; i < cumulative.size(); ++i) {
-    if (pick < cumulative[i]) {
-      chosen = i;
-      break;
-    }
-  }
+  // same number: the planner computed it on the state it planned for).
+  std::vector<int> configurations;
+  configurations.reserve(sites.sites.size());
+  for (const Candidate& site : sites.sites) configurations.push_back(site.configuration);
+  const Arrival arrival = drawArrival(configurations, rates_, rng_);
   answered_ = sites.epoch;
-  last_ = PlacementReport{sites.utime + fromSeconds(delay), name_, ++seq_, sites.sites[chosen].cell,
-                          sites.epoch};
+  last_ = PlacementReport{sites.utime + fromSeconds(arrival.delay), name_, ++seq_,
+                          sites.sites[arrival.site].cell, sites.epoch};
   return last_;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 
-#include "world/messages.hpp"
-#include "world/online_assembly.hpp"
-#include "world/planner_node.hpp"
+#include "planner/assembly_run.hpp"
+#include "world/bus/messages.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <exception>
 #include <functional>

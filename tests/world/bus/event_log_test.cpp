@@ -1,9 +1,9 @@
 // Event logs: the standard LCM format (LCM's own reader reads ours), simulated timestamps,
 // byte-identical for identical events, and damaged logs give one clear error.
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
 
 #include "maps/error.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>

@@ -1,7 +1,7 @@
-#include "world/message_bus.hpp"
+#include "world/bus/message_bus.hpp"
 
 #include "maps/error.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include <fmt/format.h>
 #include <lcm/lcm.h>

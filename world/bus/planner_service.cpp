@@ -1,6 +1,6 @@
-#include "world/planner_service.hpp"
+#include "world/bus/planner_service.hpp"
 
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include <optional>
 #include <string_view>

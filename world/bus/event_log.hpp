@@ -1,7 +1,7 @@
 #pragma once
 
-#include "world/messages.hpp"
-#include "world/sim_time.hpp"
+#include "planner/sim_time.hpp"
+#include "world/bus/messages.hpp"
 
 #include <cstdint>
 #include <memory>

@@ -1,7 +1,7 @@
 #pragma once
 
-#include "world/event_log.hpp"
-#include "world/planner_node.hpp"
+#include "world/bus/event_log.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <cstdint>
 #include <memory>

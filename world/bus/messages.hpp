@@ -3,8 +3,8 @@
 #include "maps/cell.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/sampling_planner.hpp"
+#include "planner/sim_time.hpp"
 #include "planner/time_estimate.hpp"
-#include "world/sim_time.hpp"
 
 #include <array>
 #include <cstdint>

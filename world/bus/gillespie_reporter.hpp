@@ -2,8 +2,8 @@
 
 #include "planner/attachment_rates.hpp"
 #include "planner/random.hpp"
-#include "world/message_bus.hpp"
-#include "world/messages.hpp"
+#include "world/bus/message_bus.hpp"
+#include "world/bus/messages.hpp"
 
 #include <cstdint>
 #include <optional>

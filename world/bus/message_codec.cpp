@@ -1,6 +1,6 @@
-// The one place that knows the generated LCM types: conversion between world/messages.hpp and
+// The one place that knows the generated LCM types: conversion between world/bus/messages.hpp and
 // the swarmbuild_v1 wire types, with a decoder that survives any bytes.
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include "maps/error.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "world/messages.hpp"
+#include "world/bus/messages.hpp"
 
 #include <cstdint>
 #include <span>

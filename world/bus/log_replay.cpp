@@ -1,7 +1,7 @@
-#include "world/log_replay.hpp"
+#include "world/bus/log_replay.hpp"
 
 #include "maps/error.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 // The wire format: every message type round-trips, the layout rule the decoder relies on holds,
 // and bad bytes give one clear error, never a crash or a huge allocation.
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include "maps/error.hpp"
 

@@ -1,7 +1,7 @@
-#include "world/event_log.hpp"
+#include "world/bus/event_log.hpp"
 
 #include "maps/error.hpp"
-#include "world/message_codec.hpp"
+#include "world/bus/message_codec.hpp"
 
 #include <fmt/format.h>
 #include <lcm/lcm-cpp.hpp>

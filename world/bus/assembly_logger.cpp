@@ -1,4 +1,4 @@
-#include "world/assembly_logger.hpp"
+#include "world/bus/assembly_logger.hpp"
 
 #include "maps/error.hpp"
 

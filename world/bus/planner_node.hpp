@@ -1,11 +1,11 @@
 #pragma once
 
 #include "maps/cell.hpp"
+#include "planner/assembly_run.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
-#include "world/messages.hpp"
-#include "world/online_assembly.hpp"
-#include "world/sim_time.hpp"
+#include "planner/sim_time.hpp"
+#include "world/bus/messages.hpp"
 
 #include <array>
 #include <cstdint>
