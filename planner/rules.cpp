@@ -97,7 +97,7 @@ template <class View>
 bool locallySafe(const GridLayout& layout, const View& view, int32_t i, uint8_t faceMask) {
   // removalIsTriviallySafe first: neighbours on distinct axes, joined through diagonals.
   if ((faceMask & (faceMask - 1)) == 0) return true;
-  if (isInsertableMask(faceMask)) {
+  if (sample_cell::isInsertable(faceMask)) {
     int32_t offset[3] = {0, 0, 0};
     int m = 0;
     for (unsigned bits = faceMask; bits != 0; bits &= bits - 1) {

@@ -13,15 +13,10 @@ namespace swarmbuild {
 /// cell by flat index `i` of a cell inside the layout's box; they read `s` (size layout.size()).
 /// Allocation-free and thread compatible (no shared state).
 
-/// Bit d set when face neighbour d (kFaceOffsets order) is occupied (cube or ground).
+/// Bit d set when face neighbour d (kFaceOffsets order) is occupied (cube or ground). Such a
+/// mask is the low bits of a packed sample cell: sample_cell::isInsertable and
+/// sample_cell::kFaceCount read it.
 uint8_t occupiedFaceMask(const GridLayout& layout, const CellState* s, int32_t i);
-/// Insertable, from a face mask: no axis with both ends occupied.
-constexpr bool isInsertableMask(uint8_t mask) { return (mask & (mask >> 1) & 0x15) == 0; }
-/// Number of occupied faces in a face mask.
-constexpr int faceCount(uint8_t mask) {
-  return (mask & 1) + (mask >> 1 & 1) + (mask >> 2 & 1) + (mask >> 3 & 1) + (mask >> 4 & 1) +
-         (mask >> 5 & 1);
-}
 
 /// Number of occupied face neighbours (cubes or ground): a site's configuration k.
 int occupiedFaces(const GridLayout& layout, const CellState* s, int32_t i);

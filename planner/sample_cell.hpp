@@ -25,7 +25,8 @@ constexpr uint8_t kOccupied = 0x80;
 constexpr bool isDormant(uint8_t b) { return (b & (kOccupied | kFlag)) == (kOccupied | kFlag); }
 /// Empty and not (yet) reachable from outside.
 constexpr bool isSealed(uint8_t b) { return (b & (kOccupied | kFlag)) == kFlag; }
-/// No axis with both ends occupied. The flag bits fall outside the 0x15 pattern.
+/// Insertable: no axis with both ends occupied. Takes a packed cell or a bare face mask
+/// (occupiedFaceMask in planner/rules.hpp): the flag bits fall outside the 0x15 pattern.
 constexpr bool isInsertable(uint8_t b) { return (b & (b >> 1) & 0x15) == 0; }
 
 /// What a removal does to the cell next to it, by table, so that the six updates of a removal

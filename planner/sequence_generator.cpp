@@ -80,7 +80,7 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
     for (unsigned bits = mask; bits != 0 && m < 3; bits &= bits - 1) {
       offset[static_cast<std::size_t>(m++)] = face[static_cast<std::size_t>(__builtin_ctz(bits))];
     }
-    if (!isInsertableMask(static_cast<uint8_t>(mask))) {
+    if (!sample_cell::isInsertable(static_cast<uint8_t>(mask))) {
       t.need = 4 * sample_cell::kOccupied;  // never: only insertable cubes are candidates
     } else if (m == 2) {
       t.offset.fill(offset[0] + offset[1]);  // the one diagonal, counted three times

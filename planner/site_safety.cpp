@@ -2,6 +2,7 @@
 
 #include "maps/error.hpp"
 #include "planner/rules.hpp"
+#include "planner/sample_cell.hpp"
 #include "planner/sampling_planner.hpp"
 
 #include <fmt/format.h>
@@ -66,7 +67,7 @@ std::optional<std::string> JointSiteSet::check(int32_t i) const {
   if (worst_[i] != CellState::kEmpty) return "already built or already a site";
   const uint8_t mask = occupiedFaceMask(layout_, worst_.data(), i);
   if (mask == 0) return "touches neither the ground, a cube nor another site";
-  if (!isInsertableMask(mask)) return "not insertable once the other sites are filled";
+  if (!sample_cell::isInsertable(mask)) return "not insertable once the other sites are filled";
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (int d = 0; d < 6; ++d) {
     const int32_t n = i + face[static_cast<std::size_t>(d)];
@@ -75,7 +76,7 @@ std::optional<std::string> JointSiteSet::check(int32_t i) const {
         state_->states()[static_cast<std::size_t>(n)] == CellState::kRemaining) {
       const uint8_t nm =
           static_cast<uint8_t>(occupiedFaceMask(layout_, worst_.data(), n) | (1u << (d ^ 1)));
-      if (!isInsertableMask(nm)) {
+      if (!sample_cell::isInsertable(nm)) {
         return fmt::format("would wedge the site at {}", cellText(layout_.cell(n)));
       }
     }
