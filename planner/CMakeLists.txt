@@ -5,11 +5,11 @@ add_library(swarmbuild_planner
   assembly_state.cpp
   attachment_rates.cpp
   lattice_grid.cpp
+  plane_cut_check.cpp
   rules.cpp
   sampling_planner.cpp
   site_safety.cpp
   sequence_generator.cpp
-  plane_local_test.cpp
   time_estimate.cpp
   worker_pool.cpp)
 add_library(swarmbuild::planner ALIAS swarmbuild_planner)

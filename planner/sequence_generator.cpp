@@ -71,7 +71,7 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   planesOn_ = true;
   planesTried_ = 0;
   planesJoined_ = 0;
-  plane_ = PlaneLocalTest(layout_);
+  plane_ = PlaneCutCheck(layout_);
   const std::array<int32_t, 6>& face = layout_.faceStrides();
   for (unsigned mask = 0; mask < 64; ++mask) {
     MaskRule& t = tables_.rules[mask];

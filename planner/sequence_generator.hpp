@@ -4,7 +4,7 @@
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/lattice_grid.hpp"
-#include "planner/plane_local_test.hpp"
+#include "planner/plane_cut_check.hpp"
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "planner/sample_cell.hpp"
@@ -218,7 +218,7 @@ class SequenceGenerator {
   const StageSnapshot* snapshot_ = nullptr;
   GridLayout layout_;
   Tables tables_;
-  PlaneLocalTest plane_;
+  PlaneCutCheck plane_;
   std::array<Lane, 2> lanes_;  // two samples stepped together, each in a grid of its own
   std::vector<int32_t> flood_;
   ConnectivityChecker connectivity_;

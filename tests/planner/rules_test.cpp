@@ -4,7 +4,7 @@
 
 #include "maps/shape_io.hpp"
 #include "planner/assembly_state.hpp"
-#include "planner/plane_local_test.hpp"
+#include "planner/plane_cut_check.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sequence_generator.hpp"
 #include "tests/support/random_shapes.hpp"
@@ -251,14 +251,14 @@ TEST(ConnectivityCheckerTest, ReportsThePartARemovalCutsOff) {
   EXPECT_GT(multiContact, 15);  // parts that touch it on two faces (34 when written)
 }
 
-TEST(PlaneLocalTest, AgreesWithTheExactSearch) {
+TEST(PlaneCutCheck, AgreesWithTheExactSearch) {
   // The rings and the planes say "joined" only where the removal is safe, on every insertable
   // cube. Each must also settle cases the cheaper tests before it leave open, or it is dead
   // weight: the ring where a diagonal is missing, the plane where the ring is broken.
   int ringsOnly = 0, planesOnly = 0, neither = 0;
   for (const AssemblyState& state : tunnelledAndRandomStates()) {
     const GridLayout& layout = state.layout();
-    const PlaneLocalTest dut(layout);
+    const PlaneCutCheck dut(layout);
     ConnectivityChecker exact(layout);
     const std::vector<uint8_t>& cells = state.targetCells();
     for (const Cell& c : state.target().cells()) {
@@ -283,7 +283,7 @@ TEST(PlaneLocalTest, AgreesWithTheExactSearch) {
   EXPECT_GT(neither, 20) << "some safe removals need the search";
 }
 
-TEST(PlaneLocalTest, GoesAroundTunnels) {
+TEST(PlaneCutCheck, GoesAroundTunnels) {
   // A wall in the x-z plane standing on the ground, w + 2 wide and tall, with a square tunnel
   // through it along y, w wide, just below and beside its top-left corner cube c. The
   // neighbours of c (to its right and below it) are joined only the long way round the tunnel,
@@ -304,7 +304,7 @@ TEST(PlaneLocalTest, GoesAroundTunnels) {
     SCOPED_TRACE(::testing::Message() << "tunnel " << w << " wide");
     ASSERT_TRUE(isInsertable(state.layout(), state.states().data(), c));
     ASSERT_TRUE(exact.removalKeepsConnected(state.states().data(), c));
-    const PlaneLocalTest dut(state.layout());
+    const PlaneCutCheck dut(state.layout());
     EXPECT_EQ(dut.ringsJoin(state.targetCells().data(), c), w == 1);
     EXPECT_EQ(dut.planesJoin(state.targetCells().data(), c), w <= 5);
   }

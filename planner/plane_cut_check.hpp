@@ -17,10 +17,10 @@ namespace swarmbuild {
 /// 1-wide tunnel, the plane around a tunnel up to five wide. Neither ever says a removal is
 /// unsafe: false means "unknown". Read the sampler's packed cells (bit 7 occupied, bits 0-5
 /// the face mask) of an insertable cube i, whose occupied neighbours lie on distinct axes.
-class PlaneLocalTest {
+class PlaneCutCheck {
  public:
-  PlaneLocalTest() = default;
-  explicit PlaneLocalTest(const GridLayout& layout);
+  PlaneCutCheck() = default;
+  explicit PlaneCutCheck(const GridLayout& layout);
 
   /// Each pair by its diagonal cell c + a + b or, failing that, by the ring of five cells
   /// around the diagonal on its far side (c + 2a, c + 2a + b, c + 2a + 2b, c + a + 2b, c + 2b).

@@ -1,11 +1,11 @@
-#include "planner/plane_local_test.hpp"
+#include "planner/plane_cut_check.hpp"
 
 #include <algorithm>
 #include <cstring>
 
 namespace swarmbuild {
 
-PlaneLocalTest::PlaneLocalTest(const GridLayout& layout) : stride_(layout.faceStrides()) {
+PlaneCutCheck::PlaneCutCheck(const GridLayout& layout) : stride_(layout.faceStrides()) {
   const Cell lo = layout.cell(0), hi = layout.cell(layout.size() - 1);
   extent_ = {hi.x - lo.x + 1, hi.y - lo.y + 1, hi.z - lo.z + 1};
   for (unsigned mask = 0; mask < 64; ++mask) {
@@ -31,7 +31,7 @@ PlaneLocalTest::PlaneLocalTest(const GridLayout& layout) : stride_(layout.faceSt
   }
 }
 
-bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
+bool PlaneCutCheck::planesJoin(const uint8_t* cells, int32_t i) const {
   const unsigned mask = cells[i] & sample_cell::kMask;
   std::array<int, 6> dir{};
   int m = 0;
@@ -48,7 +48,7 @@ bool PlaneLocalTest::planesJoin(const uint8_t* cells, int32_t i) const {
   return pair(0, 2) ? first || pair(1, 2) : first && pair(1, 2);
 }
 
-bool PlaneLocalTest::pairJoins(const uint8_t* cells, int32_t i, int da, int db) const {
+bool PlaneCutCheck::pairJoins(const uint8_t* cells, int32_t i, int da, int db) const {
   // The flood is the same either way round, so x, if it is one of the pair's axes, is made u:
   // then a row of the window is eight cells side by side in memory, one load.
   if (db / 2 == 0) std::swap(da, db);
