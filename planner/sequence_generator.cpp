@@ -2,6 +2,7 @@
 
 #include "maps/error.hpp"
 #include "planner/sample_cell.hpp"
+#include "planner/sequence_generator_internal.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -48,16 +49,37 @@ SequenceSample completeSample() {
 
 }  // namespace
 
-SequenceGenerator::SequenceGenerator(const GridLayout& layout) : connectivity_(layout_) {
-  setLayout(layout);
-}
+SequenceGenerator::SequenceGenerator(const GridLayout& layout)
+    : sampler_(std::make_unique<DisassemblySampler>(layout)) {}
 
 SequenceGenerator::SequenceGenerator(const StageSnapshot& snapshot)
     : SequenceGenerator(snapshot.layout()) {
   reset(snapshot);
 }
 
-void SequenceGenerator::setLayout(const GridLayout& layout) {
+SequenceGenerator::~SequenceGenerator() = default;
+
+void SequenceGenerator::reset(const StageSnapshot& snapshot) { sampler_->reset(snapshot); }
+
+SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates, bool recordOrder) {
+  return sampler_->sample(rng, rates, recordOrder);
+}
+
+void SequenceGenerator::sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
+                                    std::span<SequenceSample> out) {
+  sampler_->sampleBatch(rngs, rates, out);
+}
+
+uint64_t SequenceGenerator::removals() const { return sampler_->removals(); }
+uint64_t SequenceGenerator::searchedCells() const { return sampler_->searchedCells(); }
+bool SequenceGenerator::ringsInLoop() const { return sampler_->ringsInLoop(); }
+bool SequenceGenerator::planesOn() const { return sampler_->planesOn(); }
+
+DisassemblySampler::DisassemblySampler(const GridLayout& layout) : connectivity_(layout_) {
+  setLayout(layout);
+}
+
+void DisassemblySampler::setLayout(const GridLayout& layout) {
   // The checker keeps pointing at layout_, which is reassigned in place; only its buffers
   // need resizing.
   layout_ = layout;
@@ -92,7 +114,7 @@ void SequenceGenerator::setLayout(const GridLayout& layout) {
   }
 }
 
-void SequenceGenerator::reset(const StageSnapshot& snapshot) {
+void DisassemblySampler::reset(const StageSnapshot& snapshot) {
   const Eigen::AlignedBox3i& box = snapshot.layout().box();
   if (box.min() != layout_.box().min() || box.max() != layout_.box().max()) {
     setLayout(snapshot.layout());  // a new target: a new grid
@@ -101,7 +123,7 @@ void SequenceGenerator::reset(const StageSnapshot& snapshot) {
   snapshot_ = &snapshot;
 }
 
-void SequenceGenerator::start(Lane& lane, Rng& rng) {
+void DisassemblySampler::start(Lane& lane, Rng& rng) {
   if (!lane.current) {
     std::copy(snapshot_->cells().begin(), snapshot_->cells().end(), lane.cells.begin());
     const auto remaining = static_cast<std::size_t>(snapshot_->remaining());
@@ -118,18 +140,18 @@ void SequenceGenerator::start(Lane& lane, Rng& rng) {
   lane.stuck = false;
   for (int32_t i : snapshot_->accessible()) {
     lane.cells[i] &= static_cast<uint8_t>(~sample_cell::kFlag);
-    lane.candidates[static_cast<std::size_t>(lane.size++)] = Candidate::of(i);
+    lane.candidates[static_cast<std::size_t>(lane.size++)] = AccessibleCube::of(i);
   }
 }
 
-bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j) {
+bool DisassemblySampler::testSlowly(Lane& lane, std::size_t j) {
   uint8_t* cells = lane.cells.data();
-  Candidate& candidate = lane.candidates[j];
+  AccessibleCube& candidate = lane.candidates[j];
   const int32_t c = candidate.cell();
   if (candidate.contacts() != 0) {
     // Refused before, for cutting off a part: still not removable while it touches the part.
     if ((cells[c] & candidate.contacts()) != 0) return false;
-    candidate = Candidate::of(c);  // the part is gone: a candidate like any other
+    candidate = AccessibleCube::of(c);  // the part is gone: a candidate like any other
     if (quicklyJoined(cells, c)) return true;
   }
   // Past the quick tests (a fresh candidate comes here only once it failed them): a hanging
@@ -146,7 +168,7 @@ bool SequenceGenerator::testSlowly(Lane& lane, std::size_t j) {
   return false;
 }
 
-bool SequenceGenerator::planesJoin(const uint8_t* cells, int32_t c) {
+bool DisassemblySampler::planesJoin(const uint8_t* cells, int32_t c) {
   if (!planesOn_) return false;
   const bool joined = plane_.planesJoin(cells, c);
   planesJoined_ += joined ? 1 : 0;
@@ -154,7 +176,7 @@ bool SequenceGenerator::planesJoin(const uint8_t* cells, int32_t c) {
   return joined;
 }
 
-int SequenceGenerator::hangingFace(const uint8_t* cells, int32_t c) const {
+int DisassemblySampler::hangingFace(const uint8_t* cells, int32_t c) const {
   // The ground never hangs: its cells' masks hold their ground neighbours, two at least.
   for (unsigned bits = cells[c] & sample_cell::kMask; bits != 0; bits &= bits - 1) {
     const int d = __builtin_ctz(bits);
@@ -204,7 +226,7 @@ __attribute__((always_inline)) inline bool removeCandidate(const sample_cell::Ne
 
 // A sample's state in the hot loop, as locals: the cells are bytes, which may alias anything,
 // so anything kept in the lane would be read again after every store.
-struct SequenceGenerator::Hot {
+struct DisassemblySampler::Hot {
   uint8_t* __restrict cells;
   uint64_t* __restrict candidates;
   int32_t* __restrict removed;  // the next removal's place
@@ -231,7 +253,7 @@ struct SequenceGenerator::Hot {
 };
 
 template <bool kSealed, bool kRings>
-__attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator::stepFast(
+__attribute__((always_inline)) inline DisassemblySampler::Exit DisassemblySampler::stepFast(
     Hot& h, Lane& lane, std::ptrdiff_t sy, std::ptrdiff_t sz) const {
   // One removal whose first draw the diagonals (or, with kRings, the rings) settle. It calls
   // nothing, so that the loops around it keep their state in registers.
@@ -242,7 +264,7 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
   uint64_t c = h.candidates[j];
   if (c >> 32 != 0) [[unlikely]] {
     // Refused before: not removable while it touches the part it would cut off, whose faces
-    // are the high half (see Candidate). Then the step draws again, with replacement, as the
+    // are the high half (see AccessibleCube). Then the step draws again, with replacement, as the
     // paper's loop does: the draw stays uniform over the removable cubes. After kRedraws in one
     // step, stepSlowly() goes on without replacement, so that a stuck sample ends.
     if ((h.cells[static_cast<uint32_t>(c)] & (c >> 32)) != 0) {
@@ -275,8 +297,8 @@ __attribute__((always_inline)) inline SequenceGenerator::Exit SequenceGenerator:
 }
 
 template <bool kSealed, bool kRings>
-__attribute__((noinline)) SequenceGenerator::Exit SequenceGenerator::runFast(Lane& lane,
-                                                                             int32_t total) {
+__attribute__((noinline)) DisassemblySampler::Exit DisassemblySampler::runFast(Lane& lane,
+                                                                               int32_t total) {
   Hot h(lane, total);
   const std::ptrdiff_t sy = layout_.faceStride(2);
   const std::ptrdiff_t sz = layout_.faceStride(4);
@@ -287,8 +309,8 @@ __attribute__((noinline)) SequenceGenerator::Exit SequenceGenerator::runFast(Lan
 }
 
 template <bool kSealed, bool kRings>
-__attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, int32_t total,
-                                                              Exit& exitA, Exit& exitB) {
+__attribute__((noinline)) void DisassemblySampler::runFastPair(Lane& a, Lane& b, int32_t total,
+                                                               Exit& exitA, Exit& exitB) {
   // Two samples stepped in turn: their chains of loads (draw, candidate, cell, table, count)
   // are independent, so one core overlaps them. Stops when either needs the slow path. On the
   // hand two take 20 % less time per removal than one; four, whose state no longer fits in
@@ -312,7 +334,7 @@ __attribute__((noinline)) void SequenceGenerator::runFastPair(Lane& a, Lane& b, 
   exitB = eb;
 }
 
-bool SequenceGenerator::resume(Lane& lane, Exit exit) {
+bool DisassemblySampler::resume(Lane& lane, Exit exit) {
   switch (exit) {
     case Exit::kContinue:
       return true;
@@ -335,7 +357,7 @@ bool SequenceGenerator::resume(Lane& lane, Exit exit) {
   return false;
 }
 
-SequenceGenerator::Exit SequenceGenerator::runFastOnce(Lane& lane, int32_t total) {
+DisassemblySampler::Exit DisassemblySampler::runFastOnce(Lane& lane, int32_t total) {
   const bool sealed = snapshot_->sealed();
   if (sealed && ringsInLoop_) return runFast<true, true>(lane, total);
   if (sealed) return runFast<true, false>(lane, total);
@@ -343,12 +365,13 @@ SequenceGenerator::Exit SequenceGenerator::runFastOnce(Lane& lane, int32_t total
   return runFast<false, false>(lane, total);
 }
 
-void SequenceGenerator::run(Lane& lane, int32_t total) {
+void DisassemblySampler::run(Lane& lane, int32_t total) {
   while (resume(lane, runFastOnce(lane, total))) {
   }
 }
 
-void SequenceGenerator::runFastPairOnce(Lane& a, Lane& b, int32_t total, Exit& exitA, Exit& exitB) {
+void DisassemblySampler::runFastPairOnce(Lane& a, Lane& b, int32_t total, Exit& exitA,
+                                         Exit& exitB) {
   const bool sealed = snapshot_->sealed();
   if (sealed && ringsInLoop_) return runFastPair<true, true>(a, b, total, exitA, exitB);
   if (sealed) return runFastPair<true, false>(a, b, total, exitA, exitB);
@@ -356,7 +379,7 @@ void SequenceGenerator::runFastPairOnce(Lane& a, Lane& b, int32_t total, Exit& e
   runFastPair<false, false>(a, b, total, exitA, exitB);
 }
 
-void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
+void DisassemblySampler::runPair(Lane& a, Lane& b, int32_t total) {
   bool liveA = true;
   bool liveB = true;
   while (liveA && liveB) {
@@ -370,12 +393,12 @@ void SequenceGenerator::runPair(Lane& a, Lane& b, int32_t total) {
   if (liveB) run(b, total);
 }
 
-bool SequenceGenerator::stepSlowly(Lane& lane) {
+bool DisassemblySampler::stepSlowly(Lane& lane) {
   // The rest of a step whose draw, lane.pending, the hot loop did not settle: the same draws
   // and tests as runFast, with the planes, the search and refused cubes, now without
   // replacement.
   uint8_t* cells = lane.cells.data();
-  Candidate* candidates = lane.candidates.data();
+  AccessibleCube* candidates = lane.candidates.data();
   auto untested = static_cast<uint64_t>(lane.size);
   std::size_t j = lane.pending;  // not settled by the hot loop's tests, or refused
   // Without the rings in the loop, a fresh draw has not been given them yet.
@@ -401,13 +424,13 @@ bool SequenceGenerator::stepSlowly(Lane& lane) {
   return true;
 }
 
-void SequenceGenerator::openAround(Lane& lane, int32_t removedCell) {
+void DisassemblySampler::openAround(Lane& lane, int32_t removedCell) {
   for (int32_t d : layout_.faceStrides()) {
     if (sample_cell::isSealed(lane.cells[removedCell + d])) openSealed(lane, removedCell + d);
   }
 }
 
-void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
+void DisassemblySampler::openSealed(Lane& lane, int32_t first) {
   // A cavity behind a removed cube: its cells become reachable, and the remaining cubes around
   // them become candidates once insertable. Rare; most removals open none.
   uint8_t* cells = lane.cells.data();
@@ -422,7 +445,7 @@ void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
       const uint8_t b = cells[n];
       if (sample_cell::isDormant(b) && sample_cell::isInsertable(b)) {
         cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
-        lane.candidates[static_cast<std::size_t>(lane.size++)] = Candidate::of(n);
+        lane.candidates[static_cast<std::size_t>(lane.size++)] = AccessibleCube::of(n);
       } else if (sample_cell::isSealed(b)) {
         cells[n] = static_cast<uint8_t>(b & ~sample_cell::kFlag);
         lane.opened.push_back(n);
@@ -432,7 +455,7 @@ void SequenceGenerator::openSealed(Lane& lane, int32_t first) {
   }
 }
 
-SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
+SequenceSample DisassemblySampler::finish(Lane& lane, bool recordOrder) {
   SequenceSample out;
   const int32_t steps = lane.steps;
   out.steps = steps;
@@ -482,7 +505,7 @@ SequenceSample SequenceGenerator::finish(Lane& lane, bool recordOrder) {
   return out;
 }
 
-void SequenceGenerator::setRates(const AttachmentRates& rates) {
+void DisassemblySampler::setRates(const AttachmentRates& rates) {
   for (std::size_t mask = 0; mask < tables_.rules.size(); ++mask) {
     const int k = sample_cell::kFaceCount[mask];
     tables_.rules[mask].expected =
@@ -490,8 +513,8 @@ void SequenceGenerator::setRates(const AttachmentRates& rates) {
   }
 }
 
-void SequenceGenerator::sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
-                                    std::span<SequenceSample> out) {
+void DisassemblySampler::sampleBatch(std::span<Rng> rngs, const AttachmentRates& rates,
+                                     std::span<SequenceSample> out) {
   SWARMBUILD_DEMAND(rngs.size() == out.size(), "sampleBatch: one result per generator");
   const int32_t total = snapshot_->remaining();
   if (total == 0) {
@@ -514,7 +537,8 @@ void SequenceGenerator::sampleBatch(std::span<Rng> rngs, const AttachmentRates& 
   }
 }
 
-SequenceSample SequenceGenerator::sample(Rng& rng, const AttachmentRates& rates, bool recordOrder) {
+SequenceSample DisassemblySampler::sample(Rng& rng, const AttachmentRates& rates,
+                                          bool recordOrder) {
   const int32_t total = snapshot_->remaining();
   if (total == 0) return completeSample();
   setRates(rates);

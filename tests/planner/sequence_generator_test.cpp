@@ -38,7 +38,7 @@ int countIllegal(const ShapeMap& target, const std::vector<Cell>& built,
 }
 
 TEST(SequenceGeneratorTest, ARefusedCubeIsFreeOnceTheCubesOfItsPartNextToItAreGone) {
-  // What the sampler's refusals rest on (SequenceGenerator::Candidate), checked with the
+  // What the sampler's refusals rest on (DisassemblySampler::AccessibleCube), checked with the
   // reference rules along random disassemblies: when removing y would cut off a part A, y
   // stays unremovable while one of A's cubes next to it (its contacts) is left, and once those
   // are gone, so is all of A. So y's own face mask tells when to test it again.
