@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -472,19 +473,62 @@ TEST(ParseVox, RefusesAFileWithoutVoxels) {
 }
 
 TEST(ParseVox, CorruptedFilesGiveErrorsNeverCrashes) {
+  // Random bytes overwritten, 1 to 4 a file. Each file parses to a map that its SIZE chunk
+  // allows, or gives an Error that names the file; a damaged palette changes nothing.
   const std::string whole = handMadeVox(200);
+  const std::vector<Cell> original = parseVox(whole, "m.vox").cells();
+  const std::size_t sizeEnd = whole.find("SIZE") + 24;    // the end of its x, y, z
+  const std::size_t paletteAt = whole.find("RGBA") + 12;  // the RGBA chunk's 1024 bytes
+  ASSERT_EQ(whole.substr(paletteAt, 1024), std::string(1024, '\x7f'));
   std::mt19937 random(12345);
+  int errors = 0, parsed = 0, paletteOnly = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     std::string bytes = whole;
     const int flips = 1 + trial % 4;
+    bool inPalette = true;  // every damaged byte lies in the palette
+    bool sizeKept = true;   // none lies before the end of the SIZE chunk: it says 3 x 4 x 5
     for (int k = 0; k < flips; ++k) {
-      bytes[random() % bytes.size()] = static_cast<char>(random() & 0xFF);
+      const auto value = static_cast<char>(random() & 0xFF);
+      const std::size_t at = random() % bytes.size();
+      bytes[at] = value;
+      inPalette = inPalette && at >= paletteAt && at < paletteAt + 1024;
+      sizeKept = sizeKept && at >= sizeEnd;
     }
     try {
-      parseVox(bytes, "m.vox");
-    } catch (const Error&) {
+      const ShapeMap dut = parseVox(bytes, "m.vox");
+      ++parsed;
+      ASSERT_FALSE(dut.empty()) << trial;
+      EXPECT_EQ(dut.bounds().min().z(), 0) << trial;  // dropped to the ground
+      // Inside the declared size (a .vox model is at most 256 a side, whatever it declares).
+      const Cell limit = sizeKept ? Cell{3, 4, 5} : Cell{256, 256, 256};
+      for (const Cell& c : dut.cells()) {
+        EXPECT_TRUE(c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < limit.x && c.y < limit.y &&
+                    c.z < limit.z)
+            << trial << ": " << toString(c) << " outside " << toString(limit);
+      }
+      if (inPalette) {
+        ++paletteOnly;
+        EXPECT_EQ(dut.cells(), original) << trial;
+      }
+    } catch (const Error& e) {
+      ++errors;
+      // The file, then the byte at fault (inside the file) or what the whole file lacks.
+      const std::string message = e.what();
+      std::smatch at;
+      if (std::regex_search(message, at, std::regex("^m\\.vox: byte ([0-9]+): ."))) {
+        EXPECT_LE(std::stoul(at[1]), bytes.size()) << trial << ": " << message;
+      } else {
+        EXPECT_TRUE(std::regex_search(message, std::regex("^m\\.vox: (no |the file holds )")))
+            << trial << ": " << message;
+      }
+      EXPECT_FALSE(inPalette) << trial << ": " << message;
     }
   }
+  // Both outcomes are common (578 errors and 2192 palette-only files with this seed), so
+  // both sets of checks above have run.
+  EXPECT_GE(errors, 400);
+  EXPECT_GE(paletteOnly, 1500);
+  EXPECT_GT(parsed, paletteOnly);  // some damage outside the palette still parses
 }
 
 TEST(WriteVox, RefusesMapsTooBigForAModelAndEmptyMaps) {
@@ -790,12 +834,24 @@ TEST(LoadShape, ReadsAnExistingFile) {
 }
 
 TEST(LoadShape, FallsBackToBuiltInShapes) {
-  if (builtinShapes().empty()) GTEST_SKIP() << "no built-in shapes in this build";
-  const BuiltinShape& first = builtinShapes().front();
-  const std::string name(first.name);
-  const ShapeMap dut = loadShape(name);
-  EXPECT_EQ(dut.source(), name);
-  EXPECT_EQ(dut.cells(), loadBuiltinShape(first).cells());
+  // The build embeds every maps/*.xyz; none missing is a broken build, not a reason to skip.
+  std::vector<std::string> files;
+  for (const fs::directory_entry& e :
+       fs::directory_iterator(fs::path(SWARMBUILD_SOURCE_DIR) / "maps")) {
+    if (e.path().extension() == ".xyz") files.push_back(e.path().stem().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> names;
+  for (const BuiltinShape& s : builtinShapes()) names.emplace_back(s.name);
+  ASSERT_FALSE(names.empty()) << "no built-in shapes in this build";
+  EXPECT_EQ(names, files);
+  for (const BuiltinShape& s : builtinShapes()) {
+    const std::string name(s.name);
+    const ShapeMap dut = loadShape(name);
+    EXPECT_EQ(dut.source(), name);
+    EXPECT_EQ(dut.cells(), loadBuiltinShape(s).cells()) << name;
+    EXPECT_FALSE(dut.empty()) << name;
+  }
 }
 
 TEST(LoadShape, NeitherFileNorBuiltInListsTheBuiltIns) {
