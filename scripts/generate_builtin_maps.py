@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Write the built-in shape maps of swarmbuild as maps/<name>.xyz.
+"""Write the built-in shape maps of swarmbuild as maps/<name>.xyz, or check that they are.
 
-Each shape is built from small named parts (boxes of cubes), checked, and written as
+Each shape is built from small named parts (boxes of cubes) and written as
 
     # name: <name>
     # description: <one line>
@@ -13,25 +13,35 @@ Each shape is built from small named parts (boxes of cubes), checked, and writte
 with one cube per line, sorted by (x, y, z). Lattice conventions: z is up, the ground is the
 plane z = -1 (not part of the map), every cube has z >= 0 and x, y >= 0.
 
-Every shape is checked, and the script fails (exit status 1) when any check fails:
-  1. every cube is connected to a z = 0 cube through faces (6-neighbourhood);
-  2. no cube is given twice (the parts of a shape must not overlap);
-  3. the shape is assemblable: a greedy random disassembly, for several fixed seeds, removes
-     every cube, one removable cube at a time (see `removable` below for the rules).
-The size of each shape is also checked against the range it is meant to have.
+The assembly rules live in the program alone: each shape is written to a temporary file and
+handed to `swarmbuild check --shape FILE --json`, which refuses a map with a cube given twice
+(overlapping parts) or a part not connected to the ground, and reports whether the shape can
+be assembled (Algorithm 1). The script checks here only what the program cannot know: the
+conventions above and the number of cubes each shape is meant to have. It fails (exit status
+1) when any check fails, and then writes nothing for that shape.
 
-Standard library only and deterministic: the files depend on nothing random (the disassembly
-check uses fixed seeds and only decides pass/fail). A file is rewritten only when its text
-changes, so running the script twice leaves identical files (and untouched timestamps).
+Standard library only and deterministic: the files depend on nothing random. A file is
+rewritten only when its text changes, so running the script twice leaves identical files (and
+untouched timestamps).
 
-Run from anywhere:  python3 scripts/generate_builtin_maps.py
+  python3 scripts/generate_builtin_maps.py                 writes maps/*.xyz
+  python3 scripts/generate_builtin_maps.py --out DIR       writes DIR/*.xyz instead
+  python3 scripts/generate_builtin_maps.py --check DIR     writes nothing; fails unless DIR
+                                                           holds exactly the generated files
+  --swarmbuild PATH: the program (default: build/bin/swarmbuild under the repository)
+
+ctest runs the --check form (BuiltinMaps.AreWhatTheGeneratorWrites), so that the maps cannot
+drift from this script.
 """
 
 from __future__ import annotations
 
-import heapq
-import random
+import argparse
+import difflib
+import json
+import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,22 +51,12 @@ Cell = tuple[int, int, int]
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 MAPS_DIR = REPO_ROOT / "maps"
+DEFAULT_PROGRAM = REPO_ROOT / "build" / "bin" / "swarmbuild"
 GENERATOR = "scripts/generate_builtin_maps.py"
-DISASSEMBLY_SEEDS = (1, 2, 3, 4, 5)
-
-FACE_DIRECTIONS: tuple[Cell, ...] = (
-    (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1))
-# One direction per axis; its opposite is the other face-neighbour on that axis.
-AXES: tuple[Cell, ...] = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
 
 
 class ShapeError(Exception):
-    """A shape breaks one of the rules."""
-
-
-def neighbours(c: Cell) -> list[Cell]:
-    x, y, z = c
-    return [(x + dx, y + dy, z + dz) for dx, dy, dz in FACE_DIRECTIONS]
+    """A shape breaks a convention or the assembly rules (as the program reports them)."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -421,187 +421,35 @@ SHAPES: tuple[ShapeSpec, ...] = (
 # --------------------------------------------------------------------------------------------
 
 
-def check_no_duplicates(cubes: list[Cell]) -> None:
-    seen: set[Cell] = set()
+def check_conventions(spec: ShapeSpec, cubes: list[Cell]) -> None:
+    """What the maps promise beyond the rules: x, y, z >= 0 and the intended size."""
     for c in cubes:
-        if c in seen:
-            raise ShapeError(f"cube {c} is given twice (two parts overlap)")
-        seen.add(c)
+        if min(c) < 0:
+            raise ShapeError(f"cube {c} has a negative coordinate (x, y, z must be >= 0)")
+    lo, hi = spec.size_range
+    count = len(set(cubes))
+    if not lo <= count <= hi:
+        raise ShapeError(f"{count} cubes, outside the intended {lo}..{hi}")
 
 
-def check_coordinates(cubes: set[Cell]) -> None:
-    for c in cubes:
-        if c[2] < 0:
-            raise ShapeError(f"cube {c} is below the ground (z < 0)")
-        if c[0] < 0 or c[1] < 0:
-            raise ShapeError(f"cube {c} has a negative x or y")
-
-
-def check_connected_to_ground(cubes: set[Cell]) -> None:
-    reached = {c for c in cubes if c[2] == 0}
-    frontier = list(reached)
-    while frontier:
-        c = frontier.pop()
-        for n in neighbours(c):
-            if n in cubes and n not in reached:
-                reached.add(n)
-                frontier.append(n)
-    if len(reached) != len(cubes):
-        loose = min(cubes - reached)
-        raise ShapeError(f"{len(cubes) - len(reached)} cubes are not connected to the ground, "
-                         f"e.g. {loose}")
-
-
-@dataclass(frozen=True)
-class Box:
-    lo: Cell
-    hi: Cell
-
-    @staticmethod
-    def around(cubes: Iterable[Cell]) -> "Box":
-        cs = list(cubes)
-        return Box(tuple(min(c[a] for c in cs) for a in range(3)),  # type: ignore[arg-type]
-                   tuple(max(c[a] for c in cs) for a in range(3)))  # type: ignore[arg-type]
-
-    def contains(self, c: Cell) -> bool:
-        return all(self.lo[a] <= c[a] <= self.hi[a] for a in range(3))
-
-    def size(self) -> Cell:
-        return tuple(self.hi[a] - self.lo[a] + 1 for a in range(3))  # type: ignore[return-value]
-
-
-class Disassembly:
-    """The state of a disassembly: the cubes still present, and the empty cells reachable
-    from outside the shape's bounding box.
-
-    The reachable cells are kept within the bounding box grown by 1 on every side (and
-    z >= 0); every cell of that padding lies outside the box, so is reachable by definition.
-    """
-
-    def __init__(self, cubes: set[Cell]) -> None:
-        self.present = set(cubes)
-        self.box = Box.around(cubes)
-        lo, hi = self.box.lo, self.box.hi
-        self.pad_lo = (lo[0] - 1, lo[1] - 1, max(lo[2] - 1, 0))
-        self.pad_hi = (hi[0] + 1, hi[1] + 1, hi[2] + 1)
-        self.reachable: set[Cell] = set()
-        padding = [(x, y, z)
-                   for x in range(self.pad_lo[0], self.pad_hi[0] + 1)
-                   for y in range(self.pad_lo[1], self.pad_hi[1] + 1)
-                   for z in range(self.pad_lo[2], self.pad_hi[2] + 1)
-                   if not self.box.contains((x, y, z))]
-        self._flood(padding)
-
-    def _in_padded_box(self, c: Cell) -> bool:
-        return all(self.pad_lo[a] <= c[a] <= self.pad_hi[a] for a in range(3))
-
-    def _flood(self, start: list[Cell]) -> None:
-        """Mark as reachable the empty cells (z >= 0) connected to `start` through empty
-        cells."""
-        frontier = [c for c in start if c not in self.reachable]
-        self.reachable.update(frontier)
-        while frontier:
-            c = frontier.pop()
-            for n in neighbours(c):
-                if (n[2] >= 0 and n not in self.reachable and n not in self.present
-                        and self._in_padded_box(n)):
-                    self.reachable.add(n)
-                    frontier.append(n)
-
-    # -- the three rules for removing a cube c ------------------------------------------------
-
-    def _occupied(self, c: Cell) -> bool:
-        return c[2] == -1 or c in self.present
-
-    def not_sandwiched(self, c: Cell) -> bool:
-        """(a) For no axis are both opposite face-neighbours of c occupied (by a present
-        cube, or by the ground z = -1)."""
-        x, y, z = c
-        for dx, dy, dz in AXES:
-            if (self._occupied((x + dx, y + dy, z + dz))
-                    and self._occupied((x - dx, y - dy, z - dz))):
-                return False
-        return True
-
-    def reachable_from_outside(self, c: Cell) -> bool:
-        """(c) Some face-neighbour of c is an empty cell (z >= 0) connected through empty
-        cells to outside the bounding box (or lies outside the box itself)."""
-        return any(n[2] >= 0 and (n in self.reachable or not self.box.contains(n))
-                   for n in neighbours(c))
-
-    def others_stay_grounded(self, c: Cell) -> bool:
-        """(b) Without c, every other present cube is still connected to the ground.
-
-        It is enough that each present face-neighbour of c still reaches a z = 0 cube: any
-        cube that reached the ground through c did so through one of them. Each search is
-        best-first on z (it heads for the ground), and a search may stop at a cube already
-        known to be grounded (one seen by an earlier successful search)."""
-        grounded: set[Cell] = set()
-        for start in neighbours(c):
-            if start not in self.present or start in grounded:
-                continue
-            seen = {start}
-            heap = [(start[2], start)]
-            found = False
-            while heap:
-                z, p = heapq.heappop(heap)
-                if z == 0 or p in grounded:
-                    found = True
-                    break
-                for q in neighbours(p):
-                    if q != c and q in self.present and q not in seen:
-                        seen.add(q)
-                        heapq.heappush(heap, (q[2], q))
-            if not found:
-                return False
-            grounded |= seen  # all connected to `start`, which reaches the ground
-        return True
-
-    def removable(self, c: Cell) -> bool:
-        return (self.not_sandwiched(c) and self.reachable_from_outside(c)
-                and self.others_stay_grounded(c))
-
-    def remove(self, c: Cell) -> None:
-        self.present.remove(c)
-        if any(n in self.reachable for n in neighbours(c)):
-            self._flood([c])
-
-
-def greedy_disassembly(cubes: set[Cell], seed: int) -> int:
-    """Remove removable cubes, chosen at random, until none remain or none can be removed.
-    Returns the number of cubes left (0: the shape is assemblable, in the reverse order)."""
-    rng = random.Random(seed)
-    state = Disassembly(cubes)
-    alive = sorted(cubes)  # a list for random picks; position[c] is c's index in it
-    position = {c: i for i, c in enumerate(alive)}
-    while alive:
-        # Try the cubes in a random order (a lazy Fisher-Yates shuffle of a copy).
-        order = alive[:]
-        chosen = None
-        for i in range(len(order)):
-            j = rng.randrange(i, len(order))
-            order[i], order[j] = order[j], order[i]
-            if state.removable(order[i]):
-                chosen = order[i]
-                break
-        if chosen is None:
-            return len(alive)
-        state.remove(chosen)
-        # Drop `chosen` from `alive`: move the last cube into its place.
-        i, last = position.pop(chosen), alive.pop()
-        if last != chosen:
-            alive[i] = last
-            position[last] = i
-    return 0
-
-
-def check_assemblable(cubes: set[Cell]) -> str:
-    for seed in DISASSEMBLY_SEEDS:
-        left = greedy_disassembly(cubes, seed)
-        if left:
-            raise ShapeError(f"greedy disassembly with seed {seed} got stuck with {left} of "
-                             f"{len(cubes)} cubes left: the shape is not assemblable")
-    return f"ok ({len(DISASSEMBLY_SEEDS)}/{len(DISASSEMBLY_SEEDS)} seeds)"
+def check_with_program(program: Path, path: Path, cubes: int) -> str:
+    """Asks `swarmbuild check --shape PATH --json` whether the map is admissible: loaded (no
+    cube twice, every part connected to the ground) and assemblable."""
+    run = subprocess.run([str(program), "check", "--shape", str(path), "--json"],
+                         capture_output=True, text=True, check=False)
+    if run.returncode == 2:  # a map the program refuses: its one line names what is wrong
+        raise ShapeError(f"swarmbuild check: {run.stderr.strip()}")
+    try:
+        report = json.loads(run.stdout)
+    except json.JSONDecodeError:
+        raise ShapeError(f"swarmbuild check exited with {run.returncode} and printed no JSON: "
+                         f"{(run.stdout + run.stderr).strip()[:300]}") from None
+    if report.get("cubes") != cubes:
+        raise ShapeError(f"swarmbuild check read {report.get('cubes')} cubes, not {cubes}")
+    if not report.get("admissible") or run.returncode != 0:
+        raise ShapeError("swarmbuild check found no assembly sequence: the shape is not "
+                         "assemblable")
+    return "admissible"
 
 
 # --------------------------------------------------------------------------------------------
@@ -609,12 +457,13 @@ def check_assemblable(cubes: set[Cell]) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def xyz_text(spec: ShapeSpec, cubes: set[Cell]) -> str:
+def xyz_text(spec: ShapeSpec, cubes: list[Cell]) -> str:
+    """The file's text; a cube given twice stays twice, for the program to refuse."""
     if "\n" in spec.description:
         raise ShapeError("the description must be one line")
     lines = [f"# name: {spec.name}",
              f"# description: {spec.description}",
-             f"# cubes: {len(cubes)}",
+             f"# cubes: {len(set(cubes))}",
              f"# generated by {GENERATOR}; do not edit by hand"]
     lines += [f"{x} {y} {z}" for x, y, z in sorted(cubes)]
     return "\n".join(lines) + "\n"
@@ -628,36 +477,81 @@ def write_if_changed(path: Path, text: str) -> bool:
     return True
 
 
-def main() -> int:
+def box_text(cubes: list[Cell]) -> tuple[str, str]:
+    """The bounding box's size and extent, for the table."""
+    if not cubes:
+        return "-", "-"
+    lo = tuple(min(c[a] for c in cubes) for a in range(3))
+    hi = tuple(max(c[a] for c in cubes) for a in range(3))
+    size = "x".join(str(hi[a] - lo[a] + 1) for a in range(3))
+    return size, f"({lo[0]},{lo[1]},{lo[2]})..({hi[0]},{hi[1]},{hi[2]})"
+
+
+def compare(directory: Path, texts: dict[str, str]) -> list[str]:
+    """What differs between `directory`'s .xyz files and the generated texts: one message a
+    file (with a few lines of diff), none when they are the same."""
+    problems = []
+    present = {p.stem for p in directory.glob("*.xyz")}
+    for name in sorted(present - texts.keys()):
+        problems.append(f"{directory / (name + '.xyz')}: not a shape this script generates")
+    for name, text in texts.items():
+        path = directory / f"{name}.xyz"
+        if name not in present:
+            problems.append(f"{path}: missing")
+            continue
+        old = path.read_bytes().decode("utf-8", errors="replace")
+        if old != text:
+            diff = list(difflib.unified_diff(old.splitlines(), text.splitlines(), str(path),
+                                             "generated", lineterm="", n=1))
+            problems.append(f"{path}: differs from what the generator writes:\n  " +
+                            "\n  ".join(diff[:12] + (["..."] if len(diff) > 12 else [])))
+    return problems
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--out", type=Path, default=MAPS_DIR,
+                      help="where to write the .xyz files (default: maps/)")
+    mode.add_argument("--check", type=Path, metavar="DIR",
+                      help="write nothing; fail unless DIR holds exactly the generated files")
+    parser.add_argument("--swarmbuild", type=Path, default=DEFAULT_PROGRAM,
+                        help="the swarmbuild program (default: build/bin/swarmbuild)")
+    args = parser.parse_args(argv)
+    if not args.swarmbuild.is_file():
+        print(f"error: {args.swarmbuild}: no such program; build it first (scripts/build.sh) "
+              "or pass --swarmbuild PATH", file=sys.stderr)
+        return 1
+
     rows = []
     failed = False
+    texts: dict[str, str] = {}
     start_all = time.monotonic()
-    for spec in SHAPES:
-        start = time.monotonic()
-        cube_list = spec.build()
-        cubes = set(cube_list)
-        box = Box.around(cubes) if cubes else Box((0, 0, 0), (0, 0, 0))
-        try:
-            check_no_duplicates(cube_list)
-            check_coordinates(cubes)
-            lo, hi = spec.size_range
-            if not lo <= len(cubes) <= hi:
-                raise ShapeError(f"{len(cubes)} cubes, outside the intended {lo}..{hi}")
-            check_connected_to_ground(cubes)
-            result = check_assemblable(cubes)
-        except ShapeError as e:
-            result = f"FAILED: {e}"
-            failed = True
-        else:
-            written = write_if_changed(MAPS_DIR / f"{spec.name}.xyz", xyz_text(spec, cubes))
-            result += ", written" if written else ", unchanged"
-        sx, sy, sz = box.size()
-        rows.append((spec.name, str(len(cubes)), f"{sx}x{sy}x{sz}",
-                     f"({box.lo[0]},{box.lo[1]},{box.lo[2]})..({box.hi[0]},{box.hi[1]},{box.hi[2]})",
-                     f"{time.monotonic() - start:.1f}s", result))
+    with tempfile.TemporaryDirectory(prefix="swarmbuild_maps_") as scratch:
+        for spec in SHAPES:
+            start = time.monotonic()
+            cubes = sorted(spec.build())
+            try:
+                check_conventions(spec, cubes)
+                text = xyz_text(spec, cubes)
+                path = Path(scratch) / f"{spec.name}.xyz"
+                path.write_bytes(text.encode("utf-8"))
+                result = check_with_program(args.swarmbuild, path, len(cubes))
+            except ShapeError as e:
+                result = f"FAILED: {e}"
+                failed = True
+            else:
+                texts[spec.name] = text
+                if args.check is None:
+                    written = write_if_changed(args.out / f"{spec.name}.xyz", text)
+                    result += ", written" if written else ", unchanged"
+            size, extent = box_text(cubes)
+            rows.append((spec.name, str(len(set(cubes))), size, extent,
+                         f"{time.monotonic() - start:.1f}s", result))
 
-    header = ("name", "cubes", "box", "extent", "time", "assemblability check")
+    header = ("name", "cubes", "box", "extent", "time", "swarmbuild check")
     widths = [max(len(r[i]) for r in rows + [header]) for i in range(len(header))]
+
     def fmt(r: tuple[str, ...]) -> str:
         return "  ".join(v.ljust(w) if i != 1 else v.rjust(w)
                          for i, (v, w) in enumerate(zip(r, widths))).rstrip()
@@ -665,13 +559,23 @@ def main() -> int:
     print("  ".join("-" * w for w in widths))
     for r in rows:
         print(fmt(r))
-    print(f"total {time.monotonic() - start_all:.1f}s; maps in {MAPS_DIR}")
+    where = args.check if args.check is not None else args.out
+    print(f"total {time.monotonic() - start_all:.1f}s; maps in {where}")
     if failed:
-        print("error: some shapes break the rules; their files were not written",
-              file=sys.stderr)
+        print("error: some shapes break the rules or the conventions; their files were not "
+              "written", file=sys.stderr)
         return 1
+    if args.check is not None:
+        problems = compare(args.check, texts)
+        for p in problems:
+            print(f"error: {p}", file=sys.stderr)
+        if problems:
+            print("error: the maps have drifted from the generator; run "
+                  f"python3 {GENERATOR} to rewrite them", file=sys.stderr)
+            return 1
+        print(f"{len(texts)} maps in {args.check} are exactly what the generator writes")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -45,6 +45,13 @@ swarmbuild_test(planner_process_test apps/planner_process_test.cpp scenario
 add_dependencies(planner_process_test swarmbuild)
 swarmbuild_test(worker_pool_test planner/worker_pool_test.cpp unit swarmbuild::planner)
 swarmbuild_test(shape_generators_test maps/shape_generators_test.cpp unit swarmbuild::maps)
+# The built-in maps are exactly what scripts/generate_builtin_maps.py writes, each admissible by
+# the program's own rules (`swarmbuild check`): the maps and the script cannot drift apart.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME BuiltinMaps.AreWhatTheGeneratorWrites
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/generate_builtin_maps.py
+                 --swarmbuild $<TARGET_FILE:swarmbuild> --check ${PROJECT_SOURCE_DIR}/maps)
+set_tests_properties(BuiltinMaps.AreWhatTheGeneratorWrites PROPERTIES LABELS scenario)
 # The robots' motion layer: work area, climbable space, exact motion checks, OMPL plans.
 swarmbuild_test(climbable_space_test agents/climbable_space_test.cpp unit swarmbuild::agents)
 swarmbuild_test(cell_traversal_test agents/cell_traversal_test.cpp unit swarmbuild::agents)
