@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: installs what is missing, checks the formatting,
 # builds with warnings as errors, and runs every test (ctest); then builds again with
-# AddressSanitizer + UBSan and runs the suite under them.
+# AddressSanitizer + UBSan and runs the suite under them, less the tests labelled `slow` (long
+# statistical tests, which the Release pass has run; under the sanitizers they take minutes).
 #   scripts/test.sh            everything (what .ci/run does)
 #   scripts/test.sh --quick    the Release suite only
 set -euo pipefail
@@ -16,10 +17,11 @@ echo "== Release build and tests (build/)"
 (cd "$root/build" && ctest --output-on-failure -j"$(nproc)")
 
 if [ $quick -eq 0 ]; then
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests (build-asan/)"
+  echo "== AddressSanitizer + UBSan build and tests, less the slow ones (build-asan/)"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSWARMBUILD_SANITIZE=ON -DSWARMBUILD_WERROR=ON >/dev/null
   cmake --build "$root/build-asan" -j"$(nproc)"
   (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)")
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" \
+    -LE slow)
 fi

@@ -1,24 +1,48 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# swarmbuild_test(NAME SOURCE LABEL LIBS...): one GoogleTest executable, its tests labelled
-# (unit / scenario / slow) for `ctest -L`.
+# swarmbuild_test(NAME SOURCE LABEL LIBS... [SLOW TEST...]): one GoogleTest executable, its tests
+# labelled (unit / scenario) for `ctest -L`. The tests named after SLOW (GoogleTest filter
+# patterns, Suite.Name) take several seconds: they are labelled `slow` as well, and
+# scripts/test.sh leaves them out of the sanitizer pass (`ctest -LE slow`).
 function(swarmbuild_test name source label)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "" "SLOW")
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SWARMBUILD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMBUILD_BINARY="$<TARGET_FILE:swarmbuild>")
   swarmbuild_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if(NOT arg_SLOW)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    return()
+  endif()
+  list(JOIN arg_SLOW ":" slow)
+  gtest_discover_tests(${name} TEST_FILTER "-${slow}" PROPERTIES LABELS ${label}
+                       DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "${slow}" TEST_LIST ${name}_slow_tests
+                       PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # Two labels cannot pass through PROPERTIES (the list is split on the way), so a script that
+  # ctest reads after the discovered tests adds the second one. A pattern that matches nothing
+  # in a built executable is an error, so that a renamed test cannot lose its label unseen.
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${name}_slow.cmake CONTENT "\
+if(${name}_slow_tests)
+  set_tests_properties(\${${name}_slow_tests} PROPERTIES LABELS \"${label};slow\")
+elseif(EXISTS \"$<TARGET_FILE:${name}>\")
+  message(FATAL_ERROR \"${name}: no test matches the SLOW patterns ${slow}\")
+endif()
+")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_BINARY_DIR}/${name}_slow.cmake)
 endfunction()
 
 swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
 swarmbuild_test(random_test planner/random_test.cpp unit swarmbuild::planner Boost::headers)
 swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
 swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
-                swarmbuild::planner Boost::headers)
+                swarmbuild::planner Boost::headers
+                SLOW SequenceGeneratorTest.MatchesTheReferenceSamplerOnMediumShapes)
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(site_safety_test planner/site_safety_test.cpp unit swarmbuild::planner)
@@ -26,7 +50,8 @@ swarmbuild_test(async_assembly_test world/async_assembly_test.cpp scenario swarm
 swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scenario
                 swarmbuild::planner)
 swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
-                swarmbuild::world Boost::headers)
+                swarmbuild::world Boost::headers
+                SLOW OnlineAssemblyTest.HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
 # Golden hashes of one run of each simulator (OpenSSL's SHA-256).
