@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake make pkg-config clang-format
+  g++ cmake make pkg-config clang-format clang-tidy
   # the five packages swarmbuild stands on
   libeigen3-dev libbox2d-dev libompl-dev libmrpt-poses-dev libmrpt-opengl-dev
   liblcm-dev liblcm-bin libglib2.0-dev

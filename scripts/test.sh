@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: installs what is missing, checks the formatting,
-# builds with warnings as errors, and runs every test (ctest); then builds again with
-# AddressSanitizer + UBSan and runs the suite under them, less the tests labelled `slow` (long
-# statistical tests, which the Release pass has run; under the sanitizers they take minutes).
+# builds with warnings as errors, and runs every test (ctest); runs clang-tidy over our sources
+# (scripts/tidy.sh, failing on any finding); then builds again with AddressSanitizer + UBSan and
+# runs the suite under them, less the tests labelled `slow` (long statistical tests, which the
+# Release pass has run; under the sanitizers they take minutes).
 #   scripts/test.sh            everything (what .ci/run does)
 #   scripts/test.sh --quick    the Release suite only
 set -euo pipefail
@@ -17,6 +18,9 @@ echo "== Release build and tests (build/)"
 (cd "$root/build" && ctest --output-on-failure -j"$(nproc)")
 
 if [ $quick -eq 0 ]; then
+  echo "== clang-tidy over our sources (build/compile_commands.json)"
+  "$root/scripts/tidy.sh" "$root/build"
+
   echo "== AddressSanitizer + UBSan build and tests, less the slow ones (build-asan/)"
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSWARMBUILD_SANITIZE=ON -DSWARMBUILD_WERROR=ON >/dev/null

@@ -67,7 +67,7 @@ TEST(RngTest, BoundedDrawsStayUnbiasedForHugeBounds) {
       ASSERT_LT(v, n);
       ++third[v >> 62];
     }
-    for (int t : third) EXPECT_NEAR(t, kDraws / 3, 5 * 82) << "generator " << g;  // 5 sd
+    for (int t : third) EXPECT_NEAR(t, kDraws / 3.0, 5 * 82) << "generator " << g;  // 5 sd
   }
 }
 

@@ -48,7 +48,7 @@ std::optional<std::vector<Cell>> deadSubset(const AssemblyState& state,
 // A random legally built partial state of a random small shape.
 AssemblyState randomState(Rng& rng, int cubes, int side) {
   const ShapeMap shape = test_support::randomShape(rng, cubes, side, "random");
-  const AssemblyState empty(shape);
+  AssemblyState empty(shape);  // not const: returned by move
   const std::optional<std::vector<Cell>> order = findCompletion(empty, rng.next(), 16);
   if (!order) return empty;
   const std::size_t built = rng.uniformBelow(order->size());
