@@ -9,6 +9,7 @@
 #include "world/bus/planner_node.hpp"
 #include "world/bus/planner_service.hpp"
 #include "world/event_queue.hpp"
+#include "world/lossy_link.hpp"
 
 #include <fmt/format.h>
 
@@ -21,16 +22,6 @@
 #include <unordered_map>
 
 namespace swarmbuild {
-
-std::string_view toString(FailureMode mode) {
-  return mode == FailureMode::kStall ? "stall" : "vanish";
-}
-
-FailureMode parseFailureMode(std::string_view text) {
-  if (text == "stall") return FailureMode::kStall;
-  if (text == "vanish") return FailureMode::kVanish;
-  throw Error(fmt::format("--failure-mode {}: expected stall or vanish", text));
-}
 
 void SwarmConfig::validate() const {
   auto positive = [](double v, const char* flag) {
@@ -189,7 +180,6 @@ enum class Mode { kInDepot, kToSite, kExploring, kReturning, kFailed };
 struct Robot {
   int id = 0;
   Mode mode = Mode::kInDepot;
-  bool alive = true;
   bool onLattice = false;
   bool carrying = false;
   Cell cell;
@@ -208,25 +198,35 @@ struct Robot {
   SwarmRobotRecord record;
 };
 
-class Swarm {
+// The swarm as a transport model: robots that climb the structure along OMPL routes, caches
+// in the structure, a lossy link for reports and acknowledgements, and the planner node in a
+// PlannerService on an in-process LCM bus.
+class Swarm final : public TransportModel {
  public:
   Swarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
         uint64_t seed, EventLogWriter* log, const std::function<void(std::size_t)>& onProgress)
       : config_(config),
         seed_(seed),
-        physical_(state),
+        world_(state, seed, run_, onProgress),
         area_(WorkArea::around(state.target(),
                                WorkAreaConfig{config.marginInForce(), config.headroom})),
         space_(area_, state.assembled()),
         motion_(config.motion),
         caches_(deriveSeed(seed, "caches"), config_),
-        linkRng_(deriveSeed(seed, "links")),
+        reportLink_(world_.queue(), {config.reportLoss, config.reportDelay, 0},
+                    Rng(deriveSeed(seed, "links"))),
+        reports_(world_.queue(), reportLink_, fromSeconds(config.retrySeconds),
+                 [this](const ReportSender::Handle& pending) {
+                   bus_.publish(Message{pending->report});
+                   processBus();
+                 }),
+        population_(
+            world_.queue(), {config.robotFailureRate, config.replaceAfterSeconds},
+            [this](int id) { onFailure(id); }, [this] { addRobot(); }),
         bus_("memq://"),
         node_("planner", state, std::move(planner), deriveSeed(seed, "planner")),
         service_(node_, bus_, log),
-        log_(log),
-        onProgress_(onProgress) {
-    config_.validate();
+        log_(log) {
     node_.setLease(fromSeconds(config_.leaseSeconds));
     // Depots: evenly spaced along the rim.
     const std::vector<Cell> rim = area_.rimGroundCells();
@@ -246,10 +246,10 @@ class Swarm {
     for (const Cell& c : state.assembled()) caches_.addHolder(c, 0);
     bus_.subscribe(channels::kSites, [this](const Delivery& d) {
       if (d.message) {
-        caches_.publish(queue_.now(), std::get<SiteSet>(*d.message), run_.messagesSent,
-                        run_.messagesLost);
+        caches_.publish(world_.now(), std::get<SiteSet>(*d.message), cacheMessages_,
+                        cacheMessagesLost_);
         ++run_.plans;
-        lastPublication_ = queue_.now();
+        lastPublication_ = world_.now();
       }
     });
     bus_.subscribe(channels::kPlacementAck, [this](const Delivery& d) {
@@ -259,61 +259,48 @@ class Swarm {
   }
 
   SwarmRun run() {
-    service_.announceStart("");
-    processBus();
-    scheduleRepublish();
-    while (!stopped() && queue_.step()) {
-    }
-    if (run_.stopReason.empty()) run_.stopReason = "no event left";
-    run_.complete = physical_.complete();
-    run_.totalTime = queue_.now();
-    if (!run_.complete) {
-      run_.finalLive = findCompletion(physical_, deriveSeed(seed_, "final"), 16).has_value();
-      if (!run_.finalLive && run_.deadStates == 0) {
-        run_.deadStates = 1;
-        run_.deadWitness = "no completion of the final state found (16 runs of Algorithm 1)";
-      }
-    }
-    service_.finish(run_.stopReason);
-    for (Robot& r : robots_) {
-      if (r.onLattice) r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
-      run_.robots.push_back(r.record);
-    }
+    world_.run(*this);
     return std::move(run_);
   }
 
- private:
-  struct PendingReport {
-    PlacementReport report;
-    bool acknowledged = false;
-  };
-
-  bool stopped() {
-    // Complete once the planner knows it too: the last reports are still delivered, so that the
-    // log ends with the whole run.
-    if (physical_.complete() && node_.state().complete()) {
-      run_.stopReason = "complete";
-    } else if (node_.dead()) {
-      run_.stopReason = "planner dead";
-    } else if (alive_ == 0 && replacementsDue_ == 0) {
-      run_.stopReason = "no robot left";
-    } else if (!queue_.empty() && queue_.nextTime() > fromSeconds(config_.maxSeconds)) {
-      run_.stopReason = "time limit";
-    } else if (!queue_.empty() &&
-               queue_.nextTime() - lastDeposit_ > fromSeconds(config_.noProgressSeconds)) {
-      run_.stopReason = stalledInTarget() > 0 ? "blocked by stalled robots" : "no progress";
-    } else {
-      return false;
-    }
-    return true;
+  void start() override {
+    service_.announceStart("");
+    processBus();
+    scheduleRepublish();
   }
 
+  std::optional<StopReason> stopReason() override {
+    // Complete once the planner knows it too: the last reports are still delivered, so that the
+    // log ends with the whole run.
+    if (world_.physical().complete() && node_.state().complete()) return StopReason::kComplete;
+    if (node_.dead()) return StopReason::kPlannerDead;
+    if (population_.extinct()) return StopReason::kNoRobotLeft;
+    if (world_.nextEventAfter(fromSeconds(config_.maxSeconds))) return StopReason::kTimeLimit;
+    if (world_.nextEventAfter(lastDeposit_ + fromSeconds(config_.noProgressSeconds))) {
+      return stalledInTarget() > 0 ? StopReason::kBlockedByStalledRobots : StopReason::kNoProgress;
+    }
+    return std::nullopt;
+  }
+
+  void finish() override {
+    service_.finish(std::string(toString(run_.stopReason)));
+    for (Robot& r : robots_) {
+      if (r.onLattice) r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
+      r.record.failedAt = population_.failedAt(r.id);
+      run_.robots.push_back(r.record);
+    }
+    run_.messagesSent = cacheMessages_ + reportLink_.sent();
+    run_.messagesLost = cacheMessagesLost_ + reportLink_.lost();
+    run_.counters = node_.counters();
+  }
+
+ private:
   // Stalled robots standing in unfilled target cells: those cells can never be filled.
   int stalledInTarget() const {
     int n = 0;
     for (const Robot& r : robots_) {
-      if (!r.alive && r.onLattice && physical_.target().contains(r.cell) &&
-          !physical_.isAssembled(r.cell)) {
+      if (!population_.alive(r.id) && r.onLattice && world_.physical().target().contains(r.cell) &&
+          !world_.physical().isAssembled(r.cell)) {
         ++n;
       }
     }
@@ -327,7 +314,7 @@ class Swarm {
   // --- Messages between the structure and the planner (over LCM, delayed and lossy). ---
 
   void processBus() {
-    node_.tick(queue_.now());
+    node_.tick(world_.now());
     bus_.drain();
     const auto start = std::chrono::steady_clock::now();  // a figure only
     const bool planned = service_.update();
@@ -339,40 +326,18 @@ class Swarm {
     bus_.drain();  // the new site set and the acknowledgements reach their subscribers
   }
 
-  void sendReport(const std::shared_ptr<PendingReport>& pending) {
-    if (pending->acknowledged || stopped()) return;
-    ++run_.messagesSent;
-    if (linkRng_.uniform01() < config_.reportLoss) {
-      ++run_.messagesLost;
-    } else {
-      queue_.after(exponential(linkRng_, config_.reportDelay), [this, pending] {
-        bus_.publish(Message{pending->report});
-        processBus();
-      });
-    }
-    queue_.after(fromSeconds(config_.retrySeconds), [this, pending] { sendReport(pending); });
-  }
-
+  // The planner's answer to a report still pending goes back over the report link.
   void onAck(const PlacementAck& ack) {
     const auto it = pending_.find(ack.reporter);
     if (it == pending_.end() || it->second->report.seq != ack.seq) return;
-    ++run_.messagesSent;
-    if (linkRng_.uniform01() < config_.reportLoss) {
-      ++run_.messagesLost;
-      return;
-    }
-    std::shared_ptr<PendingReport> pending = it->second;
-    queue_.after(exponential(linkRng_, config_.reportDelay), [this, pending] {
-      pending->acknowledged = true;
-      pending_.erase(pending->report.reporter);
-    });
+    reports_.acknowledge(it->second, [this, reporter = ack.reporter] { pending_.erase(reporter); });
   }
 
   void scheduleRepublish() {
-    queue_.after(fromSeconds(config_.republishSeconds), [this] {
-      if (stopped()) return;
-      if (queue_.now() - lastPublication_ >= fromSeconds(config_.republishSeconds)) {
-        node_.tick(queue_.now());
+    world_.queue().after(fromSeconds(config_.republishSeconds), [this] {
+      if (stopReason()) return;
+      if (world_.now() - lastPublication_ >= fromSeconds(config_.republishSeconds)) {
+        node_.tick(world_.now());
         node_.requestPlan();
         processBus();
       }
@@ -383,18 +348,13 @@ class Swarm {
   // --- Robots. ---
 
   void addRobot() {
-    const int id = static_cast<int>(robots_.size());
+    const int id = population_.add();
     Robot r;
     r.id = id;
     r.rng = Rng(deriveSeed(deriveSeed(seed_, "robot"), static_cast<uint64_t>(id)));
     r.depot = id % static_cast<int>(depots_.size());
     robots_.push_back(std::move(r));
-    ++alive_;
-    Robot& robot = robots_.back();
-    if (config_.robotFailureRate > 0) {
-      const SimTime life = exponential(robot.rng, 3600.0 / config_.robotFailureRate);
-      queue_.after(life, [this, id] { fail(id); });
-    }
+    population_.scheduleFailure(id, robots_.back().rng);
     later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
   }
 
@@ -403,41 +363,31 @@ class Swarm {
   // Schedules an action of a robot that still holds when it comes (not failed since).
   void later(int id, SimTime delay, std::function<void()> action) {
     const uint64_t token = robot(id).actions;
-    queue_.after(delay, [this, id, token, action = std::move(action)] {
-      if (robot(id).alive && robot(id).actions == token) action();
+    world_.queue().after(delay, [this, id, token, action = std::move(action)] {
+      if (population_.alive(id) && robot(id).actions == token) action();
     });
   }
 
-  void fail(int id) {
+  // Robot `id` has just failed (RobotPopulation counted it): what it leaves behind.
+  void onFailure(int id) {
     Robot& r = robot(id);
-    if (!r.alive) return;
-    r.alive = false;
     ++r.actions;
     r.mode = Mode::kFailed;
-    r.record.failedAt = queue_.now();
-    --alive_;
     if (log_) {
       // Robot faults go into the log too (a replay passes over them).
-      log_->write(queue_.now(),
-                  Message{FaultEvent{queue_.now(), FaultKind::kRobotFailed,
+      log_->write(world_.now(),
+                  Message{FaultEvent{world_.now(), FaultKind::kRobotFailed,
                                      fmt::format("robot-{}", r.id), r.onLattice ? r.cell : Cell{},
                                      fmt::format("{}{}{}", toString(config_.failureMode),
                                                  r.onLattice ? " on the lattice" : " in a depot",
                                                  r.carrying ? ", its cube lost" : "")}});
     }
     if (r.onLattice) {
-      r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
+      r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
       if (config_.failureMode == FailureMode::kVanish) {
         space_.setRobot(r.cell, false);
         r.onLattice = false;
       }
-    }
-    if (config_.replaceAfterSeconds >= 0) {
-      ++replacementsDue_;
-      queue_.after(fromSeconds(config_.replaceAfterSeconds), [this] {
-        --replacementsDue_;
-        addRobot();
-      });
     }
   }
 
@@ -451,7 +401,7 @@ class Swarm {
     }
     space_.setRobot(exit, true);
     r.onLattice = true;
-    r.enteredAt = queue_.now();
+    r.enteredAt = world_.now();
     r.cell = exit;
     if (!r.carrying) ++r.record.trips;  // a new cube (not one brought back)
     r.carrying = true;
@@ -477,7 +427,7 @@ class Swarm {
   }
 
   void touch(Robot& r) {
-    const SimTime now = queue_.now();
+    const SimTime now = world_.now();
     const SimTime lease = fromSeconds(config_.leaseSeconds);
     // Neighbouring caches mostly hold the same set: read each distinct set once, keeping a
     // site if any cache holding that set is within its radius of it.
@@ -504,20 +454,20 @@ class Swarm {
       }
     }
     for (auto it = r.known.begin(); it != r.known.end();) {
-      it =
-          it->second <= now || physical_.isAssembled(it->first) ? r.known.erase(it) : std::next(it);
+      it = it->second <= now || world_.physical().isAssembled(it->first) ? r.known.erase(it)
+                                                                         : std::next(it);
     }
   }
 
   // A site it could not use (filled, not promoted any more, blocked, no route) is passed over
   // for a while: the robot in the way moves on, and a cache may promote it again.
   void giveUp(Robot& r, Cell site) {
-    r.avoid[site] = queue_.now() + fromSeconds(kAvoidSeconds);
+    r.avoid[site] = world_.now() + fromSeconds(kAvoidSeconds);
     ++r.record.giveUps;
   }
   bool avoiding(const Robot& r, Cell site) const {
     const auto it = r.avoid.find(site);
-    return it != r.avoid.end() && it->second > queue_.now();
+    return it != r.avoid.end() && it->second > world_.now();
   }
 
   // A carrying robot: head for the nearest known site, else explore.
@@ -525,7 +475,7 @@ class Swarm {
     Robot& r = robot(id);
     // Too long on one trip while knowing sites it cannot get to: a crowd. (A robot that knows
     // no site keeps exploring: going back would only restart its walk.)
-    if (!r.known.empty() && queue_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds)) {
+    if (!r.known.empty() && world_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds)) {
       ++r.record.retreats;
       goHome(id);  // with the cube: it waits in the depot, then tries again
       return;
@@ -640,7 +590,7 @@ class Swarm {
     bool knowsSome = false;
     for (const auto& [cell, until] : r.known) knowsSome |= !avoiding(r, cell);
     if (knowsSome || (!r.known.empty() &&
-                      queue_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds))) {
+                      world_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds))) {
       decide(id);
       return;
     }
@@ -652,7 +602,7 @@ class Swarm {
     if (r.mode == Mode::kReturning) {
       space_.setRobot(r.cell, false);
       r.onLattice = false;
-      r.record.busySeconds += toSeconds(queue_.now() - r.enteredAt);
+      r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
       r.mode = Mode::kInDepot;
       // Back with its cube after a fruitless trip: wait before the next one.
       // Back off exponentially after fruitless trips in a row (at most 32 x the mean).
@@ -676,7 +626,7 @@ class Swarm {
     const SiteSet* freshest = nullptr;
     Cell from;
     for (const Cell& h : touchedHolders(r.cell)) {
-      const SiteSet* s = caches_.freshest(h, queue_.now());
+      const SiteSet* s = caches_.freshest(h, world_.now());
       if (s && (!freshest || s->epoch > freshest->epoch)) {
         freshest = s;
         from = h;
@@ -684,7 +634,7 @@ class Swarm {
     }
     if (!freshest || !caches_.holds(*freshest, from, r.site)) return false;
     if (space_.hasRobot(r.site) || manhattan(r.cell, r.site) != 1) return false;
-    if (physical_.checkPlacement(r.site) != PlacementVerdict::kLegal) return false;
+    if (world_.physical().checkPlacement(r.site) != PlacementVerdict::kLegal) return false;
     r.siteEpoch = freshest->epoch;
     return true;
   }
@@ -696,30 +646,17 @@ class Swarm {
       decide(id);
       return;
     }
-    physical_.place(r.site);
+    world_.deposit(r.site, r.id, r.siteEpoch);
     space_.setCube(r.site);
-    caches_.addHolder(r.site, queue_.now());
-    lastDeposit_ = queue_.now();
+    caches_.addHolder(r.site, world_.now());
+    lastDeposit_ = world_.now();
     ++r.record.deposits;
     r.fruitless = 0;
     r.carrying = false;
     r.known.erase(r.site);
-    const int step = static_cast<int>(run_.placements.size()) + 1;
-    run_.placements.push_back({step, queue_.now(), r.site, r.id, r.siteEpoch});
-    if (run_.deadStates == 0) {
-      const std::string witness = deathWitness(physical_, r.site);
-      if (!witness.empty()) {
-        run_.deadStates = 1;
-        run_.deadWitness = witness;
-      }
-    }
-    if (onProgress_) onProgress_(physical_.assembled().size());
     // The new cube reports itself until the planner acknowledges.
-    auto pending = std::make_shared<PendingReport>();
-    pending->report = {queue_.now(), fmt::format("cube({},{},{})", r.site.x, r.site.y, r.site.z), 1,
-                       r.site, r.siteEpoch};
-    pending_[pending->report.reporter] = pending;
-    sendReport(pending);
+    const std::string reporter = fmt::format("cube({},{},{})", r.site.x, r.site.y, r.site.z);
+    pending_[reporter] = reports_.send({world_.now(), reporter, 1, r.site, r.siteEpoch});
     goHome(id);
   }
 
@@ -770,26 +707,26 @@ class Swarm {
 
   SwarmConfig config_;
   uint64_t seed_;
-  AssemblyState physical_;
+  SwarmRun run_;
+  ConstructionWorld world_;
   WorkArea area_;
   ClimbableSpace space_;
   MotionPlanner motion_;
   StructureCaches caches_;
-  Rng linkRng_;
-  EventQueue queue_;
+  LossyLink reportLink_;
+  ReportSender reports_;
+  RobotPopulation population_;
   MessageBus bus_;
   PlannerNode node_;
   PlannerService service_;
   EventLogWriter* log_;  // the planner's log, which also records robot failures
   std::vector<Cell> depots_;
   std::vector<Robot> robots_;
-  std::unordered_map<std::string, std::shared_ptr<PendingReport>> pending_;
-  int alive_ = 0;
-  int replacementsDue_ = 0;
+  std::unordered_map<std::string, ReportSender::Handle> pending_;
   SimTime lastDeposit_ = 0;
   SimTime lastPublication_ = 0;
-  SwarmRun run_;
-  std::function<void(std::size_t)> onProgress_;
+  int64_t cacheMessages_ = 0;  // site-set deliveries to caches
+  int64_t cacheMessagesLost_ = 0;
 };
 
 }  // namespace
@@ -797,6 +734,7 @@ class Swarm {
 SwarmRun runSwarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
                   uint64_t seed, EventLogWriter* log,
                   const std::function<void(std::size_t)>& onProgress) {
+  config.validate();
   initOmplOnce(seed);
   Swarm swarm(state, std::move(planner), config, seed, log, onProgress);
   return swarm.run();

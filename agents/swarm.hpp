@@ -6,7 +6,8 @@
 #include "planner/assembly_state.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
-#include "world/async_assembly.hpp"
+#include "world/robot_population.hpp"
+#include "world/transport_model.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -18,15 +19,6 @@
 namespace swarmbuild {
 
 class EventLogWriter;
-
-/// What a failed robot leaves behind.
-enum class FailureMode {
-  kStall,   ///< It stays where it is, an obstacle for ever; its cube is lost.
-  kVanish,  ///< It disappears with its cube.
-};
-std::string_view toString(FailureMode mode);
-/// Parses "stall" or "vanish"; throws Error naming the value otherwise.
-FailureMode parseFailureMode(std::string_view text);
 
 /// The swarm of DESIGN.md section 4. Seconds and cells unless stated.
 struct SwarmConfig {
@@ -81,26 +73,16 @@ struct SwarmRobotRecord {
   SimTime failedAt = -1;   ///< -1 if it did not fail.
 };
 
-/// How a swarm run went (see runSwarm).
-struct SwarmRun {
-  std::vector<DepositRecord> placements;  ///< siteEpoch: of the cache entry used.
+/// How a swarm run went (see runSwarm): the record every transport model keeps, and the
+/// swarm's own figures. Stop reasons: complete (once the planner knows it too), planner dead,
+/// no robot left, blocked by stalled robots (a stalled robot stands in a target cell, which
+/// can then never be filled), no progress, time limit. Messages: site-set deliveries to
+/// caches, reports and acknowledgements.
+struct SwarmRun : TransportRun {
   std::vector<SwarmRobotRecord> robots;
-  bool complete = false;
-  /// complete, no robot left, planner dead, blocked by stalled robots (a stalled robot stands
-  /// in a target cell, which can then never be filled), no progress, time limit.
-  std::string stopReason;
-  SimTime totalTime = 0;
-  int deadStates = 0;
-  std::string deadWitness;
-  bool finalLive = true;
-  int invalidPlacements = 0;
-  int64_t messagesSent = 0;  ///< Site-set deliveries to caches, reports, acknowledgements.
-  int64_t messagesLost = 0;
-  int64_t plans = 0;               ///< Site sets published.
-  std::vector<double> planMillis;  ///< Wall-clock time per planner update (a figure only).
-  int64_t motionPlans = 0;         ///< OMPL queries.
-  int64_t motionFailures = 0;      ///< Queries without an exact route.
-  int64_t motionNotFound = 0;      ///< Of those, where a route exists but OMPL found none in time.
+  int64_t motionPlans = 0;     ///< OMPL queries.
+  int64_t motionFailures = 0;  ///< Queries without an exact route.
+  int64_t motionNotFound = 0;  ///< Of those, where a route exists but OMPL found none in time.
   std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
   int maxRobotsOnLattice = 0;
 };

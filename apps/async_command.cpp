@@ -43,7 +43,7 @@ int runAsync(const AsyncOptions& options) {
   const AsyncRun run = runAsyncAssembly(
       state, SamplingPlanner(o.planner, rates), options.config, o.seed,
       [&start](SimTime t, const Message& m) { start.log.write(t, m); },
-      [&start](std::size_t assembled, std::size_t) { start.progress(assembled); });
+      [&start](std::size_t assembled) { start.progress(assembled); });
   const double wall = start.finish();
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));
@@ -56,7 +56,8 @@ int runAsync(const AsyncOptions& options) {
   writeFile(out / "robots.csv", robots);
 
   const std::size_t placed = run.placements.size();
-  Json summary = runSummaryHead("async", start, placed, run.complete, run.stopReason);
+  Json summary =
+      runSummaryHead("async", start, placed, run.complete, std::string(toString(run.stopReason)));
   summary["dead_states"] = run.deadStates;
   summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
   summary["dead_witness"] = run.deadWitness;
@@ -90,7 +91,7 @@ int runAsync(const AsyncOptions& options) {
       toString(o.planner.siteSafety), options.config.messageLoss, options.config.messageDelay,
       o.seed);
   fmt::print("{}: {} of {} cubes placed in {:.1f} s simulated, {} plans, {:.2f} s wall\n",
-             run.stopReason, initiallyBuilt + placed, state.target().size(),
+             toString(run.stopReason), initiallyBuilt + placed, state.target().size(),
              toSeconds(run.totalTime), run.plans, wall);
   fmt::print("dead states: {}{}\n", run.deadStates,
              run.deadWitness.empty() ? "" : " (" + run.deadWitness + ")");

@@ -79,7 +79,8 @@ int runSwarmCommand(const SwarmOptions& options) {
 
   const std::size_t placed = run.placements.size();
   const double total = toSeconds(run.totalTime);
-  Json summary = runSummaryHead("swarm", start, placed, run.complete, run.stopReason);
+  Json summary =
+      runSummaryHead("swarm", start, placed, run.complete, std::string(toString(run.stopReason)));
   summary["total_time"] = total;
   summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
   summary["wall_seconds"] = wall;
@@ -114,7 +115,7 @@ int runSwarmCommand(const SwarmOptions& options) {
   fmt::print(
       "{}: {} of {} cubes placed in {:.1f} s simulated ({:.2f} s per cube), {:.2f} s wall "
       "({:.0f}x simulated time)\n",
-      run.stopReason, initiallyBuilt + placed, state.target().size(), total,
+      toString(run.stopReason), initiallyBuilt + placed, state.target().size(), total,
       placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
   fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
              run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);

@@ -7,7 +7,11 @@ add_subdirectory(bus)
 add_library(swarmbuild_world
   arrival_model.cpp
   async_assembly.cpp
-  online_assembly.cpp)
+  lossy_link.cpp
+  online_assembly.cpp
+  robot_population.cpp
+  stop_reason.cpp
+  transport_model.cpp)
 add_library(swarmbuild::world ALIAS swarmbuild_world)
 target_link_libraries(swarmbuild_world PUBLIC swarmbuild::planner swarmbuild::bus
                       PRIVATE fmt::fmt)

@@ -5,6 +5,7 @@
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/bus/messages.hpp"
+#include "world/transport_model.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -35,15 +36,6 @@ struct AsyncConfig {
   void validate() const;
 };
 
-/// One deposit, as it happened in the world (the asynchronous model and the swarm).
-struct DepositRecord {
-  int step = 0;  ///< 1, 2, 3, ... in the world's order.
-  SimTime t = 0;
-  Cell cell;
-  int robot = 0;
-  int64_t siteEpoch = -1;  ///< The site set the robot acted on.
-};
-
 /// Per robot.
 struct RobotRecord {
   int trips = 0;  ///< Visits to the structure.
@@ -52,46 +44,22 @@ struct RobotRecord {
   SimTime failedAt = -1;  ///< When it failed; -1 if it did not.
 };
 
-/// How a run went. A dead state is absorbing (cubes are never removed), so a run that
-/// completes never passed through one; `deadAt` is the first deposit after which a witness
-/// of death was seen (an unfilled target cell between two filled ones on a lattice line), and
-/// `finalLive` says whether a completion of the final state was found.
-struct AsyncRun {
-  std::vector<DepositRecord> placements;
+/// How a run went: the record every transport model keeps, and the protocol's own figures.
+struct AsyncRun : TransportRun {
   std::vector<RobotRecord> robots;
-  bool complete = false;
-  std::string stopReason;  ///< "complete", "no robot left", "planner dead", "time limit".
-  SimTime totalTime = 0;
-  int deadStates = 0;         ///< 1 if the world reached a dead state, else 0.
-  std::optional<int> deadAt;  ///< Step after which the death witness appeared.
-  std::string deadWitness;    ///< What made it dead.
-  bool finalLive = true;
-  int invalidPlacements = 0;  ///< Deposits the rules forbid (robots check, so 0).
-  int64_t messagesSent = 0;
-  int64_t messagesLost = 0;
-  int64_t messagesDuplicated = 0;
-  int64_t plans = 0;
   double meanNewSitesPerPlan = 0;
   double meanPublishedSites = 0;  ///< New plus renewed, per site set.
   int maxOutstanding = 0;
-  std::vector<double> planMillis;  ///< Wall-clock planning time per plan (figures only).
-  ReportCounters counters;         ///< The planner node's.
 };
 
 /// Runs one asynchronous assembly of `state`'s target from `state`, with `planner` (its
 /// site-safety switch decides whether the outstanding sites are planned around), and the
 /// master `seed`. Deterministic: the same inputs give the same placements. `onMessage`, if
 /// set, receives every site set and report the planner node handles, in order (for the
-/// event log). `onProgress` gets (placed, total) now and then.
+/// event log). `onProgress` gets the number of cubes assembled after each deposit.
 AsyncRun runAsyncAssembly(const AssemblyState& state, SamplingPlanner planner,
                           const AsyncConfig& config, uint64_t seed,
                           const std::function<void(SimTime, const Message&)>& onMessage = {},
-                          const std::function<void(std::size_t, std::size_t)>& onProgress = {});
-
-/// A witness that `state` is dead, if one of the cheap kinds is found: an unfilled target cell
-/// with both neighbours filled along an axis, or unfilled target cells along a lattice line
-/// between two filled ones (the last of them could never be inserted), looked for on the
-/// lines through `around`. Empty if none is found (which does not prove the state live).
-std::string deathWitness(const AssemblyState& state, Cell around);
+                          const std::function<void(std::size_t)>& onProgress = {});
 
 }  // namespace swarmbuild

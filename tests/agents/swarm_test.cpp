@@ -32,7 +32,8 @@ void expectSafe(const ShapeMap& shape, const SwarmRun& run) {
   EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
   EXPECT_EQ(run.invalidPlacements, 0);
   EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
-  EXPECT_TRUE(run.complete || run.stopReason == "no robot left") << run.stopReason;
+  EXPECT_TRUE(run.complete || run.stopReason == StopReason::kNoRobotLeft)
+      << toString(run.stopReason);
 }
 
 TEST(SwarmTest, TenRobotsBuildTheWall) {
@@ -40,7 +41,7 @@ TEST(SwarmTest, TenRobotsBuildTheWall) {
   SwarmConfig c;
   c.robots = 10;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 1);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_EQ(run.placements.size(), shape.size());
   int deposits = 0;
@@ -54,7 +55,7 @@ TEST(SwarmTest, OneRobotBuildsTheArchAlone) {
   SwarmConfig c;
   c.robots = 1;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 2);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
 }
 
@@ -67,7 +68,7 @@ TEST(SwarmTest, LossAndDelayOnEveryLink) {
   c.reportLoss = 0.4;
   c.reportDelay = 5;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 3);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_GT(run.messagesLost, 0);
 }
@@ -93,7 +94,7 @@ TEST(SwarmTest, VanishedRobotsAreReplaced) {
   c.failureMode = FailureMode::kVanish;
   c.replaceAfterSeconds = 30;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 5);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_GT(run.robots.size(), 4u);
 }
@@ -111,7 +112,7 @@ TEST(SwarmTest, WhenEveryRobotFailsItStopsLive) {
     log.flush();
   }
   EXPECT_FALSE(run.complete);
-  EXPECT_EQ(run.stopReason, "no robot left");
+  EXPECT_EQ(run.stopReason, StopReason::kNoRobotLeft);
   EXPECT_TRUE(run.finalLive);
   expectSafe(shape, run);
   // Each failure is in the log, as a fault event.
@@ -129,7 +130,7 @@ TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
   c.robots = 60;
   c.depots = 1;  // everyone through one door
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 7);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   int replans = 0;
   for (const SwarmRobotRecord& r : run.robots) replans += r.replans;

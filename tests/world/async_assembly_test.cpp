@@ -51,7 +51,7 @@ TEST(AsyncAssemblyTest, ManyRobotsLossAndDelayCompleteWithoutADeadState) {
     c.duplication = 0.2;
     const AsyncRun run =
         runAsyncAssembly(AssemblyState(shape), planner(SiteSafety::kJoint), c, seed);
-    EXPECT_TRUE(run.complete) << "seed " << seed << ": " << run.stopReason;
+    EXPECT_TRUE(run.complete) << "seed " << seed << ": " << toString(run.stopReason);
     EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
     EXPECT_EQ(run.invalidPlacements, 0);
     EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
@@ -88,7 +88,7 @@ TEST(AsyncAssemblyTest, TheHandWithAThousandRobots) {
   c.messageLoss = 0.2;
   const ShapeMap shape = builtin("hand");
   const AsyncRun run = runAsyncAssembly(AssemblyState(shape), planner(SiteSafety::kJoint), c, 3);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   EXPECT_EQ(run.deadStates, 0);
   EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
   EXPECT_GT(run.maxOutstanding, 4) << "sites accumulate beyond N when robots are many";
@@ -101,7 +101,7 @@ TEST(AsyncAssemblyTest, WhenEveryRobotFailsTheStateStaysLive) {
   const AsyncRun run =
       runAsyncAssembly(AssemblyState(builtin("hand")), planner(SiteSafety::kJoint), c, 4);
   EXPECT_FALSE(run.complete);
-  EXPECT_EQ(run.stopReason, "no robot left");
+  EXPECT_EQ(run.stopReason, StopReason::kNoRobotLeft);
   EXPECT_EQ(run.deadStates, 0);
   EXPECT_TRUE(run.finalLive);
   for (const RobotRecord& r : run.robots) EXPECT_GE(r.failedAt, 0);
@@ -114,7 +114,7 @@ TEST(AsyncAssemblyTest, ReplacedRobotsFinishTheJob) {
   c.replaceAfterSeconds = 60;
   const AsyncRun run =
       runAsyncAssembly(AssemblyState(builtin("wall")), planner(SiteSafety::kJoint), c, 4);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   EXPECT_GT(run.robots.size(), 5u);
   EXPECT_EQ(run.deadStates, 0);
 }
