@@ -1,10 +1,13 @@
 # swarmbuild::agents — the robots' side: the work area they move in, the climbable space they
-# plan against, their motion planner, the structure's site caches, and the swarm that puts them
-# to work with the planner node over the message bus (swarm.cpp). OMPL is wrapped here, in one place: motion_planner.cpp
+# plan against, their motion planner, the structure's site caches (structure_caches.cpp), the
+# robot controllers that decide what a robot does (robot_controller.hpp), and the swarm, the
+# transport model that puts them to work with the planner node over the message bus (swarm.cpp). OMPL is wrapped here, in one place: motion_planner.cpp
 # is the only file that includes it; the rest of the code sees cells, routes and seconds.
 add_library(swarmbuild_agents
   climbable_space.cpp
   motion_planner.cpp
+  site_memory_controllers.cpp
+  structure_caches.cpp
   swarm.cpp
   work_area.cpp)
 add_library(swarmbuild::agents ALIAS swarmbuild_agents)

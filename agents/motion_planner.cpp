@@ -145,10 +145,6 @@ class FreeCellSampler : public ob::StateSampler {
   Rng draws_;
 };
 
-int manhattan(Cell a, Cell b) {
-  return std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
-}
-
 // A shortest face-connected route from `start` to `goal` through free cells that the polyline
 // `points` touches; empty if there is none. Breadth-first search over the touched cells, kept
 // sorted: deterministic.

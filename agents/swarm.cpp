@@ -1,6 +1,8 @@
 #include "agents/swarm.hpp"
 
 #include "agents/climbable_space.hpp"
+#include "agents/robot_controller.hpp"
+#include "agents/structure_caches.hpp"
 #include "maps/error.hpp"
 #include "planner/random.hpp"
 #include "world/async_assembly.hpp"
@@ -73,6 +75,7 @@ void SwarmConfig::validate() const {
                             robotFailureRate));
   }
   WorkAreaConfig{marginInForce(), headroom}.validate();
+  makeController(controller, ControllerConfig{});  // throws for an unknown name
   motion.validate();
 }
 
@@ -87,93 +90,6 @@ int SwarmConfig::depotsInForce(std::size_t rimCells) const {
 }
 
 namespace {
-
-int manhattan(Cell a, Cell b) {
-  return std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
-}
-int chebyshev(Cell a, Cell b) {
-  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
-}
-
-// The caches of the structure: every cube and every ground cell of the work area keeps the
-// newest site set it has received. A cache receives each set after its own exponential
-// delay, unless it misses it; both are drawn from a stream keyed by (cache, epoch), so a
-// cache's content at any time is computed when it is read, exactly as if every delivery had
-// been an event (which would cost caches x sets events).
-class StructureCaches {
- public:
-  StructureCaches(uint64_t seed, const SwarmConfig& config) : seed_(seed), config_(config) {}
-
-  void addHolder(Cell c, SimTime since) {
-    if (holders_.emplace(c, Holder{static_cast<uint64_t>(holders_.size()), since}).second) {
-      order_.push_back(c);
-    }
-  }
-  bool isHolder(Cell c) const { return holders_.count(c) != 0; }
-
-  // A site set published at `t`: counted as one message per cache that exists now.
-  void publish(SimTime t, SiteSet sites, int64_t& sent, int64_t& lost) {
-    auto p = std::make_shared<Publication>();
-    p->t = t;
-    p->sites = std::move(sites);
-    publications_.push_back(p);
-    for (const Cell& c : order_) {
-      ++sent;
-      if (delivery(holders_.at(c), *p).lost) ++lost;
-    }
-  }
-
-  // The newest set cache `c` holds at `now` whose lease still runs, or null.
-  const SiteSet* freshest(Cell c, SimTime now) const {
-    const auto it = holders_.find(c);
-    if (it == holders_.end()) return nullptr;
-    const SimTime lease = fromSeconds(config_.leaseSeconds);
-    for (auto p = publications_.rbegin(); p != publications_.rend(); ++p) {
-      const Publication& pub = **p;
-      if (pub.t + lease <= now) break;      // this and all older ones have expired
-      if (pub.t < it->second.since) break;  // published before the cache existed
-      const Delivery d = delivery(it->second, pub);
-      if (!d.lost && pub.t + d.delay <= now) return &pub.sites;
-    }
-    return nullptr;
-  }
-
-  // Whether `site` is promoted in `sites` as cache `holder` keeps it (within its radius).
-  bool holds(const SiteSet& sites, Cell holder, Cell site) const {
-    if (config_.cacheRadius >= 0 && chebyshev(holder, site) > config_.cacheRadius) return false;
-    return std::any_of(sites.sites.begin(), sites.sites.end(),
-                       [&](const Candidate& c) { return c.cell == site; });
-  }
-
- private:
-  struct Holder {
-    uint64_t id;
-    SimTime since;
-  };
-  struct Publication {
-    SimTime t;
-    SiteSet sites;
-  };
-  struct Delivery {
-    bool lost;
-    SimTime delay;
-  };
-  Delivery delivery(const Holder& h, const Publication& p) const {
-    Rng rng(deriveSeed(deriveSeed(seed_, h.id), static_cast<uint64_t>(p.sites.epoch)));
-    const bool lost = rng.uniform01() < config_.messageLoss;
-    const double mean = config_.messageDelay;
-    return {lost, mean > 0 ? fromSeconds(rng.exponential(1.0 / mean)) : 0};
-  }
-
-  uint64_t seed_;
-  const SwarmConfig& config_;
-  std::map<Cell, Holder> holders_;
-  std::vector<Cell> order_;
-  std::vector<std::shared_ptr<Publication>> publications_;
-};
-
-// How long a robot passes over a site it gave up on, seconds.
-constexpr double kAvoidSeconds = 20;
 
 enum class Mode { kInDepot, kToSite, kExploring, kReturning, kFailed };
 
@@ -190,10 +106,9 @@ struct Robot {
   std::size_t routePos = 0;
   double waited = 0;
   SimTime enteredAt = 0;
-  std::map<Cell, SimTime> known;  // sites read from caches, with their lease's end
-  std::map<Cell, SimTime> avoid;  // sites given up on, until when
-  uint64_t actions = 0;           // invalidates scheduled steps after a failure
-  int fruitless = 0;              // trips in a row abandoned with the cube
+  std::unique_ptr<RobotController> controller;  // its behaviour
+  uint64_t actions = 0;                         // invalidates scheduled steps after a failure
+  int fruitless = 0;                            // trips in a row abandoned with the cube
   Rng rng{0};
   SwarmRobotRecord record;
 };
@@ -212,7 +127,8 @@ class Swarm final : public TransportModel {
                                WorkAreaConfig{config.marginInForce(), config.headroom})),
         space_(area_, state.assembled()),
         motion_(config.motion),
-        caches_(deriveSeed(seed, "caches"), config_),
+        caches_(deriveSeed(seed, "caches"),
+                {config.leaseSeconds, config.cacheRadius, config.messageLoss, config.messageDelay}),
         reportLink_(world_.queue(), {config.reportLoss, config.reportDelay, 0},
                     Rng(deriveSeed(seed, "links"))),
         reports_(world_.queue(), reportLink_, fromSeconds(config.retrySeconds),
@@ -353,6 +269,7 @@ class Swarm final : public TransportModel {
     r.id = id;
     r.rng = Rng(deriveSeed(deriveSeed(seed_, "robot"), static_cast<uint64_t>(id)));
     r.depot = id % static_cast<int>(depots_.size());
+    r.controller = makeController(config_.controller, controllerConfig());
     robots_.push_back(std::move(r));
     population_.scheduleFailure(id, robots_.back().rng);
     later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
@@ -405,7 +322,7 @@ class Swarm final : public TransportModel {
     r.cell = exit;
     if (!r.carrying) ++r.record.trips;  // a new cube (not one brought back)
     r.carrying = true;
-    r.avoid.clear();
+    r.controller->beginTrip(senses(r));
     run_.maxRobotsOnLattice = std::max(run_.maxRobotsOnLattice, space_.robotCount());
     touch(r);
     decide(id);
@@ -426,9 +343,18 @@ class Swarm final : public TransportModel {
     return out;
   }
 
+  RobotSenses senses(const Robot& r) const { return {world_.now(), r.cell, r.enteredAt}; }
+
+  ControllerConfig controllerConfig() const {
+    ControllerConfig c;
+    c.tripPatienceSeconds = config_.tripPatienceSeconds;
+    return c;
+  }
+
+  // The robot reads the caches it touches and tells its controller what they hold.
   void touch(Robot& r) {
     const SimTime now = world_.now();
-    const SimTime lease = fromSeconds(config_.leaseSeconds);
+    const SimTime lease = caches_.lease();
     // Neighbouring caches mostly hold the same set: read each distinct set once, keeping a
     // site if any cache holding that set is within its radius of it.
     std::vector<std::pair<const SiteSet*, std::vector<Cell>>> read;
@@ -442,53 +368,37 @@ class Swarm final : public TransportModel {
         it->second.push_back(h);
       }
     }
+    std::vector<SiteSighting> sightings;
     for (const auto& [s, holders] : read) {
       for (const Candidate& c : s->sites) {
-        if (config_.cacheRadius >= 0 && std::none_of(holders.begin(), holders.end(), [&](Cell h) {
-              return chebyshev(h, c.cell) <= config_.cacheRadius;
-            })) {
-          continue;
+        if (std::any_of(holders.begin(), holders.end(),
+                        [&](Cell h) { return caches_.inRadius(h, c.cell); })) {
+          sightings.push_back({c.cell, s->utime + lease});
         }
-        SimTime& until = r.known[c.cell];
-        until = std::max(until, s->utime + lease);
       }
     }
-    for (auto it = r.known.begin(); it != r.known.end();) {
-      it = it->second <= now || world_.physical().isAssembled(it->first) ? r.known.erase(it)
-                                                                         : std::next(it);
-    }
+    r.controller->sense(senses(r), sightings,
+                        [this](Cell c) { return world_.physical().isAssembled(c); });
   }
 
-  // A site it could not use (filled, not promoted any more, blocked, no route) is passed over
-  // for a while: the robot in the way moves on, and a cache may promote it again.
+  // A site it could not use (filled, not promoted any more, blocked, no route): its controller
+  // passes over it for a while, so the robot in the way moves on, and a cache may promote it
+  // again.
   void giveUp(Robot& r, Cell site) {
-    r.avoid[site] = world_.now() + fromSeconds(kAvoidSeconds);
+    r.controller->giveUp(site, senses(r));
     ++r.record.giveUps;
   }
-  bool avoiding(const Robot& r, Cell site) const {
-    const auto it = r.avoid.find(site);
-    return it != r.avoid.end() && it->second > world_.now();
-  }
 
-  // A carrying robot: head for the nearest known site, else explore.
+  // A carrying robot: its controller decides; the world carries it out.
   void decide(int id) {
     Robot& r = robot(id);
-    // Too long on one trip while knowing sites it cannot get to: a crowd. (A robot that knows
-    // no site keeps exploring: going back would only restart its walk.)
-    if (!r.known.empty() && world_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds)) {
+    const RobotDecision decision = r.controller->decide(senses(r));
+    if (decision.intent == RobotDecision::Intent::kGoHome) {
       ++r.record.retreats;
       goHome(id);  // with the cube: it waits in the depot, then tries again
       return;
     }
-    std::vector<Cell> sites;
-    for (const auto& [cell, until] : r.known) {
-      if (!avoiding(r, cell)) sites.push_back(cell);
-    }
-    std::stable_sort(sites.begin(), sites.end(),
-                     [&](Cell a, Cell b) { return manhattan(a, r.cell) < manhattan(b, r.cell); });
-    int tries = 0;
-    for (const Cell& site : sites) {
-      if (tries++ == 3) break;
+    for (const Cell& site : decision.sites) {
       std::vector<Cell> stands;
       for (const Cell& d : kFaceOffsets) {
         const Cell s = site + d;
@@ -587,10 +497,7 @@ class Swarm final : public TransportModel {
   void explore(int id) {
     Robot& r = robot(id);
     touch(r);
-    bool knowsSome = false;
-    for (const auto& [cell, until] : r.known) knowsSome |= !avoiding(r, cell);
-    if (knowsSome || (!r.known.empty() &&
-                      world_.now() - r.enteredAt > fromSeconds(config_.tripPatienceSeconds))) {
+    if (r.controller->readyToDecide(senses(r))) {
       decide(id);
       return;
     }
@@ -653,7 +560,7 @@ class Swarm final : public TransportModel {
     ++r.record.deposits;
     r.fruitless = 0;
     r.carrying = false;
-    r.known.erase(r.site);
+    r.controller->deposited(r.site);
     // The new cube reports itself until the planner acknowledges.
     const std::string reporter = fmt::format("cube({},{},{})", r.site.x, r.site.y, r.site.z);
     pending_[reporter] = reports_.send({world_.now(), reporter, 1, r.site, r.siteEpoch});
@@ -685,11 +592,12 @@ class Swarm final : public TransportModel {
   // One random step to a free neighbour (or a short wait if there is none), then `next`.
   void wander(int id, std::function<void()> next) {
     Robot& r = robot(id);
-    // Free neighbours, but not the sites it knows of: standing there would block a deposit.
+    // Free neighbours, but not what its controller keeps clear (known sites: standing there
+    // would block a deposit).
     std::vector<Cell> moves;
     for (const Cell& d : kFaceOffsets) {
       const Cell n = r.cell + d;
-      if (space_.isFree(n) && r.known.count(n) == 0) moves.push_back(n);
+      if (space_.isFree(n) && !r.controller->keepsClear(n)) moves.push_back(n);
     }
     if (moves.empty()) {
       later(id, fromSeconds(0.5 + r.rng.uniform01()), std::move(next));

@@ -47,10 +47,11 @@ struct SwarmConfig {
   double backoffSeconds = 60;
   double robotFailureRate = 0;  ///< Failures per robot-hour (exponential lifetimes).
   FailureMode failureMode = FailureMode::kStall;
-  double replaceAfterSeconds = -1;   ///< A failed robot is replaced from a depot; < 0: never.
-  double noProgressSeconds = 20000;  ///< Stop when no cube is placed for this long.
-  double maxSeconds = 1e7;           ///< Simulated time limit.
-  int headroom = 2;                  ///< Cells above the target's top in the work area.
+  double replaceAfterSeconds = -1;     ///< A failed robot is replaced from a depot; < 0: never.
+  double noProgressSeconds = 20000;    ///< Stop when no cube is placed for this long.
+  double maxSeconds = 1e7;             ///< Simulated time limit.
+  int headroom = 2;                    ///< Cells above the target's top in the work area.
+  std::string controller = "nearest";  ///< Robot behaviour: a name of controllerNames().
   MotionPlannerConfig motion;
 
   /// The margin and depot count in force for `robots` (resolving the automatic values).

@@ -172,6 +172,11 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     swarmCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
         ->capture_default_str();
+    swarmCmd
+        ->add_option("--controller", c.controller,
+                     "Robot behaviour: nearest (the nearest site it knows of) or oldest (the site "
+                     "it has known longest and still believes open)")
+        ->capture_default_str();
   }
   swarmCmd->add_option("--out", swarm.out, "Output directory")->capture_default_str();
   swarmCmd->add_flag("--quiet,-q", swarm.quiet, "No progress bar");

@@ -41,6 +41,7 @@ Json swarmConfigJson(const SwarmConfig& c) {
           {"max_time", c.maxSeconds},
           {"margin", c.margin},
           {"headroom", c.headroom},
+          {"controller", c.controller},
           {"motion_iterations", c.motion.maxIterations},
           {"flat_speed", c.motion.flatSpeed},
           {"climb_up_speed", c.motion.climbUpSpeed},
@@ -107,9 +108,10 @@ int runSwarmCommand(const SwarmOptions& options) {
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(
-      "swarmbuild swarm: {} ({} cubes), {} robots, {} depots, failure rate {:g}/h ({}), "
-      "seed {}\n",
+      "swarmbuild swarm: {} ({} cubes), {} robots ({} controller), {} depots, failure rate "
+      "{:g}/h ({}), seed {}\n",
       state.target().source(), state.target().size(), options.config.robots,
+      options.config.controller,
       options.config.depots == 0 ? std::string("auto") : std::to_string(options.config.depots),
       options.config.robotFailureRate, toString(options.config.failureMode), o.seed);
   fmt::print(

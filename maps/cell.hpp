@@ -2,10 +2,12 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <array>
 #include <compare>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
 #include <string>
 
@@ -27,6 +29,14 @@ struct Cell {
 /// The six face directions, in opposite pairs: index 2a and 2a+1 are the two ends of axis a.
 inline constexpr std::array<Cell, 6> kFaceOffsets = {
     {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
+
+/// Lattice distances, in cells: Manhattan (face steps) and Chebyshev (king steps).
+inline int manhattan(Cell a, Cell b) {
+  return std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
+}
+inline int chebyshev(Cell a, Cell b) {
+  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
+}
 
 /// "(x,y,z)", the form every message and file uses for a cell.
 std::string toString(Cell c);

@@ -15,6 +15,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace swarmbuild {
 namespace {
@@ -226,6 +228,76 @@ TEST(SwarmTest, RejectsBadConfig) {
   EXPECT_EQ(message(c), "--margin -2: expected cells >= 0, or -1 for automatic");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
+}
+
+// Both robot controllers, on a small and a large shape: every deposit legal by the reference
+// rules, no dead state, complete, and the same seed gives the same placements and log bytes.
+class ControllerTest : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+TEST_P(ControllerTest, BuildsLegallyLiveAndRepeatably) {
+  const auto [controller, shapeName] = GetParam();
+  const ShapeMap shape = builtin(shapeName);
+  SwarmConfig c;
+  c.robots = 30;
+  c.controller = controller;
+  const fs::path dir = fs::temp_directory_path() / "swarmbuild_controller_test";
+  fs::create_directories(dir);
+  auto once = [&](const std::string& name) {
+    EventLogWriter log((dir / name).string());
+    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 4, &log);
+    log.flush();
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::pair{run, std::string(std::istreambuf_iterator<char>(in), {})};
+  };
+  const auto [a, logA] = once(std::string(controller) + "_a.lcm");
+  const auto [b, logB] = once(std::string(controller) + "_b.lcm");
+  EXPECT_TRUE(a.complete) << toString(a.stopReason);
+  expectSafe(shape, a);
+  EXPECT_TRUE(a.finalLive);
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  for (std::size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
+    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
+    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
+  }
+  EXPECT_GT(logA.size(), 1000u);
+  EXPECT_EQ(logA, logB);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, ControllerTest,
+                         ::testing::Combine(::testing::Values("nearest", "oldest"),
+                                            ::testing::Values("wall", "hand")),
+                         [](const auto& run) {
+                           return std::string(std::get<0>(run.param)) + "_" +
+                                  std::get<1>(run.param);
+                         });
+
+TEST(ControllerTest, TheTwoControllersBuildDifferently) {
+  // The flag changes the behaviour: the same seed, another controller, other placements.
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 30;
+  const SwarmRun nearest = runSwarm(AssemblyState(shape), planner(), c, 4);
+  c.controller = "oldest";
+  const SwarmRun oldest = runSwarm(AssemblyState(shape), planner(), c, 4);
+  ASSERT_TRUE(nearest.complete && oldest.complete);
+  bool differs = false;
+  for (std::size_t i = 0; i < nearest.placements.size(); ++i) {
+    differs |= nearest.placements[i].t != oldest.placements[i].t ||
+               nearest.placements[i].robot != oldest.placements[i].robot;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(ControllerTest, AnUnknownControllerIsRefusedByName) {
+  SwarmConfig c;
+  c.controller = "greedy";
+  try {
+    c.validate();
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "--controller greedy: expected nearest or oldest");
+  }
 }
 
 }  // namespace

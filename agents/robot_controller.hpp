@@ -1,0 +1,87 @@
+#pragma once
+
+#include "maps/cell.hpp"
+#include "planner/sim_time.hpp"
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swarmbuild {
+
+/// A promoted site as a robot reads it from a cache it touches: the cell, and when the lease of
+/// the site set that promoted it ends.
+struct SiteSighting {
+  Cell site;
+  SimTime leaseEnd = 0;
+};
+
+/// What a robot's controller is told about the robot now (its proprioception).
+struct RobotSenses {
+  SimTime now = 0;
+  Cell cell;              ///< Where it stands.
+  SimTime tripStart = 0;  ///< When it left its depot with the cube it carries.
+};
+
+/// What a carrying robot decides to do next.
+struct RobotDecision {
+  enum class Intent {
+    kGoToSite,  ///< Head for the first of `sites` it can reach (a route to a free face of it).
+    kExplore,   ///< Take a random step, then sense and ask again.
+    kGoHome,    ///< Take the cube back to the nearest reachable depot and wait there.
+  };
+  Intent intent = Intent::kExplore;
+  /// kGoToSite: the sites to try, best first. A site the world cannot route to is reported
+  /// back with giveUp() before the next is tried; when none works the robot explores.
+  std::vector<Cell> sites;
+};
+
+/// The behaviour of one robot, ARGoS-style (CCI_Controller::ControlStep): the robot senses what
+/// it touches, the controller decides, the world carries it out (routes with OMPL, steps,
+/// waits, deposits, backs off). One controller object per robot; the world calls it on the
+/// run's thread only, in simulated time. A controller draws no random numbers: the world's
+/// draws stay the same whichever controller runs. Implementations: makeController().
+class RobotController {
+ public:
+  virtual ~RobotController() = default;
+  /// The name makeController() knows it by.
+  virtual std::string_view name() const = 0;
+  /// The robot leaves a depot with a cube.
+  virtual void beginTrip(const RobotSenses& senses) = 0;
+  /// The caches the robot touches now hold `sightings`; `built(c)` tells whether the robot
+  /// would see a cube at c (a site it knew of may have been filled meanwhile).
+  virtual void sense(const RobotSenses& senses, std::span<const SiteSighting> sightings,
+                     const std::function<bool(Cell)>& built) = 0;
+  /// A carrying robot, standing still, chooses what to do.
+  virtual RobotDecision decide(const RobotSenses& senses) = 0;
+  /// While exploring: whether to stop and decide() now.
+  virtual bool readyToDecide(const RobotSenses& senses) const = 0;
+  /// `site` could not be used now (filled, no longer promoted, no free face, no route).
+  virtual void giveUp(Cell site, const RobotSenses& senses) = 0;
+  /// The robot put its cube at `site`.
+  virtual void deposited(Cell site) = 0;
+  /// Whether a random step should avoid `cell` (standing on a known site blocks a deposit).
+  virtual bool keepsClear(Cell cell) const = 0;
+};
+
+/// Parameters of the controllers (seconds).
+struct ControllerConfig {
+  /// A robot that has not deposited this long after leaving its depot, while it knows of sites
+  /// it cannot get to, takes its cube back (a crowd: going home thins it out).
+  double tripPatienceSeconds = 300;
+  double avoidSeconds = 20;  ///< How long a site given up on is passed over.
+  int sitesPerDecision = 3;  ///< Sites tried (routes planned) per decision, at most.
+};
+
+/// The controllers there are: "nearest" (the nearest site it knows of, by lattice distance)
+/// and "oldest" (the site it has known longest and still believes open).
+std::vector<std::string_view> controllerNames();
+/// A new controller `name` (one of controllerNames()); throws Error naming the value and the
+/// names accepted otherwise.
+std::unique_ptr<RobotController> makeController(std::string_view name,
+                                                const ControllerConfig& config);
+
+}  // namespace swarmbuild

@@ -1,0 +1,133 @@
+// The two robot controllers: both remember the sites they have read and pass over sites they
+// gave up on for a while; they differ in which known site they head for.
+#include "agents/robot_controller.hpp"
+#include "maps/error.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <functional>
+#include <map>
+
+namespace swarmbuild {
+
+namespace {
+
+// The memory both controllers keep, and the rules they share: a site is known until its lease
+// ends or the robot sees it built; a site given up on is avoided for avoidSeconds; a trip that
+// lasts longer than tripPatienceSeconds while sites are known ends at a depot.
+class SiteMemoryController : public RobotController {
+ public:
+  explicit SiteMemoryController(const ControllerConfig& config) : config_(config) {}
+
+  void beginTrip(const RobotSenses&) override { avoid_.clear(); }
+
+  void sense(const RobotSenses& senses, std::span<const SiteSighting> sightings,
+             const std::function<bool(Cell)>& built) override {
+    for (const SiteSighting& s : sightings) {
+      auto [it, added] = known_.try_emplace(s.site, Known{s.leaseEnd, senses.now});
+      if (!added) it->second.leaseEnd = std::max(it->second.leaseEnd, s.leaseEnd);
+    }
+    std::erase_if(known_, [&](const auto& entry) {
+      return entry.second.leaseEnd <= senses.now || built(entry.first);
+    });
+  }
+
+  RobotDecision decide(const RobotSenses& senses) override {
+    if (tripTooLong(senses)) return {RobotDecision::Intent::kGoHome, {}};
+    std::vector<Cell> sites;
+    for (const auto& [cell, known] : known_) {
+      if (!avoiding(cell, senses.now)) sites.push_back(cell);
+    }
+    if (sites.empty()) return {RobotDecision::Intent::kExplore, {}};
+    rank(sites, senses);
+    if (sites.size() > static_cast<std::size_t>(config_.sitesPerDecision)) {
+      sites.resize(static_cast<std::size_t>(config_.sitesPerDecision));
+    }
+    return {RobotDecision::Intent::kGoToSite, std::move(sites)};
+  }
+
+  bool readyToDecide(const RobotSenses& senses) const override {
+    const bool knowsSome = std::any_of(known_.begin(), known_.end(), [&](const auto& entry) {
+      return !avoiding(entry.first, senses.now);
+    });
+    return knowsSome || tripTooLong(senses);
+  }
+
+  void giveUp(Cell site, const RobotSenses& senses) override {
+    avoid_[site] = senses.now + fromSeconds(config_.avoidSeconds);
+  }
+  void deposited(Cell site) override { known_.erase(site); }
+  bool keepsClear(Cell cell) const override { return known_.count(cell) != 0; }
+
+ protected:
+  struct Known {
+    SimTime leaseEnd = 0;   // the latest lease end read for it
+    SimTime firstSeen = 0;  // when it was first read (since it was last forgotten)
+  };
+  // Puts the candidate sites (known, not avoided; in cell order) best first.
+  virtual void rank(std::vector<Cell>& sites, const RobotSenses& senses) const = 0;
+  const Known& known(Cell site) const { return known_.at(site); }
+
+ private:
+  // Too long on one trip while knowing sites it cannot get to: a crowd. (A robot that knows no
+  // site keeps exploring: going back would only restart its walk.)
+  bool tripTooLong(const RobotSenses& senses) const {
+    return !known_.empty() &&
+           senses.now - senses.tripStart > fromSeconds(config_.tripPatienceSeconds);
+  }
+  bool avoiding(Cell site, SimTime now) const {
+    const auto it = avoid_.find(site);
+    return it != avoid_.end() && it->second > now;
+  }
+
+  ControllerConfig config_;
+  std::map<Cell, Known> known_;
+  std::map<Cell, SimTime> avoid_;  // sites given up on, until when
+};
+
+// The nearest known site first (lattice distance from where the robot stands).
+class NearestSiteController final : public SiteMemoryController {
+ public:
+  using SiteMemoryController::SiteMemoryController;
+  std::string_view name() const override { return "nearest"; }
+
+ private:
+  void rank(std::vector<Cell>& sites, const RobotSenses& senses) const override {
+    std::stable_sort(sites.begin(), sites.end(), [&](Cell a, Cell b) {
+      return manhattan(a, senses.cell) < manhattan(b, senses.cell);
+    });
+  }
+};
+
+// The site known longest first (it has waited longest for a cube, and other robots are less
+// likely to be on their way to it than to one just published); the nearer of two as old.
+class OldestSiteController final : public SiteMemoryController {
+ public:
+  using SiteMemoryController::SiteMemoryController;
+  std::string_view name() const override { return "oldest"; }
+
+ private:
+  void rank(std::vector<Cell>& sites, const RobotSenses& senses) const override {
+    std::stable_sort(sites.begin(), sites.end(), [&](Cell a, Cell b) {
+      const SimTime ta = known(a).firstSeen, tb = known(b).firstSeen;
+      if (ta != tb) return ta < tb;
+      return manhattan(a, senses.cell) < manhattan(b, senses.cell);
+    });
+  }
+};
+
+}  // namespace
+
+std::vector<std::string_view> controllerNames() { return {"nearest", "oldest"}; }
+
+std::unique_ptr<RobotController> makeController(std::string_view name,
+                                                const ControllerConfig& config) {
+  if (name == "nearest") return std::make_unique<NearestSiteController>(config);
+  if (name == "oldest") return std::make_unique<OldestSiteController>(config);
+  throw Error(
+      fmt::format("--controller {}: expected {}", name, fmt::join(controllerNames(), " or ")));
+}
+
+}  // namespace swarmbuild
