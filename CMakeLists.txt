@@ -30,6 +30,8 @@ find_package(mrpt-opengl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN_EXECUTABLE lcm-gen REQUIRED)
+# Python 3 (standard library only): scripts/generate_wire_shapes.py, run at build time.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # --- Well-kept helpers from Debian ---
 find_package(CLI11 CONFIG REQUIRED)
@@ -41,7 +43,7 @@ find_package(Threads REQUIRED)
 message(STATUS "swarmbuild stands on: Eigen ${Eigen3_VERSION}, Box2D ${box2d_VERSION}, "
                "OMPL ${OMPL_VERSION}, MRPT ${mrpt-poses_VERSION}, LCM ${LCM_VERSION}")
 
-# The LCM message types, generated with lcm-gen at build time (swarmbuild::lcmtypes).
+# The LCM message types and their wire shapes, generated at build time (swarmbuild::lcmtypes).
 add_subdirectory(lcmtypes)
 
 if(SWARMBUILD_SANITIZE)

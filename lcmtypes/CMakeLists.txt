@@ -1,26 +1,51 @@
 # swarmbuild::lcmtypes — the LCM message types (package swarmbuild_v1; the version is part of
-# the name so that logs stay readable after the types change). C++ headers are generated with
-# lcm-gen at build time into the build tree, never committed. Only world/bus/message_codec.cpp
-# includes them: the rest of the code sees our own types (world/bus/messages.hpp).
-file(GLOB SWARMBUILD_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
-set(SWARMBUILD_LCM_HPATH ${CMAKE_CURRENT_BINARY_DIR}/include)
-set(SWARMBUILD_LCM_HEADERS)
-foreach(type_file ${SWARMBUILD_LCM_TYPES})
-  # One struct per file, named after it: cell_t.lcm holds swarmbuild_v1.cell_t.
-  get_filename_component(type_name ${type_file} NAME_WE)
-  list(APPEND SWARMBUILD_LCM_HEADERS ${SWARMBUILD_LCM_HPATH}/swarmbuild_v1/${type_name}.hpp)
-endforeach()
-add_custom_command(
-  OUTPUT ${SWARMBUILD_LCM_HEADERS}
-  COMMAND ${LCM_GEN_EXECUTABLE} --cpp --cpp-hpath ${SWARMBUILD_LCM_HPATH} ${SWARMBUILD_LCM_TYPES}
-  DEPENDS ${SWARMBUILD_LCM_TYPES}
-  COMMENT "Generating the C++ LCM types (lcm-gen)"
-  VERBATIM)
-add_custom_target(swarmbuild_lcmtypes_generate DEPENDS ${SWARMBUILD_LCM_HEADERS})
+# the name so that logs stay readable after the types change). Generated at build time into the
+# build tree, never committed: the C++ types by lcm-gen, and their wire shapes (what the decoder
+# checks bytes against before lcm-gen's decoder trusts them) by scripts/generate_wire_shapes.py,
+# as <PACKAGE/wire_shapes.hpp>. Only world/bus/message_codec.cpp includes them: the rest of the
+# code sees our own types (world/bus/messages.hpp).
 
-add_library(swarmbuild_lcmtypes INTERFACE)
+set(SWARMBUILD_WIRE_SHAPE_GENERATOR ${PROJECT_SOURCE_DIR}/scripts/generate_wire_shapes.py
+    CACHE INTERNAL "The generator of <PACKAGE/wire_shapes.hpp>")
+
+# swarmbuild_lcm_types(TARGET PACKAGE LCM_FILES...): an INTERFACE library TARGET whose include
+# directory holds the lcm-gen C++ types of LCM_FILES (one struct per file, named after it:
+# cell_t.lcm holds PACKAGE.cell_t) and <PACKAGE/wire_shapes.hpp>. A .lcm construct the
+# generator does not understand fails the build with FILE:LINE: error: ...
+# wire_shapes.hpp includes world/bus/wire_shape.hpp: include it from targets that see the
+# repository root (swarmbuild::maps and above).
+function(swarmbuild_lcm_types target package)
+  set(lcm_files ${ARGN})
+  set(hpath ${CMAKE_CURRENT_BINARY_DIR}/${target}/include)
+  string(REPLACE "." "/" package_dir ${package})
+  set(headers)
+  foreach(type_file ${lcm_files})
+    get_filename_component(type_name ${type_file} NAME_WE)
+    list(APPEND headers ${hpath}/${package_dir}/${type_name}.hpp)
+  endforeach()
+  set(wire_shapes ${hpath}/${package_dir}/wire_shapes.hpp)
+  add_custom_command(
+    OUTPUT ${headers}
+    COMMAND ${LCM_GEN_EXECUTABLE} --cpp --cpp-hpath ${hpath} ${lcm_files}
+    DEPENDS ${lcm_files}
+    COMMENT "Generating the C++ LCM types of ${target} (lcm-gen)"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${wire_shapes}
+    COMMAND ${Python3_EXECUTABLE} ${SWARMBUILD_WIRE_SHAPE_GENERATOR} --output ${wire_shapes}
+            ${lcm_files}
+    DEPENDS ${lcm_files} ${SWARMBUILD_WIRE_SHAPE_GENERATOR}
+    COMMENT "Generating the wire shapes of ${target} (scripts/generate_wire_shapes.py)"
+    VERBATIM)
+  add_custom_target(${target}_generate DEPENDS ${headers} ${wire_shapes})
+
+  add_library(${target} INTERFACE)
+  # SYSTEM: warnings in generated code are not ours to fix.
+  target_include_directories(${target} SYSTEM INTERFACE ${hpath})
+  target_link_libraries(${target} INTERFACE PkgConfig::LCM)
+  add_dependencies(${target} ${target}_generate)
+endfunction()
+
+file(GLOB SWARMBUILD_LCM_TYPES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+swarmbuild_lcm_types(swarmbuild_lcmtypes swarmbuild_v1 ${SWARMBUILD_LCM_TYPES})
 add_library(swarmbuild::lcmtypes ALIAS swarmbuild_lcmtypes)
-# SYSTEM: warnings in generated code are not ours to fix.
-target_include_directories(swarmbuild_lcmtypes SYSTEM INTERFACE ${SWARMBUILD_LCM_HPATH})
-target_link_libraries(swarmbuild_lcmtypes INTERFACE PkgConfig::LCM)
-add_dependencies(swarmbuild_lcmtypes swarmbuild_lcmtypes_generate)

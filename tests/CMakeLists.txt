@@ -37,6 +37,15 @@ add_dependencies(golden_test swarmbuild)
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)
 swarmbuild_test(event_log_test world/bus/event_log_test.cpp unit swarmbuild::bus PkgConfig::LCM)
 swarmbuild_test(message_bus_test world/bus/message_bus_test.cpp unit swarmbuild::bus)
+# The wire shapes generated from .lcm files: those of lcmtypes/, and test types with nested
+# structs of varying size (the generator and the check on what lcmtypes/ does not use yet).
+file(GLOB SWARMBUILD_WIRE_TEST_TYPES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/world/bus/wire_shape_types/*.lcm)
+swarmbuild_lcm_types(swarmbuild_wire_test_lcmtypes swarmbuild_wire_test
+                     ${SWARMBUILD_WIRE_TEST_TYPES})
+swarmbuild_test(wire_shape_test world/bus/wire_shape_test.cpp unit swarmbuild::bus
+                swarmbuild::lcmtypes swarmbuild_wire_test_lcmtypes)
+target_compile_definitions(wire_shape_test PRIVATE SWARMBUILD_PYTHON="${Python3_EXECUTABLE}")
 swarmbuild_test(planner_node_test world/bus/planner_node_test.cpp scenario swarmbuild::world)
 swarmbuild_test(log_replay_test world/bus/log_replay_test.cpp scenario swarmbuild::world)
 # Planner node and reporter as processes over udpm://, inside a network namespace of its own.

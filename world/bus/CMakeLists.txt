@@ -4,7 +4,8 @@
 # planner's traffic, and the Gillespie reporter for tests and demos. It knows no simulator:
 # world/ drives it in simulated time, the `planner` command on a real bus.
 # LCM is wrapped here, in one place: message_codec.cpp is the only file that includes the
-# generated types; message_bus.cpp and event_log.cpp the only ones that include LCM itself.
+# generated types and their wire shapes (wire_shape.cpp walks bytes by a shape, knowing no type);
+# message_bus.cpp and event_log.cpp the only ones that include LCM itself.
 add_library(swarmbuild_bus
   assembly_logger.cpp
   event_log.cpp
@@ -14,7 +15,8 @@ add_library(swarmbuild_bus
   message_codec.cpp
   messages.cpp
   planner_node.cpp
-  planner_service.cpp)
+  planner_service.cpp
+  wire_shape.cpp)
 add_library(swarmbuild::bus ALIAS swarmbuild_bus)
 target_link_libraries(swarmbuild_bus PUBLIC swarmbuild::planner
                       PRIVATE swarmbuild::lcmtypes PkgConfig::LCM fmt::fmt)

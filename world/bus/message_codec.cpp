@@ -1,8 +1,11 @@
 // The one place that knows the generated LCM types: conversion between world/bus/messages.hpp and
-// the swarmbuild_v1 wire types, with a decoder that survives any bytes.
+// the swarmbuild_v1 wire types, with a decoder that survives any bytes (the bytes are checked
+// against the wire shapes generated from lcmtypes/*.lcm before lcm-gen's decoder reads them).
 #include "world/bus/message_codec.hpp"
 
 #include "maps/error.hpp"
+#include "world/bus/big_endian.hpp"
+#include "world/bus/wire_shape.hpp"
 
 #include <fmt/format.h>
 
@@ -15,16 +18,20 @@
 #include <swarmbuild_v1/robot_state_t.hpp>
 #include <swarmbuild_v1/site_set_t.hpp>
 #include <swarmbuild_v1/target_change_t.hpp>
+#include <swarmbuild_v1/wire_shapes.hpp>
 
 #include <array>
 #include <climits>
 #include <exception>
+#include <string>
 #include <type_traits>
 
 namespace swarmbuild {
 namespace {
 
 namespace wire = swarmbuild_v1;
+
+static_assert(wire::kLcmPackage == kMessagePackage, "lcmtypes/*.lcm declare another package");
 
 // ReportOutcome travels as its value: the wire constants must mirror it.
 static_assert(static_cast<int8_t>(ReportOutcome::kApplied) ==
@@ -41,33 +48,18 @@ static_assert(static_cast<int8_t>(ReportOutcome::kNotInTarget) ==
 static_assert(static_cast<int8_t>(ReportOutcome::kMalformed) ==
               wire::placement_ack_t::OUTCOME_MALFORMED);
 
-struct ChannelType {
-  std::string_view channel;
-  std::string_view type;
-};
-
-constexpr std::array<ChannelType, 9> kChannelTypes = {{
-    {channels::kPlacement, "swarmbuild_v1.placement_report_t"},
-    {channels::kSites, "swarmbuild_v1.site_set_t"},
-    {channels::kStatus, "swarmbuild_v1.planner_status_t"},
-    {channels::kTarget, "swarmbuild_v1.target_change_t"},
-    {channels::kRates, "swarmbuild_v1.rate_update_t"},
-    {channels::kCensus, "swarmbuild_v1.census_t"},
-    {channels::kRobotState, "swarmbuild_v1.robot_state_t"},
-    {channels::kFault, "swarmbuild_v1.fault_event_t"},
-    {channels::kPlacementAck, "swarmbuild_v1.placement_ack_t"},
-}};
-
-uint64_t readBigEndian(std::span<const uint8_t> bytes, std::size_t offset, int width) {
-  uint64_t v = 0;
-  for (int i = 0; i < width; ++i) v = (v << 8) | bytes[offset + static_cast<std::size_t>(i)];
-  return v;
-}
-
 int32_t checkedCount(std::size_t n, std::string_view what) {
   SWARMBUILD_DEMAND(n <= static_cast<std::size_t>(INT32_MAX),
                     fmt::format("{}: {} elements do not fit an LCM array", what, n));
   return static_cast<int32_t>(n);
+}
+
+// The full LCM type name of a generated type: "swarmbuild_v1.site_set_t". lcm-gen 1.3.1's
+// getTypeName() gives the name without the package ("site_set_t").
+template <class T>
+std::string_view lcmTypeName() {
+  static const std::string name = std::string(wire::kLcmPackage) + "." + T::getTypeName();
+  return name;
 }
 
 template <class T>
@@ -75,147 +67,15 @@ std::vector<uint8_t> encodeLcm(const T& m) {
   const int size = m.getEncodedSize();
   std::vector<uint8_t> out(static_cast<std::size_t>(size));
   const int written = m.encode(out.data(), 0, size);
-  SWARMBUILD_DEMAND(written == size, fmt::format("LCM encoding of {} failed", T::getTypeName()));
+  SWARMBUILD_DEMAND(written == size, fmt::format("LCM encoding of {} failed", lcmTypeName<T>()));
   return out;
 }
 
-// The shape of a type on the wire after its fingerprint, to check bytes before lcm-gen's
-// decoder sees them: that decoder resizes an array to the length it reads before reading one
-// element (a bad length would allocate gigabytes), and computes a string's size as its length
-// minus one (a length of INT_MIN wraps to a 2 GB read). kBytes: fixed-size fields; kCount: an
-// int32 array length; kArray: that many elements of a fixed size; kString: int32 length
-// (NUL included) and bytes. Kept in the order of the .lcm fields; the round-trip tests fail if
-// it drifts from them.
-struct WireField {
-  enum Kind { kBytes, kCount, kArray, kString } kind;
-  int bytes = 0;
-};
-constexpr WireField fixedBytes(int n) { return {WireField::kBytes, n}; }
-constexpr WireField arrayLength() { return {WireField::kCount, 4}; }
-constexpr WireField arrayOf(int elementBytes) { return {WireField::kArray, elementBytes}; }
-constexpr WireField stringField() { return {WireField::kString, 0}; }
-
-int wireSize(const wire::cell_t& m) { return m._getEncodedSizeNoHash(); }
-int wireSize(const wire::site_t& m) { return m._getEncodedSizeNoHash(); }
-int wireSize(const wire::time_estimate_t& m) { return m._getEncodedSizeNoHash(); }
-int wireSize(const wire::report_counters_t& m) { return m._getEncodedSizeNoHash(); }
-
-std::vector<WireField> wireShape(const wire::placement_report_t*) {
-  // utime, seq, site_epoch, cell, reporter
-  return {fixedBytes(8), fixedBytes(8), fixedBytes(8), fixedBytes(wireSize(wire::cell_t{})),
-          stringField()};
-}
-std::vector<WireField> wireShape(const wire::site_set_t*) {
-  // utime, num_sites, epoch, seed, target_version, assembled, remaining, status, samples,
-  // failed_samples, candidates, sites, estimate
-  return {fixedBytes(8),
-          arrayLength(),
-          fixedBytes(8),
-          fixedBytes(8),
-          fixedBytes(4),
-          fixedBytes(4),
-          fixedBytes(4),
-          fixedBytes(1),
-          fixedBytes(4),
-          fixedBytes(4),
-          fixedBytes(4),
-          arrayOf(wireSize(wire::site_t{})),
-          fixedBytes(wireSize(wire::time_estimate_t{}))};
-}
-std::vector<WireField> wireShape(const wire::planner_status_t*) {
-  // utime, state, epoch, target_version, target_cubes, assembled, remaining, held, off_target,
-  // samples, sites, seed, expected[3], changes_accepted, changes_refused, reports; node,
-  // target, heuristic, rates, detail, site_safety; lease
-  return {fixedBytes(8 + 1 + 8 + 4 * 8 + 8 + 3 * 8 + 4 + 4),
-          fixedBytes(wireSize(wire::report_counters_t{})),
-          stringField(),
-          stringField(),
-          stringField(),
-          stringField(),
-          stringField(),
-          stringField(),
-          fixedBytes(8)};
-}
-std::vector<WireField> wireShape(const wire::target_change_t*) {
-  // utime, num_cells, kind, version, cells, source
-  return {
-      fixedBytes(8), arrayLength(), fixedBytes(1), fixedBytes(4), arrayOf(wireSize(wire::cell_t{})),
-      stringField()};
-}
-std::vector<WireField> wireShape(const wire::rate_update_t*) {
-  return {fixedBytes(8), fixedBytes(3 * 8), stringField()};  // utime, expected[3], name
-}
-std::vector<WireField> wireShape(const wire::census_t*) {
-  // utime, num_cells, cells, source
-  return {fixedBytes(8), arrayLength(), arrayOf(wireSize(wire::cell_t{})), stringField()};
-}
-std::vector<WireField> wireShape(const wire::robot_state_t*) {
-  // utime, mode, position, carrying, goal, site_epoch, deposits, robot
-  const int cell = wireSize(wire::cell_t{});
-  return {fixedBytes(8 + 1), fixedBytes(cell),  fixedBytes(1),
-          fixedBytes(cell),  fixedBytes(8 + 4), stringField()};
-}
-std::vector<WireField> wireShape(const wire::fault_event_t*) {
-  // utime, kind, cell, source, detail
-  return {fixedBytes(8 + 1), fixedBytes(wireSize(wire::cell_t{})), stringField(), stringField()};
-}
-std::vector<WireField> wireShape(const wire::placement_ack_t*) {
-  // utime, reporter, seq, cell, outcome
-  return {fixedBytes(8), stringField(), fixedBytes(8), fixedBytes(wireSize(wire::cell_t{})),
-          fixedBytes(1)};
-}
-
-// Walks the bytes by the type's shape; throws Error at the first field that cannot be right.
-void checkWireShape(std::string_view channel, std::string_view type, std::span<const uint8_t> bytes,
-                    const std::vector<WireField>& shape) {
-  std::size_t pos = 8;  // after the fingerprint
-  int64_t count = 0;
-  const auto truncated = [&]() {
-    return Error(fmt::format("{}: truncated {} ({} bytes)", channel, type, bytes.size()));
-  };
-  for (const WireField& f : shape) {
-    const std::size_t left = bytes.size() - pos;
-    switch (f.kind) {
-      case WireField::kBytes:
-        if (left < static_cast<std::size_t>(f.bytes)) throw truncated();
-        pos += static_cast<std::size_t>(f.bytes);
-        break;
-      case WireField::kCount:
-        if (left < 4) throw truncated();
-        count = static_cast<int32_t>(readBigEndian(bytes, pos, 4));
-        pos += 4;
-        break;
-      case WireField::kArray:
-        if (count < 0 || static_cast<uint64_t>(count) > left / static_cast<std::size_t>(f.bytes)) {
-          throw Error(fmt::format("{}: array length {} does not fit the {} bytes of the {}",
-                                  channel, count, bytes.size(), type));
-        }
-        pos += static_cast<std::size_t>(count) * static_cast<std::size_t>(f.bytes);
-        break;
-      case WireField::kString: {
-        if (left < 4) throw truncated();
-        const auto length = static_cast<int32_t>(readBigEndian(bytes, pos, 4));
-        if (length < 1 || static_cast<std::size_t>(length) > left - 4) {
-          throw Error(
-              fmt::format("{}: string length {} at byte {}: expected 1 to {} (the bytes "
-                          "left, NUL included)",
-                          channel, length, pos, left - 4));
-        }
-        pos += 4 + static_cast<std::size_t>(length);
-        break;
-      }
-    }
-  }
-  if (pos != bytes.size()) {
-    throw Error(
-        fmt::format("{}: {} bytes left over after the {}", channel, bytes.size() - pos, type));
-  }
-}
-
-// Decodes a T, after checking what lcm-gen's decoder would trust blindly (checkWireShape).
+// Decodes a T, after checking what lcm-gen's decoder would trust blindly (checkWireShape, by
+// the shape generated from T's .lcm file).
 template <class T>
 T decodeLcm(std::string_view channel, std::span<const uint8_t> bytes) {
-  const std::string_view type = lcmTypeOf(channel);
+  const std::string_view type = lcmTypeName<T>();
   if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
     throw Error(fmt::format("{}: {} bytes: too large for an LCM message", channel, bytes.size()));
   }
@@ -232,7 +92,7 @@ T decodeLcm(std::string_view channel, std::span<const uint8_t> bytes) {
                     "message type, or another version of the types)",
                     channel, type, hash, static_cast<uint64_t>(T::getHash())));
   }
-  checkWireShape(channel, type, bytes, wireShape(static_cast<const T*>(nullptr)));
+  checkWireShape(wire::WireShapeOf<T>::kShape, bytes, 8, channel, type);
   T m;
   int used = -1;
   try {
@@ -620,31 +480,53 @@ PlacementAck decodePlacementAck(std::string_view channel, std::span<const uint8_
   return m;
 }
 
+// A decoder of one type as a decoder of any Message.
+template <auto decode>
+Message asMessage(std::string_view channel, std::span<const uint8_t> bytes) {
+  return decode(channel, bytes);
+}
+
+// Which channel carries which type; the type's name comes from its generated class.
+struct ChannelType {
+  std::string_view channel;
+  std::string_view (*type)();
+  Message (*decode)(std::string_view channel, std::span<const uint8_t> bytes);
+};
+
+constexpr std::array<ChannelType, 9> kChannelTypes = {{
+    {channels::kPlacement, &lcmTypeName<wire::placement_report_t>, &asMessage<decodePlacement>},
+    {channels::kSites, &lcmTypeName<wire::site_set_t>, &asMessage<decodeSiteSet>},
+    {channels::kStatus, &lcmTypeName<wire::planner_status_t>, &asMessage<decodeStatus>},
+    {channels::kTarget, &lcmTypeName<wire::target_change_t>, &asMessage<decodeTarget>},
+    {channels::kRates, &lcmTypeName<wire::rate_update_t>, &asMessage<decodeRates>},
+    {channels::kCensus, &lcmTypeName<wire::census_t>, &asMessage<decodeCensus>},
+    {channels::kRobotState, &lcmTypeName<wire::robot_state_t>, &asMessage<decodeRobotState>},
+    {channels::kFault, &lcmTypeName<wire::fault_event_t>, &asMessage<decodeFault>},
+    {channels::kPlacementAck, &lcmTypeName<wire::placement_ack_t>, &asMessage<decodePlacementAck>},
+}};
+
+const ChannelType* findChannel(std::string_view channel) {
+  for (const ChannelType& c : kChannelTypes) {
+    if (c.channel == channel) return &c;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::string_view lcmTypeOf(std::string_view channel) {
-  for (const ChannelType& c : kChannelTypes) {
-    if (c.channel == channel) return c.type;
-  }
-  return {};
+  const ChannelType* c = findChannel(channel);
+  return c != nullptr ? c->type() : std::string_view{};
 }
 
-bool isSwarmbuildChannel(std::string_view channel) { return !lcmTypeOf(channel).empty(); }
+bool isSwarmbuildChannel(std::string_view channel) { return findChannel(channel) != nullptr; }
 
 std::vector<uint8_t> encodeMessage(const Message& message) {
   return std::visit([](const auto& m) { return encode(m); }, message);
 }
 
 Message decodeMessage(std::string_view channel, std::span<const uint8_t> bytes) {
-  if (channel == channels::kPlacement) return decodePlacement(channel, bytes);
-  if (channel == channels::kSites) return decodeSiteSet(channel, bytes);
-  if (channel == channels::kStatus) return decodeStatus(channel, bytes);
-  if (channel == channels::kTarget) return decodeTarget(channel, bytes);
-  if (channel == channels::kRates) return decodeRates(channel, bytes);
-  if (channel == channels::kCensus) return decodeCensus(channel, bytes);
-  if (channel == channels::kRobotState) return decodeRobotState(channel, bytes);
-  if (channel == channels::kFault) return decodeFault(channel, bytes);
-  if (channel == channels::kPlacementAck) return decodePlacementAck(channel, bytes);
+  if (const ChannelType* c = findChannel(channel)) return c->decode(channel, bytes);
   std::string known;
   for (const ChannelType& c : kChannelTypes)
     known += (known.empty() ? "" : ", ") + std::string(c.channel);
