@@ -1,6 +1,7 @@
 #include "world/bus/event_log.hpp"
 
 #include "maps/error.hpp"
+#include "world/bus/big_endian.hpp"
 #include "world/bus/message_codec.hpp"
 
 #include <fmt/format.h>
@@ -21,12 +22,6 @@ namespace {
 constexpr uint32_t kSyncWord = 0xEDA1DA01;
 constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
 constexpr int64_t kMaxChannelBytes = 999;  // what LCM's own reader accepts
-
-uint64_t readBigEndian(const std::vector<uint8_t>& bytes, std::size_t offset, int width) {
-  uint64_t v = 0;
-  for (int i = 0; i < width; ++i) v = (v << 8) | bytes[offset + static_cast<std::size_t>(i)];
-  return v;
-}
 
 }  // namespace
 

@@ -41,4 +41,24 @@ std::string_view toString(NodeState state) {
   return "unknown";
 }
 
+std::string_view toString(ReportOutcome outcome) {
+  switch (outcome) {
+    case ReportOutcome::kApplied:
+      return "applied";
+    case ReportOutcome::kConflict:
+      return "conflict";
+    case ReportOutcome::kHeld:
+      return "held";
+    case ReportOutcome::kDuplicate:
+      return "duplicate";
+    case ReportOutcome::kAlreadyFull:
+      return "already full";
+    case ReportOutcome::kNotInTarget:
+      return "not in target";
+    case ReportOutcome::kMalformed:
+      return "malformed";
+  }
+  return "unknown";
+}
+
 }  // namespace swarmbuild

@@ -18,26 +18,6 @@ std::string describeReport(const PlacementReport& r) {
 
 }  // namespace
 
-std::string_view toString(ReportOutcome outcome) {
-  switch (outcome) {
-    case ReportOutcome::kApplied:
-      return "applied";
-    case ReportOutcome::kConflict:
-      return "conflict";
-    case ReportOutcome::kHeld:
-      return "held";
-    case ReportOutcome::kDuplicate:
-      return "duplicate";
-    case ReportOutcome::kAlreadyFull:
-      return "already full";
-    case ReportOutcome::kNotInTarget:
-      return "not in target";
-    case ReportOutcome::kMalformed:
-      return "malformed";
-  }
-  return "unknown";
-}
-
 SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
                   const AssemblyState& state, int32_t targetVersion) {
   SiteSet s;
