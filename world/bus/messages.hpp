@@ -16,8 +16,9 @@
 namespace swarmbuild {
 
 /// The messages between robots, structure and planner, as the rest of the code sees them. On
-/// the wire they are the LCM types of lcmtypes/ (package kMessagePackage); world/message_codec
-/// is the one place that converts. Every message carries `utime`, simulated microseconds.
+/// the wire they are the LCM types of lcmtypes/ (package kMessagePackage);
+/// world/bus/message_codec is the one place that converts. Every message carries `utime`,
+/// simulated microseconds.
 
 /// The LCM package of the message types. The version is part of the name: a change to any
 /// type gets a new package, so logs written with the old one stay readable with its types.
