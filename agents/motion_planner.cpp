@@ -241,23 +241,6 @@ void finish(MotionPlan& plan, const MotionPlannerConfig& config) {
 
 }  // namespace
 
-void MotionPlannerConfig::validate() const {
-  if (maxIterations < 1) {
-    throw Error(
-        fmt::format("MotionPlannerConfig.maxIterations {}: expected at least 1", maxIterations));
-  }
-  const std::pair<const char*, double> positive[] = {{"range", range},
-                                                     {"flatSpeed", flatSpeed},
-                                                     {"climbUpSpeed", climbUpSpeed},
-                                                     {"climbDownSpeed", climbDownSpeed}};
-  for (const auto& [name, value] : positive) {
-    if (!(std::isfinite(value) && value > 0)) {
-      throw Error(
-          fmt::format("MotionPlannerConfig.{} {}: expected a finite number > 0", name, value));
-    }
-  }
-}
-
 std::string_view toString(MotionStatus status) {
   switch (status) {
     case MotionStatus::kExact:

@@ -2,6 +2,7 @@
 
 #include "agents/climbable_space.hpp"
 #include "maps/cell.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/random.hpp"
 
 #include <cstdint>
@@ -26,8 +27,26 @@ struct MotionPlannerConfig {
   /// Shorten the route found, deterministically: straight free segments between its cells.
   bool shortcut = true;
 
-  /// Throws Error naming the field and value when out of range.
-  void validate() const;
+  /// Throws Error naming the flag and value when out of range.
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp).
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("motion-iterations", self.maxIterations,
+            "Bound on OMPL's RRTConnect iterations per route", checks::atLeast(1, "at least 1"));
+    v.field("motion-range", self.range, "Longest motion RRTConnect adds at once, cells",
+            checks::kPositive);
+    v.field("flat-speed", self.flatSpeed, "Speed along a level step, cells per second",
+            checks::kPositive);
+    v.field("climb-up-speed", self.climbUpSpeed, "Speed climbing one cell up, cells per second",
+            checks::kPositive);
+    v.field("climb-down-speed", self.climbDownSpeed,
+            "Speed climbing one cell down, cells per second", checks::kPositive);
+    v.field("skip-hopeless-plans", self.skipHopelessPlans,
+            "Search the grid first and skip OMPL where no route exists");
+    v.field("shortcut", self.shortcut, "Shorten each route found along straight free segments");
+  }
 };
 
 /// How a plan ended: a value, as OMPL's PlannerStatus.

@@ -79,6 +79,9 @@ struct ControllerConfig {
 /// The controllers there are: "nearest" (the nearest site it knows of, by lattice distance)
 /// and "oldest" (the site it has known longest and still believes open).
 std::vector<std::string_view> controllerNames();
+/// `name` if it is one of controllerNames(); throws Error naming the value and the names
+/// accepted otherwise.
+std::string parseControllerName(std::string_view name);
 /// A new controller `name` (one of controllerNames()); throws Error naming the value and the
 /// names accepted otherwise.
 std::unique_ptr<RobotController> makeController(std::string_view name,

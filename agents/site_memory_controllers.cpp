@@ -122,12 +122,18 @@ class OldestSiteController final : public SiteMemoryController {
 
 std::vector<std::string_view> controllerNames() { return {"nearest", "oldest"}; }
 
+std::string parseControllerName(std::string_view name) {
+  const std::vector<std::string_view> names = controllerNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    throw Error(fmt::format("--controller {}: expected {}", name, fmt::join(names, " or ")));
+  }
+  return std::string(name);
+}
+
 std::unique_ptr<RobotController> makeController(std::string_view name,
                                                 const ControllerConfig& config) {
-  if (name == "nearest") return std::make_unique<NearestSiteController>(config);
-  if (name == "oldest") return std::make_unique<OldestSiteController>(config);
-  throw Error(
-      fmt::format("--controller {}: expected {}", name, fmt::join(controllerNames(), " or ")));
+  if (parseControllerName(name) == "oldest") return std::make_unique<OldestSiteController>(config);
+  return std::make_unique<NearestSiteController>(config);
 }
 
 }  // namespace swarmbuild

@@ -25,60 +25,6 @@
 
 namespace swarmbuild {
 
-void SwarmConfig::validate() const {
-  auto positive = [](double v, const char* flag) {
-    if (!(v > 0) || !std::isfinite(v)) {
-      throw Error(fmt::format("{} {}: expected a positive number of seconds", flag, v));
-    }
-  };
-  auto nonNegative = [](double v, const char* flag) {
-    if (!(v >= 0) || !std::isfinite(v)) {
-      throw Error(fmt::format("{} {}: expected seconds >= 0", flag, v));
-    }
-  };
-  auto probability = [](double v, const char* flag) {
-    if (!(v >= 0 && v < 1)) {
-      throw Error(fmt::format("{} {}: expected a probability in [0, 1)", flag, v));
-    }
-  };
-  if (robots < 1 || robots > 100000) {
-    throw Error(fmt::format("--robots {}: expected 1 to 100000", robots));
-  }
-  if (depots < 0) {
-    throw Error(fmt::format("--depots {}: expected at least 1, or 0 for automatic", depots));
-  }
-  if (margin < -1) {
-    throw Error(fmt::format("--margin {}: expected cells >= 0, or -1 for automatic", margin));
-  }
-  if (cacheRadius < 2 && cacheRadius != -1) {
-    throw Error(fmt::format(
-        "--cache-radius {}: expected 2 or more cells (a robot next to a site must read it), "
-        "or -1 for every site",
-        cacheRadius));
-  }
-  positive(leaseSeconds, "--lease");
-  nonNegative(messageDelay, "--message-delay");
-  probability(messageLoss, "--message-loss");
-  nonNegative(reportDelay, "--report-delay");
-  probability(reportLoss, "--report-loss");
-  positive(retrySeconds, "--retry");
-  positive(republishSeconds, "--republish");
-  nonNegative(pickupSeconds, "--pickup-time");
-  nonNegative(depositSeconds, "--deposit-time");
-  positive(patienceSeconds, "--patience");
-  positive(tripPatienceSeconds, "--trip-patience");
-  nonNegative(backoffSeconds, "--backoff");
-  positive(noProgressSeconds, "--no-progress");
-  positive(maxSeconds, "--max-time");
-  if (!(robotFailureRate >= 0) || !std::isfinite(robotFailureRate)) {
-    throw Error(fmt::format("--robot-failure-rate {}: expected failures per robot-hour >= 0",
-                            robotFailureRate));
-  }
-  WorkAreaConfig{marginInForce(), headroom}.validate();
-  makeController(controller, ControllerConfig{});  // throws for an unknown name
-  motion.validate();
-}
-
 int SwarmConfig::marginInForce() const {
   if (margin >= 0) return margin;
   return std::max(3, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots)) / 2)));

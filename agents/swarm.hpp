@@ -1,9 +1,11 @@
 #pragma once
 
 #include "agents/motion_planner.hpp"
+#include "agents/robot_controller.hpp"
 #include "agents/work_area.hpp"
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/robot_population.hpp"
@@ -59,7 +61,73 @@ struct SwarmConfig {
   int depotsInForce(std::size_t rimCells) const;
 
   /// Throws Error naming the flag and value when out of range.
-  void validate() const;
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp): flags, checks and summary keys come from it.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("robots", self.robots, "Robots at the start",
+            checks::between(1, 100000, "1 to 100000"));
+    v.field("depots", self.depots, "Cube depots on the work area's rim; 0: max(4, robots / 25)",
+            checks::atLeast(0, "at least 1, or 0 for automatic"));
+    v.field("margin", self.margin,
+            "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2))",
+            checks::between(-1, 1024, "cells 0 to 1024, or -1 for automatic"));
+    v.field("headroom", self.headroom, "Work area: cells above the target's top",
+            checks::between(1, 1024, "1 to 1024 cells"));
+    v.field("cache-radius", self.cacheRadius,
+            "Sites each cube's cache holds: within this many cells; -1: all",
+            FieldCheck{2, checks::kInf, false, true, -1,
+                       "2 or more cells (a robot next to a site must read it), or -1 for every "
+                       "site"});
+    v.field("lease", self.leaseSeconds, "Lease of a published site, seconds",
+            checks::kPositiveSeconds);
+    v.field("message-delay", self.messageDelay, "Mean delay of a site set to each cache, seconds",
+            checks::kSecondsAtLeastZero);
+    v.field("message-loss", self.messageLoss, "Probability that a cache misses a site set",
+            checks::kProbability);
+    v.field("report-delay", self.reportDelay,
+            "Mean delay of a deposit report or acknowledgement, seconds",
+            checks::kSecondsAtLeastZero);
+    v.field("report-loss", self.reportLoss, "Probability that a report or acknowledgement is lost",
+            checks::kProbability);
+    v.field("retry", self.retrySeconds, "Seconds between re-sent reports",
+            checks::kPositiveSeconds);
+    v.field("republish", self.republishSeconds,
+            "Seconds without a plan after which the planner plans again, renewing the leases",
+            checks::kPositiveSeconds);
+    v.field("pickup-time", self.pickupSeconds, "Seconds to load a cube at a depot",
+            checks::kSecondsAtLeastZero);
+    v.field("deposit-time", self.depositSeconds, "Seconds to place a cube",
+            checks::kSecondsAtLeastZero);
+    v.field("patience", self.patienceSeconds,
+            "Seconds a robot waits for another in its way before re-planning",
+            checks::kPositiveSeconds);
+    v.field("trip-patience", self.tripPatienceSeconds,
+            "Seconds without a deposit before a robot takes its cube back to a depot",
+            checks::kPositiveSeconds);
+    v.field("backoff", self.backoffSeconds,
+            "Mean seconds a robot back from a fruitless trip waits in the depot",
+            checks::kSecondsAtLeastZero);
+    v.field("robot-failure-rate", self.robotFailureRate, "Failures per robot-hour",
+            checks::kFailureRate);
+    v.choice("failure-mode", self.failureMode,
+             "stall (stays as an obstacle, its cube lost) or vanish",
+             FieldChoice<FailureMode>{
+                 parseFailureMode, [](const FailureMode& m) { return std::string(toString(m)); }});
+    v.field("replace-after", self.replaceAfterSeconds,
+            "Seconds until a failed robot is replaced from a depot; negative: never",
+            checks::kAnySeconds);
+    v.field("no-progress", self.noProgressSeconds,
+            "Stop when no cube has been placed for this many seconds", checks::kPositiveSeconds);
+    v.field("max-time", self.maxSeconds, "Simulated time limit, seconds", checks::kPositiveSeconds);
+    v.choice("controller", self.controller,
+             "Robot behaviour: nearest (the nearest site it knows of) or oldest (the site it has "
+             "known longest and still believes open)",
+             FieldChoice<std::string>{parseControllerName,
+                                      [](const std::string& name) { return name; }});
+    MotionPlannerConfig::visitFields(self.motion, v);
+  }
 };
 
 /// Per robot.

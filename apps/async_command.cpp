@@ -1,5 +1,6 @@
 // `swarmbuild async`: the asynchronous deposit model (world/async_assembly), with its outputs.
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
 #include "world/async_assembly.hpp"
@@ -13,24 +14,6 @@
 #include <numeric>
 
 namespace swarmbuild {
-
-namespace {
-
-Json asyncConfigJson(const AsyncConfig& c) {
-  return {{"robots", c.robots},
-          {"trip_time", c.tripSeconds},
-          {"lease", c.leaseSeconds},
-          {"message_delay", c.messageDelay},
-          {"message_loss", c.messageLoss},
-          {"duplication", c.duplication},
-          {"retry", c.retrySeconds},
-          {"republish", c.republishSeconds},
-          {"robot_failure_rate", c.robotFailureRate},
-          {"replace_after", c.replaceAfterSeconds},
-          {"max_time", c.maxSeconds}};
-}
-
-}  // namespace
 
 int runAsync(const AsyncOptions& options) {
   const PlanningOptions& o = options.planning;
@@ -75,13 +58,9 @@ int runAsync(const AsyncOptions& options) {
   summary["messages_sent"] = run.messagesSent;
   summary["messages_lost"] = run.messagesLost;
   summary["messages_duplicated"] = run.messagesDuplicated;
-  summary["reports"] = {{"received", run.counters.received},
-                        {"applied", run.counters.applied},
-                        {"duplicate", run.counters.duplicate},
-                        {"conflict", run.counters.conflict},
-                        {"unsupported", run.counters.unsupported}};
+  summary["reports"] = countersJson(run.counters);
   addPlannerParameters(summary, o.planner, rates, o.seed);
-  summary["async"] = asyncConfigJson(options.config);
+  summary["async"] = fieldsJson(options.config);
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(

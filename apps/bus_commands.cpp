@@ -59,21 +59,14 @@ void validateQueue(int queue) {
 }
 
 std::string countersLine(const ReportCounters& c, int32_t held) {
-  return fmt::format(
-      "reports: {} received, {} applied; {} duplicate, {} reordered, {} missing, {} late, {} not "
-      "in target, {} already full, {} conflicts, {} held, {} off-site, {} malformed, {} "
-      "undecodable; {} cubes from censuses",
-      c.received, c.applied, c.duplicate, c.reordered, c.missing, c.late, c.notInTarget,
-      c.alreadyFull, c.conflict, held, c.offSite, c.malformed, c.undecodable, c.censusCubes);
-}
-
-Json countersJson(const ReportCounters& c) {
-  return Json{
-      {"received", c.received},         {"applied", c.applied},          {"duplicate", c.duplicate},
-      {"reordered", c.reordered},       {"missing", c.missing},          {"late", c.late},
-      {"not_in_target", c.notInTarget}, {"already_full", c.alreadyFull}, {"conflict", c.conflict},
-      {"unsupported", c.unsupported},   {"off_site", c.offSite},         {"malformed", c.malformed},
-      {"undecodable", c.undecodable},   {"census_cubes", c.censusCubes}};
+  // "reports: R received, A applied; then every other counter, H held".
+  std::string line = "reports:";
+  int n = 0;
+  ReportCounters::forEachCounter(c, [&](std::string_view, int64_t value, std::string_view words) {
+    line += fmt::format("{} {} {}", n == 0 ? "" : n == 2 ? ";" : ",", value, words);
+    ++n;
+  });
+  return line + fmt::format(", {} held", held);
 }
 
 Json cellsJson(const std::vector<Cell>& cells) {

@@ -25,6 +25,21 @@ struct PlanningOptions {
   PlannerConfig planner;
   std::string rates = "experimental";
   uint64_t seed = 1;
+
+  /// The field list (planner/config_fields.hpp): the planning flags of every command.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("shape", self.shape,
+           "Target shape map: a file (.xyz .txt .csv .layers .vox .binvox) or a built-in name "
+           "(see `swarmbuild shapes`)");
+    v.text("assembled", self.assembled,
+           "Shape map of the cubes already built (a subset of the target)");
+    PlannerConfig::visitFields(self.planner, v);
+    v.text("rates", self.rates,
+           "Expected attachment times by configuration k=1,2,3: experimental, case1, case2, "
+           "case3 or E1,E2,E3 in seconds");
+    v.field("seed", self.seed, "Master seed of the run", checks::kSeed);
+  }
 };
 
 /// `swarmbuild assemble`: an on-line assembly under the paper's arrival model.

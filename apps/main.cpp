@@ -1,49 +1,23 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 namespace {
 
 using swarmbuild::PlanningOptions;
 
-void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
-  cmd.add_option("--shape", o.shape,
-                 "Target shape map: a file (.xyz .txt .csv .layers .vox "
-                 ".binvox) or a built-in name (see `swarmbuild shapes`)")
-      ->capture_default_str();
-  cmd.add_option("--assembled", o.assembled,
-                 "Shape map of the cubes already built (a subset of the target)");
-  cmd.add_option("--samples,-S", o.planner.samples, "Algorithm 1 runs per stage (S)")
-      ->capture_default_str();
-  cmd.add_option("--sites,-N", o.planner.sites, "Promotion sites chosen per stage (N)")
-      ->capture_default_str();
-  cmd.add_option_function<std::string>(
-         "--heuristic",
-         [&o](const std::string& v) { o.planner.heuristic = swarmbuild::parseSiteHeuristic(v); },
-         "Site selection: quickest, most or random")
-      ->default_str("quickest");
-  cmd.add_option_function<std::string>(
-         "--site-safety",
-         [&o](const std::string& v) { o.planner.siteSafety = swarmbuild::parseSiteSafety(v); },
-         "joint: the sites and every outstanding site are safe together, in any subset and "
-         "order; none: the paper, each site safe on its own")
-      ->default_str("joint");
-  cmd.add_option("--rates", o.rates,
-                 "Expected attachment times by configuration k=1,2,3: experimental, case1, "
-                 "case2, case3 or E1,E2,E3 in seconds")
-      ->capture_default_str();
-  cmd.add_option("--seed", o.seed, "Master seed of the run")->capture_default_str();
-  cmd.add_option("--threads", o.planner.threads,
-                 "Sampling threads (0: one per core); results do not depend on it")
-      ->capture_default_str();
-}
+void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) { swarmbuild::addFlags(cmd, o); }
 
 }  // namespace
 
@@ -71,38 +45,7 @@ int main(int argc, char** argv) {
       "Many uncoordinated depositors on lossy, delayed links: the asynchronous protocol of "
       "joint site safety (no motion)");
   addPlanningFlags(*asyncCmd, async.planning);
-  {
-    swarmbuild::AsyncConfig& c = async.config;
-    asyncCmd->add_option("--robots,-R", c.robots, "Depositors")->capture_default_str();
-    asyncCmd->add_option("--trip-time", c.tripSeconds, "Mean seconds between a robot's visits")
-        ->capture_default_str();
-    asyncCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
-        ->capture_default_str();
-    asyncCmd->add_option("--message-delay", c.messageDelay, "Mean one-way delay, seconds")
-        ->capture_default_str();
-    asyncCmd->add_option("--message-loss", c.messageLoss, "Probability a message is lost")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--duplication", c.duplication,
-                     "Probability a delivered message arrives twice")
-        ->capture_default_str();
-    asyncCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent deposit reports")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--republish", c.republishSeconds,
-                     "Seconds between re-sent site sets when nothing is reported")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--robot-failure-rate", c.robotFailureRate,
-                     "Failures per robot-hour (a failed robot vanishes with its cube)")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--replace-after", c.replaceAfterSeconds,
-                     "Seconds until a failed robot is replaced; negative: never")
-        ->capture_default_str();
-    asyncCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
-        ->capture_default_str();
-  }
+  swarmbuild::addFlags(*asyncCmd, async.config);
   asyncCmd->add_option("--out", async.out, "Output directory")->capture_default_str();
   asyncCmd->add_flag("--quiet,-q", async.quiet, "No progress bar");
 
@@ -112,72 +55,7 @@ int main(int argc, char** argv) {
       "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
       "structure's caches and deposit them; reports and site sets go over LCM");
   addPlanningFlags(*swarmCmd, swarm.planning);
-  {
-    swarmbuild::SwarmConfig& c = swarm.config;
-    swarmCmd->add_option("--robots,-R", c.robots, "Robots at the start")->capture_default_str();
-    swarmCmd
-        ->add_option("--depots", c.depots,
-                     "Cube depots on the work area's rim; 0: max(4, robots / 25)")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--cache-radius", c.cacheRadius,
-                     "Sites each cube's cache holds: within this many cells; -1: all")
-        ->capture_default_str();
-    swarmCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--message-delay", c.messageDelay,
-                     "Mean delay of a site set to each cache, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--message-loss", c.messageLoss, "Probability that a cache misses a site set")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--report-delay", c.reportDelay,
-                     "Mean delay of a deposit report or acknowledgement, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--report-loss", c.reportLoss,
-                     "Probability that a report or acknowledgement is lost")
-        ->capture_default_str();
-    swarmCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent reports")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--patience", c.patienceSeconds,
-                     "Seconds a robot waits for another in its way before re-planning")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--trip-patience", c.tripPatienceSeconds,
-                     "Seconds without a deposit before a robot takes its cube back to a depot")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--backoff", c.backoffSeconds,
-                     "Mean seconds a robot back from a fruitless trip waits in the depot")
-        ->capture_default_str();
-    swarmCmd->add_option("--robot-failure-rate", c.robotFailureRate, "Failures per robot-hour")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option_function<std::string>(
-            "--failure-mode",
-            [&c](const std::string& v) { c.failureMode = swarmbuild::parseFailureMode(v); },
-            "stall (stays as an obstacle, its cube lost) or vanish")
-        ->default_str("stall");
-    swarmCmd
-        ->add_option("--replace-after", c.replaceAfterSeconds,
-                     "Seconds until a failed robot is replaced from a depot; negative: never")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--margin", c.margin,
-                     "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2))")
-        ->capture_default_str();
-    swarmCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--controller", c.controller,
-                     "Robot behaviour: nearest (the nearest site it knows of) or oldest (the site "
-                     "it has known longest and still believes open)")
-        ->capture_default_str();
-  }
+  swarmbuild::addFlags(*swarmCmd, swarm.config);
   swarmCmd->add_option("--out", swarm.out, "Output directory")->capture_default_str();
   swarmCmd->add_flag("--quiet,-q", swarm.quiet, "No progress bar");
 
@@ -281,6 +159,19 @@ int main(int argc, char** argv) {
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
+  // An unknown first word is a misspelt command, not a missing one.
+  std::vector<std::string> names;
+  if (argc > 1 && argv[1][0] != '-') {
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names.push_back(sub->get_name());
+    }
+    if (std::find(names.begin(), names.end(), argv[1]) != names.end()) names.clear();
+  }
+  if (!names.empty()) {
+    std::fprintf(stderr, "swarmbuild: error: unknown command %s: expected one of %s (see --help)\n",
+                 argv[1], fmt::format("{}", fmt::join(names, ", ")).c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,7 @@
 #include "apps/run_outputs.hpp"
 
+#include "apps/config_flags.hpp"
+
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -43,12 +45,21 @@ Json distributionJson(std::vector<double> v) {
 
 void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
                           uint64_t seed) {
-  summary["samples"] = planner.samples;
-  summary["sites"] = planner.sites;
-  summary["heuristic"] = toString(planner.heuristic);
-  summary["site_safety"] = toString(planner.siteSafety);
+  // The planner's field list less `threads`: the results do not depend on it, and a replay
+  // (which may sample on other threads) must describe the same run.
+  const Json fields = fieldsJson(planner);
+  for (const auto& [key, value] : fields.items()) {
+    if (key != "threads") summary[key] = value;
+  }
   summary["rates"] = ratesJson(rates);
   summary["seed"] = seed;
+}
+
+Json countersJson(const ReportCounters& c) {
+  Json json = Json::object();
+  ReportCounters::forEachCounter(
+      c, [&](std::string_view name, int64_t value, std::string_view) { json[name] = value; });
+  return json;
 }
 
 std::string placementsCsv(const AssemblyRun& run) {

@@ -5,6 +5,7 @@
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/async_assembly.hpp"
+#include "world/bus/messages.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +44,9 @@ Json distributionJson(std::vector<double> values);
 /// Adds the planner's parameters (samples, sites, heuristic, site safety, rates, seed).
 void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
                           uint64_t seed);
+
+/// Every counter of a planner node (ReportCounters' field list), by name.
+Json countersJson(const ReportCounters& counters);
 
 /// placements.csv and stages.csv (README: output files).
 std::string placementsCsv(const AssemblyRun& run);

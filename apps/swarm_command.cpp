@@ -1,6 +1,7 @@
 // `swarmbuild swarm`: climbing robots building a target (agents/swarm), with its outputs.
 #include "agents/swarm.hpp"
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/shape_io.hpp"
 #include "world/bus/event_log.hpp"
@@ -18,34 +19,9 @@ namespace swarmbuild {
 namespace {
 
 Json swarmConfigJson(const SwarmConfig& c) {
-  return {{"robots", c.robots},
-          {"depots", c.depots},
-          {"margin_in_force", c.marginInForce()},
-          {"cache_radius", c.cacheRadius},
-          {"lease", c.leaseSeconds},
-          {"message_delay", c.messageDelay},
-          {"message_loss", c.messageLoss},
-          {"report_delay", c.reportDelay},
-          {"report_loss", c.reportLoss},
-          {"retry", c.retrySeconds},
-          {"republish", c.republishSeconds},
-          {"pickup_time", c.pickupSeconds},
-          {"deposit_time", c.depositSeconds},
-          {"patience", c.patienceSeconds},
-          {"trip_patience", c.tripPatienceSeconds},
-          {"backoff", c.backoffSeconds},
-          {"robot_failure_rate", c.robotFailureRate},
-          {"failure_mode", toString(c.failureMode)},
-          {"replace_after", c.replaceAfterSeconds},
-          {"no_progress", c.noProgressSeconds},
-          {"max_time", c.maxSeconds},
-          {"margin", c.margin},
-          {"headroom", c.headroom},
-          {"controller", c.controller},
-          {"motion_iterations", c.motion.maxIterations},
-          {"flat_speed", c.motion.flatSpeed},
-          {"climb_up_speed", c.motion.climbUpSpeed},
-          {"climb_down_speed", c.motion.climbDownSpeed}};
+  Json json = fieldsJson(c);
+  json["margin_in_force"] = c.marginInForce();
+  return json;
 }
 
 }  // namespace
@@ -99,6 +75,7 @@ int runSwarmCommand(const SwarmOptions& options) {
   summary["messages_lost"] = run.messagesLost;
   summary["plans"] = run.plans;
   summary["plan_time_ms"] = distributionJson(run.planMillis);
+  summary["reports"] = countersJson(run.counters);
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;

@@ -13,9 +13,7 @@
 #include <thread>
 
 namespace swarmbuild {
-namespace {
-constexpr int kMaxThreads = 256;
-}  // namespace
+namespace {}  // namespace
 
 std::string_view toString(SiteHeuristic h) {
   switch (h) {
@@ -35,14 +33,6 @@ SiteHeuristic parseSiteHeuristic(std::string_view text) {
   if (text == "random") return SiteHeuristic::kRandom;
   throw Error(fmt::format(
       "--heuristic \"{}\": unknown heuristic; expected quickest, most or random", text));
-}
-
-void PlannerConfig::validate() const {
-  if (samples < 1) throw Error(fmt::format("--samples {}: expected at least 1 sample", samples));
-  if (sites < 1) throw Error(fmt::format("--sites {}: expected at least 1 site", sites));
-  if (threads < 0 || threads > kMaxThreads) {
-    throw Error(fmt::format("--threads {}: expected 0 (one per core) to {}", threads, kMaxThreads));
-  }
 }
 
 // One generator per thread, kept across stages so that their buffers are reused.

@@ -3,6 +3,7 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/sequence_generator.hpp"
 #include "planner/site_safety.hpp"
 #include "planner/time_estimate.hpp"
@@ -38,8 +39,32 @@ struct PlannerConfig {
   /// kNone: the paper's choice, each site safe on its own.
   SiteSafety siteSafety = SiteSafety::kJoint;
 
+  /// Most sampling threads a planner takes.
+  static constexpr int kMaxThreads = 256;
+
   /// Throws Error naming the flag and value when out of range.
-  void validate() const;
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp): flags, checks and summary keys come from it.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("samples", self.samples, "Algorithm 1 runs per stage (S)",
+            checks::atLeast(1, "at least 1 sample"));
+    v.field("sites", self.sites, "Promotion sites chosen per stage (N)",
+            checks::atLeast(1, "at least 1 site"));
+    v.choice("heuristic", self.heuristic, "Site selection: quickest, most or random",
+             FieldChoice<SiteHeuristic>{parseSiteHeuristic, [](const SiteHeuristic& h) {
+                                          return std::string(toString(h));
+                                        }});
+    v.choice("site-safety", self.siteSafety,
+             "joint: the sites and every outstanding site are safe together, in any subset and "
+             "order; none: the paper, each site safe on its own",
+             FieldChoice<SiteSafety>{parseSiteSafety,
+                                     [](const SiteSafety& s) { return std::string(toString(s)); }});
+    v.field("threads", self.threads,
+            "Sampling threads (0: one per core); results do not depend on it",
+            checks::between(0, kMaxThreads, fmt::format("0 (one per core) to {}", kMaxThreads)));
+  }
 };
 
 /// A cell where some sampled sequence starts, with what sampling learnt about it.

@@ -389,7 +389,7 @@ def header(shapes: list[Shape], sources: list[str]) -> str:
     ]
     out += [f"#include <{s.struct.package.replace('.', '/')}/{s.struct.name}.hpp>"
             for s in sorted(shapes, key=lambda x: (x.struct.package, x.struct.name))]
-    out += ["", "#include <string_view>"]
+    out += ["", "#include <cstdint>", "#include <string_view>", "#include <utility>"]
     packages = sorted({s.struct.package for s in shapes})
     for package in packages:
         out += [
@@ -442,6 +442,29 @@ def header(shapes: list[Shape], sources: list[str]) -> str:
                     f"wire_shapes::{n}_shape;",
                     "};",
                 ]
+        # Structs of int64_t counters only: their members by name, so that code can copy them
+        # from a field list of its own without spelling each member again.
+        out += [
+            "",
+            "/// The members of an lcm-gen type made of scalar int64_t fields only, by name, in",
+            "/// the order of the .lcm file: WireCounters<T>::kMembers.",
+            "template <class T>",
+            "struct WireCounters;",
+        ]
+        for s in shapes:
+            m = s.struct.members
+            if s.struct.package != package or not m or any(
+                    x.type_name != "int64_t" or x.fixed_length or x.length_from for x in m):
+                continue
+            n = s.struct.name
+            out += [
+                "",
+                "template <>",
+                f"struct WireCounters<{n}> {{",
+                f"  static constexpr std::pair<std::string_view, int64_t {n}::*> kMembers[] = {{",
+            ]
+            out += [f'      {{"{x.name}", &{n}::{x.name}}},' for x in m]
+            out += ["  };", "};"]
         out += ["", f"}}  // namespace {cpp_name(package)}"]
     return "\n".join(out) + "\n"
 

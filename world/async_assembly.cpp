@@ -16,35 +16,6 @@
 
 namespace swarmbuild {
 
-void AsyncConfig::validate() const {
-  auto positive = [](double v, const char* flag) {
-    if (!(v > 0) || !std::isfinite(v)) {
-      throw Error(fmt::format("{} {}: expected a positive number of seconds", flag, v));
-    }
-  };
-  if (robots < 1 || robots > 100000) {
-    throw Error(fmt::format("--robots {}: expected 1 to 100000", robots));
-  }
-  positive(tripSeconds, "--trip-time");
-  positive(leaseSeconds, "--lease");
-  positive(retrySeconds, "--retry");
-  positive(republishSeconds, "--republish");
-  positive(maxSeconds, "--max-time");
-  if (!(messageDelay >= 0) || !std::isfinite(messageDelay)) {
-    throw Error(fmt::format("--message-delay {}: expected seconds >= 0", messageDelay));
-  }
-  if (!(messageLoss >= 0 && messageLoss < 1)) {
-    throw Error(fmt::format("--message-loss {}: expected a probability in [0, 1)", messageLoss));
-  }
-  if (!(duplication >= 0 && duplication < 1)) {
-    throw Error(fmt::format("--duplication {}: expected a probability in [0, 1)", duplication));
-  }
-  if (!(robotFailureRate >= 0) || !std::isfinite(robotFailureRate)) {
-    throw Error(fmt::format("--robot-failure-rate {}: expected failures per robot-hour >= 0",
-                            robotFailureRate));
-  }
-}
-
 namespace {
 
 // The asynchronous deposit model as a transport model: depositors that visit the structure

@@ -2,6 +2,7 @@
 
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/bus/messages.hpp"
@@ -33,7 +34,33 @@ struct AsyncConfig {
   double maxSeconds = 1e7;          ///< Simulated time limit.
 
   /// Throws Error naming the flag and value when out of range.
-  void validate() const;
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp): flags, checks and summary keys come from it.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("robots", self.robots, "Depositors", checks::between(1, 100000, "1 to 100000"));
+    v.field("trip-time", self.tripSeconds, "Mean seconds between a robot's visits",
+            checks::kPositiveSeconds);
+    v.field("lease", self.leaseSeconds, "Lease of a published site, seconds",
+            checks::kPositiveSeconds);
+    v.field("message-delay", self.messageDelay, "Mean one-way delay, seconds",
+            checks::kSecondsAtLeastZero);
+    v.field("message-loss", self.messageLoss, "Probability a message is lost",
+            checks::kProbability);
+    v.field("duplication", self.duplication, "Probability a delivered message arrives twice",
+            checks::kProbability);
+    v.field("retry", self.retrySeconds, "Seconds between re-sent deposit reports",
+            checks::kPositiveSeconds);
+    v.field("republish", self.republishSeconds,
+            "Seconds between re-sent site sets when nothing is reported", checks::kPositiveSeconds);
+    v.field("robot-failure-rate", self.robotFailureRate,
+            "Failures per robot-hour (a failed robot vanishes with its cube)",
+            checks::kFailureRate);
+    v.field("replace-after", self.replaceAfterSeconds,
+            "Seconds until a failed robot is replaced; negative: never", checks::kAnySeconds);
+    v.field("max-time", self.maxSeconds, "Simulated time limit, seconds", checks::kPositiveSeconds);
+  }
 };
 
 /// Per robot.

@@ -218,25 +218,23 @@ TEST(MotionPlannerTest, TravelTimeUsesFlatUpAndDownSpeeds) {
   EXPECT_DOUBLE_EQ(plan.travelSeconds, 5 + 2 + 2 + 4);
 }
 
-TEST(MotionPlannerTest, RejectsBadConfigNamingTheField) {
+TEST(MotionPlannerTest, RejectsBadConfigNamingTheFlag) {
   MotionPlannerConfig config;
   EXPECT_EQ(errorText(config), "no error");
   config.maxIterations = 0;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.maxIterations 0: expected at least 1");
+  EXPECT_EQ(errorText(config), "--motion-iterations 0: expected at least 1");
   config = {};
   config.range = 0;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.range 0: expected a finite number > 0");
+  EXPECT_EQ(errorText(config), "--motion-range 0: expected a finite number > 0");
   config = {};
   config.flatSpeed = -1;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.flatSpeed -1: expected a finite number > 0");
+  EXPECT_EQ(errorText(config), "--flat-speed -1: expected a finite number > 0");
   config = {};
   config.climbUpSpeed = NAN;
-  EXPECT_EQ(errorText(config),
-            "MotionPlannerConfig.climbUpSpeed nan: expected a finite number > 0");
+  EXPECT_EQ(errorText(config), "--climb-up-speed nan: expected a finite number > 0");
   config = {};
   config.climbDownSpeed = INFINITY;
-  EXPECT_EQ(errorText(config),
-            "MotionPlannerConfig.climbDownSpeed inf: expected a finite number > 0");
+  EXPECT_EQ(errorText(config), "--climb-down-speed inf: expected a finite number > 0");
   EXPECT_THROW(MotionPlanner{config}, Error);
 }
 

@@ -225,7 +225,7 @@ TEST(SwarmTest, RejectsBadConfig) {
   EXPECT_EQ(message(c), "--depots -1: expected at least 1, or 0 for automatic");
   c = {};
   c.margin = -2;
-  EXPECT_EQ(message(c), "--margin -2: expected cells >= 0, or -1 for automatic");
+  EXPECT_EQ(message(c), "--margin -2: expected cells 0 to 1024, or -1 for automatic");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
 }

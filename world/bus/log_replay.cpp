@@ -112,20 +112,15 @@ std::string compareStatuses(const PlannerStatus& logged, const PlannerStatus& mi
   d.compare("changes_refused", logged.changesRefused, mine.changesRefused);
   const ReportCounters& a = logged.reports;
   const ReportCounters& b = mine.reports;
-  d.compare("reports.received", a.received, b.received);
-  d.compare("reports.applied", a.applied, b.applied);
-  d.compare("reports.duplicate", a.duplicate, b.duplicate);
-  d.compare("reports.reordered", a.reordered, b.reordered);
-  d.compare("reports.missing", a.missing, b.missing);
-  d.compare("reports.late", a.late, b.late);
-  d.compare("reports.not_in_target", a.notInTarget, b.notInTarget);
-  d.compare("reports.already_full", a.alreadyFull, b.alreadyFull);
-  d.compare("reports.conflict", a.conflict, b.conflict);
-  d.compare("reports.unsupported", a.unsupported, b.unsupported);
-  d.compare("reports.off_site", a.offSite, b.offSite);
-  d.compare("reports.malformed", a.malformed, b.malformed);
-  d.compare("reports.undecodable", a.undecodable, b.undecodable);
-  d.compare("reports.census_cubes", a.censusCubes, b.censusCubes);
+  std::vector<int64_t> replayed;
+  ReportCounters::forEachCounter(b, [&](std::string_view, const int64_t& value, std::string_view) {
+    replayed.push_back(value);
+  });
+  std::size_t i = 0;
+  ReportCounters::forEachCounter(
+      a, [&](std::string_view name, const int64_t& value, std::string_view) {
+        d.compare(fmt::format("reports.{}", name), value, replayed[i++]);
+      });
   return d.join();
 }
 

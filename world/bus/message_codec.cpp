@@ -62,6 +62,16 @@ std::string_view lcmTypeName() {
   return name;
 }
 
+// The member of report_counters_t that carries ReportCounters' counter `name`. The two lists
+// (ReportCounters::forEachCounter and the .lcm file) are tested to hold the same names.
+int64_t wire::report_counters_t::*wireCounter(std::string_view name) {
+  for (const auto& [wireName, member] : wire::WireCounters<wire::report_counters_t>::kMembers) {
+    if (wireName == name) return member;
+  }
+  SWARMBUILD_DEMAND(false, fmt::format("report counter {} is not in report_counters_t", name));
+  return nullptr;
+}
+
 template <class T>
 std::vector<uint8_t> encodeLcm(const T& m) {
   const int size = m.getEncodedSize();
@@ -209,20 +219,10 @@ std::vector<uint8_t> encode(const PlannerStatus& m) {
   w.changes_accepted = m.changesAccepted;
   w.changes_refused = m.changesRefused;
   const ReportCounters& r = m.reports;
-  w.reports.received = r.received;
-  w.reports.applied = r.applied;
-  w.reports.duplicate = r.duplicate;
-  w.reports.reordered = r.reordered;
-  w.reports.missing = r.missing;
-  w.reports.late = r.late;
-  w.reports.not_in_target = r.notInTarget;
-  w.reports.already_full = r.alreadyFull;
-  w.reports.conflict = r.conflict;
-  w.reports.unsupported = r.unsupported;
-  w.reports.off_site = r.offSite;
-  w.reports.malformed = r.malformed;
-  w.reports.undecodable = r.undecodable;
-  w.reports.census_cubes = r.censusCubes;
+  ReportCounters::forEachCounter(
+      r, [&](std::string_view name, const int64_t& value, std::string_view) {
+        w.reports.*wireCounter(name) = value;
+      });
   w.node = m.node;
   w.target = m.target;
   w.heuristic = std::string(toString(m.planner.heuristic));
@@ -388,20 +388,9 @@ PlannerStatus decodeStatus(std::string_view channel, std::span<const uint8_t> by
   m.changesAccepted = w.changes_accepted;
   m.changesRefused = w.changes_refused;
   ReportCounters& r = m.reports;
-  r.received = w.reports.received;
-  r.applied = w.reports.applied;
-  r.duplicate = w.reports.duplicate;
-  r.reordered = w.reports.reordered;
-  r.missing = w.reports.missing;
-  r.late = w.reports.late;
-  r.notInTarget = w.reports.not_in_target;
-  r.alreadyFull = w.reports.already_full;
-  r.conflict = w.reports.conflict;
-  r.unsupported = w.reports.unsupported;
-  r.offSite = w.reports.off_site;
-  r.malformed = w.reports.malformed;
-  r.undecodable = w.reports.undecodable;
-  r.censusCubes = w.reports.census_cubes;
+  ReportCounters::forEachCounter(r, [&](std::string_view name, int64_t& value, std::string_view) {
+    value = w.reports.*wireCounter(name);
+  });
   m.node = w.node;
   m.target = w.target;
   m.detail = w.detail;

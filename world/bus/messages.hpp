@@ -110,6 +110,28 @@ struct ReportCounters {
   int64_t censusCubes = 0;
 
   friend bool operator==(const ReportCounters&, const ReportCounters&) = default;
+
+  /// The field list: f(name, counter, words) for each counter, in the order of
+  /// lcmtypes/report_counters_t.lcm. `name` is its field there and its key in summary.json;
+  /// `words` what the one-line summary calls it. The codec, the replay's comparison, the JSON
+  /// and the line all come from it.
+  template <class Self, class F>
+  static void forEachCounter(Self& self, F&& f) {
+    f("received", self.received, "received");
+    f("applied", self.applied, "applied");
+    f("duplicate", self.duplicate, "duplicate");
+    f("reordered", self.reordered, "reordered");
+    f("missing", self.missing, "missing");
+    f("late", self.late, "late");
+    f("not_in_target", self.notInTarget, "not in target");
+    f("already_full", self.alreadyFull, "already full");
+    f("conflict", self.conflict, "conflicts");
+    f("unsupported", self.unsupported, "unsupported");
+    f("off_site", self.offSite, "off-site");
+    f("malformed", self.malformed, "malformed");
+    f("undecodable", self.undecodable, "undecodable");
+    f("census_cubes", self.censusCubes, "cubes from censuses");
+  }
 };
 
 /// The planner's state, configuration and counters.
