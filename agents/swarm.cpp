@@ -294,6 +294,8 @@ class Swarm final : public TransportModel {
   ControllerConfig controllerConfig() const {
     ControllerConfig c;
     c.tripPatienceSeconds = config_.tripPatienceSeconds;
+    c.avoidSeconds = config_.avoidSeconds;
+    c.sitesPerDecision = config_.sitesPerDecision;
     return c;
   }
 

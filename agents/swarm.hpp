@@ -54,6 +54,8 @@ struct SwarmConfig {
   double maxSeconds = 1e7;             ///< Simulated time limit.
   int headroom = 2;                    ///< Cells above the target's top in the work area.
   std::string controller = "nearest";  ///< Robot behaviour: a name of controllerNames().
+  double avoidSeconds = 20;            ///< How long a robot passes over a site it gave up on.
+  int sitesPerDecision = 3;            ///< Sites a robot tries (routes) per decision, at most.
   MotionPlannerConfig motion;
 
   /// The margin and depot count in force for `robots` (resolving the automatic values).
@@ -126,6 +128,11 @@ struct SwarmConfig {
              "known longest and still believes open)",
              FieldChoice<std::string>{parseControllerName,
                                       [](const std::string& name) { return name; }});
+    v.field("avoid-time", self.avoidSeconds, "Seconds a robot passes over a site it gave up on",
+            checks::kSecondsAtLeastZero);
+    v.field("sites-per-decision", self.sitesPerDecision,
+            "Sites a robot tries to route to per decision, at most",
+            checks::between(1, 1000, "1 to 1000"));
     MotionPlannerConfig::visitFields(self.motion, v);
   }
 };

@@ -15,7 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   # scripts (study tables and plots)
   python3
-  python3-matplotlib
+  python3-matplotlib python3-scipy
 )
 
 missing=()

@@ -17,6 +17,7 @@ endfunction()
 swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
 swarmbuild_test(random_test planner/random_test.cpp unit swarmbuild::planner Boost::headers)
 swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
+swarmbuild_test(config_fields_test planner/config_fields_test.cpp unit swarmbuild::planner)
 swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
@@ -34,7 +35,7 @@ find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
 # Every flag the README and docs/ name is accepted by its command.
-swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario)
+swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents)
 add_dependencies(docs_flags_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)

@@ -1,7 +1,9 @@
 // Every flag the README and docs/ name exists: a flag on a line that runs `swarmbuild CMD` is
 // accepted by CMD (as its --help lists it); any other flag is accepted by some command, or
 // belongs to one of the project's scripts or to a named outside tool.
+#include "agents/swarm.hpp"
 #include "tests/support/program.hpp"
+#include "world/async_assembly.hpp"
 
 #include <gtest/gtest.h>
 
@@ -103,6 +105,21 @@ TEST_F(DocsFlagsTest, EveryFlagTheDocsNameIsAccepted) {
   // The test reads something: the README alone names dozens of flags.
   EXPECT_GT(perCommand, 40);
   EXPECT_GT(checked, 20);
+}
+
+TEST_F(DocsFlagsTest, EveryFieldOfEveryConfigIsAFlagOfItsCommand) {
+  using swarmbuild::fieldNames;
+  const auto expectFlags = [&](const std::string& cmd, const std::vector<std::string>& names) {
+    for (const std::string& name : names) {
+      EXPECT_TRUE(accepted_.at(cmd).count("--" + name)) << cmd << " lacks --" << name;
+    }
+  };
+  expectFlags("swarm", fieldNames<swarmbuild::SwarmConfig>());
+  expectFlags("async", fieldNames<swarmbuild::AsyncConfig>());
+  for (const char* cmd : {"assemble", "async", "swarm", "plan", "planner"}) {
+    expectFlags(cmd, fieldNames<swarmbuild::PlannerConfig>());
+  }
+  EXPECT_GE(fieldNames<swarmbuild::SwarmConfig>().size(), 32u);
 }
 
 TEST_F(DocsFlagsTest, TheCheckCanFail) {

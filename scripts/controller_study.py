@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Controller study: completion time of the swarm's robot controllers, side by side.
+
+Runs `swarmbuild swarm --controller C` for every (controller, robot count, seed), checks each
+run independently (scripts/verify_run.py on placements.csv), and writes OUT/controllers.csv (one
+row per run) and OUT/controllers.md: per setting, the mean completion time with its 95 %
+confidence interval (Student's t over the seeds; scipy.stats) and the difference between the
+controllers on the same seeds (a paired interval). docs/swarm.md's table is this script's
+output with the defaults.
+"""
+import argparse
+import csv
+import json
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+from scipy import stats
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import verify_run  # noqa: E402  (the independent rule check, next to this script)
+
+
+def interval(values):
+    """Mean and half-width of the 95 % t interval (0 for a single value)."""
+    mean = statistics.mean(values)
+    if len(values) < 2:
+        return mean, 0.0
+    half = stats.t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / len(values) ** 0.5
+    return mean, half
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--binary", default="build/bin/swarmbuild")
+    p.add_argument("--shape", default="hand")
+    p.add_argument("--robots", default="30,100")
+    p.add_argument("--controllers", default="nearest,oldest")
+    p.add_argument("--seeds", type=int, default=5, help="seeds 1..SEEDS")
+    p.add_argument("--out", default="out/controller-study")
+    p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
+    a = p.parse_args()
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    robots = [int(x) for x in a.robots.split(",")]
+    controllers = a.controllers.split(",")
+    seeds = range(1, a.seeds + 1)
+
+    rows = []
+    for n in robots:
+        for controller in controllers:
+            for seed in seeds:
+                run_dir = out / "runs" / f"{a.shape}-{controller}-r{n}-s{seed}"
+                cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(n),
+                       "--controller", controller, "--seed", str(seed), "--out", str(run_dir),
+                       "--quiet"] + a.extra.split()
+                proc = subprocess.run(cmd, capture_output=True, text=True)
+                if proc.returncode not in (0, 3):
+                    sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
+                s = json.loads((run_dir / "summary.json").read_text())
+                problems, _, _, _ = verify_run.verify(run_dir)
+                rows.append({
+                    "shape": a.shape, "controller": controller, "robots": n, "seed": seed,
+                    "complete": s["complete"], "stop_reason": s["stop_reason"],
+                    "placed": s["placed"], "total_time": round(s["total_time"], 3),
+                    "dead_states": s["dead_states"], "verify_problems": len(problems),
+                    "motion_plans": s["motion_plans"],
+                })
+                print(f"{controller:8s} robots {n:4d} seed {seed}: {s['stop_reason']}, "
+                      f"{s['placed']} cubes in {s['total_time']:.0f} s", flush=True)
+
+    with open(out / "controllers.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+
+    def times(controller, n):
+        return [r["total_time"] for r in rows
+                if r["controller"] == controller and r["robots"] == n and r["complete"]]
+
+    lines = [f"| robots | controller | runs complete | mean completion time (s), 95 % CI | "
+             f"dead states | verify problems |", "|---:|---|---:|---:|---:|---:|"]
+    for n in robots:
+        for controller in controllers:
+            sel = [r for r in rows if r["controller"] == controller and r["robots"] == n]
+            t = times(controller, n)
+            cell = "n/a"
+            if t:
+                mean, half = interval(t)
+                cell = f"{mean:,.0f} ± {half:,.0f}"
+            lines.append(f"| {n} | {controller} | {len(t)} of {len(sel)} | {cell} | "
+                         f"{sum(r['dead_states'] for r in sel)} | "
+                         f"{sum(r['verify_problems'] for r in sel)} |")
+    if len(controllers) == 2:
+        first, second = controllers
+        lines += ["", f"Paired difference, {second} minus {first}, on the same seeds:", "",
+                  "| robots | mean difference (s), 95 % CI |", "|---:|---:|"]
+        for n in robots:
+            by_seed = {}
+            for r in rows:
+                if r["robots"] == n and r["complete"]:
+                    by_seed.setdefault(r["seed"], {})[r["controller"]] = r["total_time"]
+            diffs = [v[second] - v[first] for v in by_seed.values() if len(v) == 2]
+            if diffs:
+                mean, half = interval(diffs)
+                lines.append(f"| {n} | {mean:+,.0f} ± {half:,.0f} |")
+    table = "\n".join(lines)
+    (out / "controllers.md").write_text(table + "\n")
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
