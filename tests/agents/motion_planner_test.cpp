@@ -3,6 +3,7 @@
 // when the grid search proves there is none; a route in most trials when there is one; the
 // same plan for the same seed, also within one process; travel times; config errors.
 #include "agents/motion_planner.hpp"
+#include "tests/support/validation.hpp"
 
 #include "agents/climbable_space.hpp"
 #include "agents/work_area.hpp"
@@ -20,14 +21,7 @@
 namespace swarmbuild {
 namespace {
 
-std::string errorText(const MotionPlannerConfig& config) {
-  try {
-    config.validate();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string errorText(const MotionPlannerConfig& c) { return support::validationError(c); }
 
 // A random structure, a few robots, a start on the work area's rim and a goal next to the
 // structure.

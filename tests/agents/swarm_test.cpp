@@ -2,6 +2,7 @@
 // simulator's own counters: every deposit replayed by the reference rules, two robots never in
 // one cell (ClimbableSpace aborts on it), the event log replayed by the planner.
 #include "agents/swarm.hpp"
+#include "tests/support/validation.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
@@ -204,14 +205,7 @@ TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
 }
 
 TEST(SwarmTest, RejectsBadConfig) {
-  auto message = [](SwarmConfig c) {
-    try {
-      c.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = [](const auto& c) { return support::validationError(c); };
   SwarmConfig c;
   c.cacheRadius = 1;
   EXPECT_EQ(message(c),

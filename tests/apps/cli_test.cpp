@@ -1,6 +1,7 @@
 // The swarmbuild program as a user meets it: real processes, real files, exit codes and the
 // exact error texts.
 #include "tests/support/program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,29 +17,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using swarmbuild::testing::slurp;
-using Result = swarmbuild::testing::ProgramResult;
+using swarmbuild::support::slurp;
+using Result = swarmbuild::support::ProgramResult;
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  swarmbuild::support::ScratchDir scratch_{"cli"};
+  fs::path dir_ = scratch_.path();
 
-  Result run(const std::string& args) { return swarmbuild::testing::runProgram(args, dir_); }
+  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
 
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {

@@ -18,8 +18,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using swarmbuild::testing::runProgram;
-using swarmbuild::testing::slurp;
+using swarmbuild::support::runProgram;
+using swarmbuild::support::slurp;
 
 const std::vector<std::string> kCommands = {"assemble", "async",  "swarm",  "plan",  "check",
                                             "planner",  "report", "replay", "shapes"};

@@ -15,8 +15,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using swarmbuild::testing::runProgram;
-using swarmbuild::testing::slurp;
+using swarmbuild::support::runProgram;
+using swarmbuild::support::slurp;
 
 std::string sha256(const std::string& bytes) {
   std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};

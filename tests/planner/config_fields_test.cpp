@@ -2,6 +2,7 @@
 // names the flag, and a config's list visits each field once, in order.
 #include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
+#include "tests/support/validation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,14 +27,7 @@ struct ToyConfig {
   }
 };
 
-std::string errorOf(const ToyConfig& c) {
-  try {
-    validateFields(c);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string errorOf(const ToyConfig& c) { return support::validationError(c); }
 
 TEST(FieldCheckTest, AcceptsExactlyWhatItSays) {
   const FieldCheck& positive = checks::kPositiveSeconds;

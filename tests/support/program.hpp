@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-namespace swarmbuild::testing {
+namespace swarmbuild::support {
 
 /// What one run of the program gave.
 struct ProgramResult {
@@ -39,4 +39,4 @@ inline ProgramResult runProgram(const std::string& args, const std::filesystem::
   return r;
 }
 
-}  // namespace swarmbuild::testing
+}  // namespace swarmbuild::support

@@ -2,6 +2,7 @@
 // site safety every run completes (or stops for want of robots) without a dead state, and
 // every deposit is legal when replayed independently; with the paper's choice it goes dead.
 #include "world/async_assembly.hpp"
+#include "tests/support/validation.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
@@ -144,14 +145,7 @@ TEST(AsyncAssemblyTest, SameSeedSameRunAndSameMessages) {
 }
 
 TEST(AsyncAssemblyTest, RejectsBadConfig) {
-  auto message = [](AsyncConfig c) {
-    try {
-      c.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = [](const auto& c) { return support::validationError(c); };
   AsyncConfig c;
   c.robots = 0;
   EXPECT_EQ(message(c), "--robots 0: expected 1 to 100000");

@@ -1,6 +1,7 @@
 // Event logs: the standard LCM format (LCM's own reader reads ours), simulated timestamps,
 // byte-identical for identical events, and damaged logs give one clear error.
 #include "world/bus/event_log.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include "maps/error.hpp"
 #include "world/bus/message_codec.hpp"
@@ -20,14 +21,8 @@ namespace fs = std::filesystem;
 
 class EventLogTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_log_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  swarmbuild::support::ScratchDir scratch_{"log"};
+  fs::path dir_ = scratch_.path();
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
@@ -58,8 +53,6 @@ class EventLogTest : public ::testing::Test {
     }
     return "(no error)";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(EventLogTest, RoundTripsWithSimulatedTimestamps) {

@@ -2,6 +2,7 @@
 // status; changes and censuses; a restart from the log (or a census) resumes exactly; and a
 // node with one reporter in lock step makes the same run as OnlineAssembly.
 #include "world/bus/planner_node.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
@@ -118,16 +119,9 @@ class Harness {
 
 class PlannerNodeTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_node_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  swarmbuild::support::ScratchDir scratch_{"node"};
+  fs::path dir_ = scratch_.path();
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(PlannerNodeTest, StartsByAnnouncingItselfAndPublishingEpochZero) {

@@ -4,6 +4,7 @@
 // field by field, and every damaged byte is refused or decodes; the generator refuses what it
 // does not understand with one line naming the file and line.
 #include "world/bus/wire_shape.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include "maps/error.hpp"
 #include "tests/support/program.hpp"
@@ -260,36 +261,28 @@ TEST(WireShapeTest, EveryDamagedByteIsRefusedOrDecodes) {
 
 class WireShapeGeneratorTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_wire_shape_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  swarmbuild::support::ScratchDir scratch_{"wire_shape"};
+  fs::path dir_ = scratch_.path();
 
   // Runs the generator on one file holding `text`; its exit status and stderr.
-  testing::ProgramResult generate(const std::string& text) const {
+  support::ProgramResult generate(const std::string& text) const {
     std::ofstream(lcm()) << text;
     const fs::path out = dir_ / "out.hpp", err = dir_ / "stderr.txt";
     const std::string command = std::string(SWARMBUILD_PYTHON) + " " + SWARMBUILD_SOURCE_DIR +
                                 "/scripts/generate_wire_shapes.py --output " + out.string() + " " +
                                 lcm() + " 2>" + err.string() + " </dev/null";
     const int status = std::system(command.c_str());
-    testing::ProgramResult r;
+    support::ProgramResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = testing::slurp(err);
+    r.err = support::slurp(err);
     r.out = fs::exists(out) ? "wrote a header" : "";
     return r;
   }
   std::string lcm() const { return (dir_ / "bad_t.lcm").string(); }
-
-  fs::path dir_;
 };
 
 TEST_F(WireShapeGeneratorTest, UnderstoodFilesGiveAHeader) {
-  const testing::ProgramResult r =
+  const support::ProgramResult r =
       generate("package p;\nstruct bad_t {\n  int32_t n, m;\n  string s[n];\n}\n");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "wrote a header");
@@ -329,7 +322,7 @@ TEST_F(WireShapeGeneratorTest, AnythingElseIsOneErrorNamingFileAndLine) {
        ":2: error: comment opened with /* is never closed"},
   };
   for (const auto& c : cases) {
-    const testing::ProgramResult r = generate(c.text);
+    const support::ProgramResult r = generate(c.text);
     EXPECT_EQ(r.code, 1) << c.text;
     EXPECT_EQ(r.err, lcm() + c.error + "\n") << c.text;
     EXPECT_EQ(r.out, "") << "no header for\n" << c.text;
