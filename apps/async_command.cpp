@@ -39,26 +39,10 @@ int runAsync(const AsyncOptions& options) {
   writeFile(out / "robots.csv", robots);
 
   const std::size_t placed = run.placements.size();
-  Json summary =
-      runSummaryHead("async", start, placed, run.complete, std::string(toString(run.stopReason)));
-  summary["dead_states"] = run.deadStates;
-  summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
-  summary["dead_witness"] = run.deadWitness;
-  summary["final_state_live"] = run.finalLive;
-  summary["invalid_placements"] = run.invalidPlacements;
-  summary["total_time"] = toSeconds(run.totalTime);
-  summary["time_per_cube"] =
-      placed > 0 ? toSeconds(run.totalTime) / static_cast<double>(placed) : 0.0;
-  summary["wall_seconds"] = wall;
-  summary["plans"] = run.plans;
+  Json summary = transportRunSummary("async", start, run, wall);
   summary["mean_new_sites_per_plan"] = run.meanNewSitesPerPlan;
   summary["mean_published_sites"] = run.meanPublishedSites;
   summary["max_outstanding"] = run.maxOutstanding;
-  summary["plan_time_ms"] = distributionJson(run.planMillis);
-  summary["messages_sent"] = run.messagesSent;
-  summary["messages_lost"] = run.messagesLost;
-  summary["messages_duplicated"] = run.messagesDuplicated;
-  summary["reports"] = countersJson(run.counters);
   addPlannerParameters(summary, o.planner, rates, o.seed);
   summary["async"] = fieldsJson(options.config);
   writeFile(out / "summary.json", summary.dump(2) + "\n");

@@ -91,8 +91,10 @@ double RunStart::finish() {
   return wall;
 }
 
-Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,
-                    bool complete, const std::string& stopReason) {
+Json transportRunSummary(std::string_view command, const RunStart& start, const TransportRun& run,
+                         double wallSeconds) {
+  const std::size_t placed = run.placements.size();
+  const double total = toSeconds(run.totalTime);
   Json summary;
   summary["swarmbuild"] = SWARMBUILD_VERSION;
   summary["command"] = command;
@@ -100,8 +102,23 @@ Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t
   summary["cubes"] = start.state.target().size();
   summary["initially_assembled"] = start.initiallyBuilt;
   summary["placed"] = placed;
-  summary["complete"] = complete;
-  summary["stop_reason"] = stopReason;
+  summary["complete"] = run.complete;
+  summary["stop_reason"] = toString(run.stopReason);
+  summary["total_time"] = total;
+  summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
+  summary["wall_seconds"] = wallSeconds;
+  summary["speedup"] = wallSeconds > 0 ? total / wallSeconds : 0.0;
+  summary["dead_states"] = run.deadStates;
+  summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
+  summary["dead_witness"] = run.deadWitness;
+  summary["final_state_live"] = run.finalLive;
+  summary["invalid_placements"] = run.invalidPlacements;
+  summary["messages_sent"] = run.messagesSent;
+  summary["messages_lost"] = run.messagesLost;
+  summary["messages_duplicated"] = run.messagesDuplicated;
+  summary["plans"] = run.plans;
+  summary["plan_time_ms"] = distributionJson(run.planMillis);
+  summary["reports"] = countersJson(run.counters);
   return summary;
 }
 

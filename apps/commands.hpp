@@ -127,10 +127,11 @@ struct RunStart {
 /// flags or maps, or an output directory or event log that cannot be made.
 RunStart startRun(const PlanningOptions& o, const std::string& outDir, std::string_view command,
                   bool quiet);
-/// The first keys of such a run's summary.json: version, command, shape, cubes, initially
-/// assembled, placed, complete, stop reason.
-Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,
-                    bool complete, const std::string& stopReason);
+/// The keys of such a run's summary.json that every transport model has: version, command,
+/// shape, cubes, initially assembled, placed, complete, stop reason, times, dead states,
+/// messages, plans and the planner node's counters.
+Json transportRunSummary(std::string_view command, const RunStart& start, const TransportRun& run,
+                         double wallSeconds);
 
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);

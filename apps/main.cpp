@@ -19,6 +19,17 @@ using swarmbuild::PlanningOptions;
 
 void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) { swarmbuild::addFlags(cmd, o); }
 
+// A command that runs a transport model: the planning flags, the model's config, --out, --quiet.
+template <class Options>
+CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description, Options& o) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  addPlanningFlags(*cmd, o.planning);
+  swarmbuild::addFlags(*cmd, o.config);
+  cmd->add_option("--out", o.out, "Output directory")->capture_default_str();
+  cmd->add_flag("--quiet,-q", o.quiet, "No progress bar");
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,24 +51,17 @@ int main(int argc, char** argv) {
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
 
   swarmbuild::AsyncOptions async;
-  CLI::App* asyncCmd = app.add_subcommand(
-      "async",
+  CLI::App* asyncCmd = addRunCommand(
+      app, "async",
       "Many uncoordinated depositors on lossy, delayed links: the asynchronous protocol of "
-      "joint site safety (no motion)");
-  addPlanningFlags(*asyncCmd, async.planning);
-  swarmbuild::addFlags(*asyncCmd, async.config);
-  asyncCmd->add_option("--out", async.out, "Output directory")->capture_default_str();
-  asyncCmd->add_flag("--quiet,-q", async.quiet, "No progress bar");
-
+      "joint site safety (no motion)",
+      async);
   swarmbuild::SwarmOptions swarm;
-  CLI::App* swarmCmd = app.add_subcommand(
-      "swarm",
+  CLI::App* swarmCmd = addRunCommand(
+      app, "swarm",
       "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
-      "structure's caches and deposit them; reports and site sets go over LCM");
-  addPlanningFlags(*swarmCmd, swarm.planning);
-  swarmbuild::addFlags(*swarmCmd, swarm.config);
-  swarmCmd->add_option("--out", swarm.out, "Output directory")->capture_default_str();
-  swarmCmd->add_flag("--quiet,-q", swarm.quiet, "No progress bar");
+      "structure's caches and deposit them; reports and site sets go over LCM",
+      swarm);
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(

@@ -56,26 +56,12 @@ int runSwarmCommand(const SwarmOptions& options) {
 
   const std::size_t placed = run.placements.size();
   const double total = toSeconds(run.totalTime);
-  Json summary =
-      runSummaryHead("swarm", start, placed, run.complete, std::string(toString(run.stopReason)));
-  summary["total_time"] = total;
-  summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
-  summary["wall_seconds"] = wall;
-  summary["speedup"] = wall > 0 ? total / wall : 0.0;
+  Json summary = transportRunSummary("swarm", start, run, wall);
   summary["robots"] = run.robots.size();
   summary["robots_failed"] =
       std::count_if(run.robots.begin(), run.robots.end(),
                     [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
   summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
-  summary["dead_states"] = run.deadStates;
-  summary["dead_witness"] = run.deadWitness;
-  summary["final_state_live"] = run.finalLive;
-  summary["invalid_placements"] = run.invalidPlacements;
-  summary["messages_sent"] = run.messagesSent;
-  summary["messages_lost"] = run.messagesLost;
-  summary["plans"] = run.plans;
-  summary["plan_time_ms"] = distributionJson(run.planMillis);
-  summary["reports"] = countersJson(run.counters);
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;
