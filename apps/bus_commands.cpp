@@ -54,6 +54,17 @@ void validateSeconds(const char* flag, double value, bool zeroAllowed) {
   }
 }
 
+// A lease in seconds that fromSeconds turns into a positive number of microseconds, or 0.
+void validateLease(double lease) {
+  constexpr double kLongest = 1e12;  // seconds; far from the microsecond clock's overflow
+  if (!(lease == 0 || (lease >= 1e-6 && lease <= kLongest))) {
+    throw Error(fmt::format(
+        "--lease {}: expected a number of seconds, 0 (the sequential protocol) or from 1e-06 to "
+        "{:g}",
+        lease, kLongest));
+  }
+}
+
 void validateQueue(int queue) {
   if (queue < 1) throw Error(fmt::format("--queue {}: expected at least 1 message", queue));
 }
@@ -97,6 +108,7 @@ void writePlannerOutputs(const std::filesystem::path& out, RunDescription descri
   if (description.command == "planner") description.outputs.push_back("events.lcm");
   Json summary = summaryJson(description, run);
   summary["node"] = node.name();
+  summary["lease"] = toSeconds(node.lease());
   summary["epochs"] = node.nextEpoch();
   summary["reports"] = countersJson(node.counters());
   summary["conflicts"] = Json::array();
@@ -134,6 +146,7 @@ int runPlanner(const PlannerOptions& options) {
   const PlanningOptions& o = options.planning;
   validateSeconds("--max-idle", options.maxIdle, true);
   validateSeconds("--republish", options.republish, false);
+  validateLease(options.lease);
   validateQueue(options.queue);
 
   // The node: fresh, or rebuilt from the log of an earlier one.
@@ -168,6 +181,7 @@ int runPlanner(const PlannerOptions& options) {
     initiallyBuilt = state.assembled().size();
     node = std::make_unique<PlannerNode>(options.name, std::move(state),
                                          SamplingPlanner(o.planner, startRates), o.seed);
+    node->setLease(fromSeconds(options.lease));
   }
   std::optional<ShapeMap> census;
   if (!options.census.empty()) census = loadShape(options.census);
@@ -182,11 +196,13 @@ int runPlanner(const PlannerOptions& options) {
   PlannerService service(*node, bus, &log);
   if (!options.quiet) {
     fmt::print(
-        "swarmbuild planner: {} on {}: {} ({} cubes, {} built), S={} N={} {}, seed {}{}\n",
+        "swarmbuild planner: {} on {}: {} ({} cubes, {} built), S={} N={} {}, seed {}, {}{}\n",
         node->name(), options.lcmUrl.empty() ? "LCM's default URL" : options.lcmUrl,
         node->state().target().source(), node->state().target().size(),
         node->state().assembled().size(), node->planner().config().samples,
         node->planner().config().sites, toString(node->planner().config().heuristic), node->seed(),
+        node->lease() == 0 ? std::string("sequential protocol (no lease)")
+                           : fmt::format("lease {:g} s", toSeconds(node->lease())),
         options.resume.empty()
             ? ""
             : fmt::format("; resumed from {} at epoch {}", options.resume, node->nextEpoch()));
@@ -262,12 +278,17 @@ int runReport(const ReportOptions& options) {
   validateQueue(options.queue);
   const AttachmentRates rates = AttachmentRates::parse(options.rates);
   if (options.name.empty()) throw Error("--name \"\": expected a reporter name");
+  constexpr int kLongestLag = 1000000;
+  if (options.lag < 0 || options.lag > kLongestLag) {
+    throw Error(fmt::format("--lag {}: expected 0 to {} site sets", options.lag, kLongestLag));
+  }
   MessageBus bus(options.lcmUrl, options.queue);
-  ReporterService service(GillespieReporter(options.name, rates, options.seed), bus);
+  ReporterService service(GillespieReporter(options.name, rates, options.seed), bus, options.lag);
   if (!options.quiet) {
-    fmt::print("swarmbuild report: {} on {}, rates {}, seed {}: answering site sets\n",
+    fmt::print("swarmbuild report: {} on {}, rates {}, seed {}: answering site sets{}\n",
                options.name, options.lcmUrl.empty() ? "LCM's default URL" : options.lcmUrl,
-               rates.name, options.seed);
+               rates.name, options.seed,
+               options.lag == 0 ? "" : fmt::format(" from a cache {} behind", options.lag));
     std::fflush(stdout);
   }
   installStopHandlers();
@@ -290,11 +311,15 @@ int runReport(const ReportOptions& options) {
     }
   }
   if (!options.quiet) {
-    fmt::print("swarmbuild report: {}: {} placements reported, {} sent again; {}\n", options.name,
-               service.reports(), service.resent(),
-               service.finished()
-                   ? fmt::format("the planner said {}", toString(*service.finalStatus()))
-                   : stopReason);
+    fmt::print(
+        "swarmbuild report: {}: {} placements reported{}, {} sent again; {}\n", options.name,
+        service.reports(),
+        options.lag == 0
+            ? ""
+            : fmt::format(" ({} on a site set older than the newest)", service.staleReports()),
+        service.resent(),
+        service.finished() ? fmt::format("the planner said {}", toString(*service.finalStatus()))
+                           : stopReason);
   }
   if (service.undecodable() > 0) {
     std::fprintf(stderr, "swarmbuild: report: %lld site sets could not be decoded\n",

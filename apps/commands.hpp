@@ -64,6 +64,9 @@ struct PlannerOptions {
   double maxIdle = 0;          ///< Exit after this many wall seconds without a message; 0: never.
   double republish = 1;        ///< Send the latest site set again after this many idle seconds.
   int queue = 100000;          ///< Messages each subscription holds.
+  /// Lease of a published site, seconds: 0 is the paper's sequential protocol; positive, the
+  /// asynchronous one of DESIGN.md section 3 (PlannerNode::setLease).
+  double lease = 0;
   bool quiet = false;
 };
 
@@ -75,6 +78,8 @@ struct ReportOptions {
   uint64_t seed = 1;
   double maxIdle = 0;
   int queue = 100000;
+  /// Site sets its cache lags behind the newest (ReporterService); 0: answers the newest.
+  int lag = 0;
   bool quiet = false;
 };
 

@@ -216,6 +216,15 @@ int main(int argc, char** argv) {
     resumeOpt->excludes(plannerCmd->get_option(flag));
   }
   resumeOpt->excludes(censusOpt);
+  CLI::Option* leaseOpt =
+      plannerCmd
+          ->add_option("--lease", planner.lease,
+                       "Lease of a published site, seconds. 0: the paper's sequential protocol "
+                       "(each site set replaces the last); positive: sites stay outstanding until "
+                       "reported built, and new sites are safe together with them (DESIGN.md "
+                       "section 3)")
+          ->capture_default_str();
+  resumeOpt->excludes(leaseOpt);
   plannerCmd->add_option("--lcm-url", planner.lcmUrl,
                          "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size="
                          "4194304 between processes (\"\": LCM's default)");
@@ -257,6 +266,11 @@ int main(int argc, char** argv) {
                    "Exit after this many wall-clock seconds without a message (0: never)")
       ->capture_default_str();
   reportCmd->add_option("--queue", report.queue, "Messages held per subscription")
+      ->capture_default_str();
+  reportCmd
+      ->add_option("--lag", report.lag,
+                   "Site sets its cache lags behind: on each newer set it acts on the one this "
+                   "many sets older (a robot reading a lagging cache); 0: the newest")
       ->capture_default_str();
   reportCmd->add_flag("--quiet,-q", report.quiet, "Print nothing but errors");
 

@@ -101,8 +101,8 @@ TEST_F(CliTest, ReplayCheckReproducesAnAssembleRun) {
     liveSummary.erase(key);
     replaySummary.erase(key);
   }
-  for (const char* key : {"node", "epochs", "reports", "conflicts", "held", "off_target", "log",
-                          "events", "until", "check"}) {
+  for (const char* key : {"node", "lease", "epochs", "reports", "conflicts", "held", "off_target",
+                          "log", "events", "until", "check"}) {
     EXPECT_TRUE(replaySummary.contains(key)) << key;
     replaySummary.erase(key);
   }
@@ -147,7 +147,7 @@ TEST_F(CliTest, APlannerNodeRunsStopsAndResumes) {
   const std::string p = (dir_ / "p").string(), q = (dir_ / "q").string();
   const fs::path built = write("built.xyz", "0 0 0\n1 0 0\n9 9 0\n");
   const Result first = run("planner --shape wall --census " + built.string() +
-                           " --lcm-url memq:// --max-idle 0.2 --out " + p);
+                           " --lease 30 --lcm-url memq:// --max-idle 0.2 --out " + p);
   ASSERT_EQ(first.code, 0) << first.err;
   EXPECT_NE(first.out.find("no message for 0.2 s (--max-idle)"), std::string::npos) << first.out;
   EXPECT_NE(first.out.find("2 cubes from censuses"), std::string::npos) << first.out;
@@ -156,12 +156,17 @@ TEST_F(CliTest, APlannerNodeRunsStopsAndResumes) {
   EXPECT_EQ(summary["reports"]["not_in_target"], 1);
   EXPECT_EQ(summary["off_target"], nlohmann::json::parse("[[9,9,0]]"));
   EXPECT_EQ(summary["epochs"], 1);
-  // Resumed from its own log, in the same directory: it goes on where it stopped.
+  EXPECT_EQ(summary["lease"], 30.0);
+  EXPECT_NE(first.out.find("seed 1, lease 30 s"), std::string::npos) << first.out;
+  // Resumed from its own log, in the same directory: it goes on where it stopped, with the
+  // lease its start status carries.
   const Result second =
       run("planner --resume " + p + "/events.lcm --lcm-url memq:// --max-idle 0.2 --out " + p);
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.out.find("resumed from " + p + "/events.lcm at epoch 1"), std::string::npos)
       << second.out;
+  EXPECT_NE(second.out.find("lease 30 s"), std::string::npos) << second.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(fs::path(p) / "summary.json"))["lease"], 30.0);
   EXPECT_NE(second.out.find("2 cubes from censuses"), std::string::npos) << second.out;
   const Result check = run("replay --check " + p + "/events.lcm");
   EXPECT_EQ(check.code, 0) << check.err;
@@ -196,10 +201,17 @@ TEST_F(CliTest, BadLogsAndBusFlagsGiveOneClearErrorAndExitCode2) {
       {"planner --max-idle -1 --lcm-url memq://", "--max-idle -1: expected a number of seconds"},
       {"planner --republish 0 --lcm-url memq://", "--republish 0: expected a number of seconds"},
       {"planner --resume " + a + "/events.lcm --shape hand", "excludes"},
+      {"planner --resume " + a + "/events.lcm --lease 30", "--resume excludes --lease"},
+      {"planner --lease -1 --lcm-url memq://",
+       "--lease -1: expected a number of seconds, 0 (the sequential protocol) or from 1e-06"},
+      {"planner --lease inf --lcm-url memq://", "--lease inf: expected a number of seconds"},
+      {"planner --lease nan --lcm-url memq://", "--lease nan: expected a number of seconds"},
+      {"planner --lease 1e-9 --lcm-url memq://", "--lease 1e-09: expected a number of seconds"},
       {"planner --resume " + text.string() + " --lcm-url memq://", "notalog.lcm: byte 0"},
       {"planner --census nosuchmap --lcm-url memq://", "nosuchmap: no such file"},
       {"report --rates 1,2 --lcm-url memq://", "--rates \"1,2\""},
       {"report --queue 0 --lcm-url memq://", "--queue 0: expected at least 1 message"},
+      {"report --lag -1 --lcm-url memq://", "--lag -1: expected 0 to 1000000 site sets"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);

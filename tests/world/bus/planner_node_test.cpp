@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -537,6 +538,72 @@ TEST(GillespieReporterTest, DrawsExactlyAsGillespieArrivals) {
     EXPECT_EQ(r->siteEpoch, epoch);
   }
   EXPECT_FALSE(dut.respond(sites));  // already answered
+}
+
+// A reporter whose cache lags 2 site sets behind: on each newer set it acts on the one 2 sets
+// older (the oldest it holds at first), on the next newer one when it has reported every site of
+// that, and on the newest once the planner republishes it and has acknowledged its last report.
+TEST(ReporterServiceTest, ALaggingReporterActsOnTheSiteSetItsCacheHolds) {
+  MessageBus bus("memq://");
+  std::vector<PlacementReport> reports;
+  bus.subscribe(channels::kPlacement, [&reports](const Delivery& d) {
+    reports.push_back(std::get<PlacementReport>(*d.message));
+  });
+  ReporterService dut(GillespieReporter("r", AttachmentRates::experimental(), 5), bus, 2);
+  // Set e promotes cells (e, 0, 0), (e, 1, 0), ...: one site in set 0, three in the others.
+  const auto siteSet = [](int64_t epoch, PlanStatus status = PlanStatus::kOk) {
+    SiteSet s;
+    s.epoch = epoch;
+    s.utime = fromSeconds(10.0 * static_cast<double>(epoch));
+    s.status = status;
+    for (int j = 0; j < (epoch == 0 ? 1 : 3) && status == PlanStatus::kOk; ++j) {
+      Candidate c;
+      c.cell = {static_cast<int>(epoch), j, 0};
+      c.configuration = 1;
+      c.count = 1;
+      s.sites.push_back(c);
+    }
+    return s;
+  };
+  const auto deliver = [&](const Message& m) {
+    bus.publish(m);
+    bus.drain();
+    dut.update();
+    bus.drain();
+  };
+  for (int64_t epoch = 0; epoch <= 5; ++epoch) deliver(siteSet(epoch));
+  // Set 0 has one site: once it is reported, set 1 is the oldest with one left (sets 1 to 3),
+  // then the cache reaches sets 2 and 3 (epochs 4 - 2 and 5 - 2).
+  ASSERT_EQ(reports.size(), 6u);
+  const std::vector<int64_t> epochs = {0, 1, 1, 1, 2, 3};
+  std::set<Cell> cells;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(reports[i].siteEpoch, epochs[i]);
+    EXPECT_EQ(reports[i].cell.x, epochs[i]);  // a site of the set it names
+    EXPECT_EQ(reports[i].seq, static_cast<int64_t>(i) + 1);
+    EXPECT_GE(reports[i].utime, fromSeconds(10.0 * static_cast<double>(i)));  // acts now
+    EXPECT_TRUE(cells.insert(reports[i].cell).second) << "a cell it reported already";
+  }
+  EXPECT_EQ(dut.staleReports(), 4);  // all but the first two acted on an older set
+  EXPECT_EQ(dut.reports(), 6);
+
+  // Set 5 again, the last report not acknowledged: the same report again.
+  deliver(siteSet(5));
+  ASSERT_EQ(reports.size(), 7u);
+  EXPECT_EQ(reports.back(), reports[5]);
+  EXPECT_EQ(dut.resent(), 1);
+  // Acknowledged, then set 5 again: the planner is quiet, the cache has caught up.
+  deliver(PlacementAck{0, "r", 6, reports[5].cell, ReportOutcome::kAlreadyFull});
+  deliver(siteSet(5));
+  ASSERT_EQ(reports.size(), 8u);
+  EXPECT_EQ(reports.back().siteEpoch, 5);
+  EXPECT_EQ(reports.back().seq, 7);
+  EXPECT_FALSE(dut.finished());
+  deliver(siteSet(6, PlanStatus::kStuck));
+  EXPECT_TRUE(dut.finished());
+  EXPECT_EQ(dut.finalStatus(), PlanStatus::kStuck);
+  EXPECT_EQ(reports.size(), 8u);
 }
 
 }  // namespace
