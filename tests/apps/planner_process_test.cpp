@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -151,6 +152,87 @@ class PlannerProcessTest : public ::testing::Test {
     return shell(std::string(SWARMBUILD_BINARY) + " " + args, output);
   }
 
+  /// What a planner and its lagging reporters did (runLagging).
+  struct LaggingRun {
+    int planner = -1;  ///< The planner's exit code.
+    std::string plannerOutput;
+    nlohmann::json summary;
+    fs::path log;                ///< The planner's events.lcm.
+    std::vector<int> reporters;  ///< Their exit codes.
+    std::vector<std::string> reporterOutputs;
+    std::vector<int> staleReports;  ///< Each reporter's reports on a set older than the newest.
+    std::string name;
+
+    /// One line for the test's output: what the run did.
+    std::string describe() const {
+      std::ostringstream line;
+      line << name << ": exit " << planner;
+      if (summary.is_null()) return line.str() + ", no summary.json";
+      line << ", " << (summary["dead_state"] == true ? "DEAD" : "not dead") << ", "
+           << summary["placed"] << " placed, " << summary["epochs"] << " epochs, "
+           << summary["reports"]["already_full"] << " already full, "
+           << summary["reports"]["conflict"] << " conflicts, " << summary["reports"]["unsupported"]
+           << " held; reports on stale site sets:";
+      for (int n : staleReports) line << " " << n;
+      return line.str();
+    }
+  };
+
+  /// A planner on `shape` with `--lease lease` and `--seed seed`, and `lags.size()` reporters
+  /// r1, r2, ... (seeds 1, 2, ...) whose caches lag lags[i] site sets behind (`report --lag`),
+  /// all started before the planner and listening when it publishes its first site set.
+  LaggingRun runLagging(const std::string& name, const std::string& shape, const std::string& lease,
+                        int seed, const std::vector<int>& lags) {
+    const fs::path out = dir_ / name;
+    fs::create_directories(out);
+    std::vector<std::string> names;
+    std::vector<std::unique_ptr<Child>> reporters;
+    for (std::size_t i = 0; i < lags.size(); ++i) {
+      const std::string id = std::to_string(i + 1);  // its name and its seed
+      names.push_back(std::string("r").append(id));
+      reporters.push_back(std::make_unique<Child>(
+          namespace_->argv({SWARMBUILD_BINARY, "report", "--lcm-url", kUrl, "--name", names[i],
+                            "--seed", id, "--lag", std::to_string(lags[i]), "--max-idle", "20"}),
+          out / (names[i] + ".txt")));
+    }
+    // A reporter prints its first line once it has subscribed.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    for (const std::string& reporter : names) {
+      while (slurp(out / (reporter + ".txt")).find("answering site sets") == std::string::npos &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    LaggingRun run;
+    run.name = name;
+    {
+      Child node(namespace_->argv({SWARMBUILD_BINARY, "planner", "--shape", shape, "--seed",
+                                   std::to_string(seed), "--lease", lease, "--lcm-url", kUrl,
+                                   "--until-complete", "--max-idle", "20", "--republish", "0.2",
+                                   "--out", (out / "planner").string()}),
+                 out / "planner.txt");
+      run.planner = node.started() ? node.wait() : -1;
+    }
+    run.plannerOutput = slurp(out / "planner.txt");
+    run.log = out / "planner" / "events.lcm";
+    if (fs::exists(out / "planner" / "summary.json")) {
+      run.summary = nlohmann::json::parse(slurp(out / "planner" / "summary.json"));
+    }
+    for (std::size_t i = 0; i < lags.size(); ++i) {
+      run.reporters.push_back(reporters[i]->wait());
+      run.reporterOutputs.push_back(slurp(out / (names[i] + ".txt")));
+      // "... N placements reported (M on a site set older than the newest), ..."
+      const std::string& text = run.reporterOutputs.back();
+      const std::size_t at = text.find(" on a site set older than the newest");
+      const std::size_t open = text.rfind('(', at);
+      run.staleReports.push_back(at == std::string::npos || open == std::string::npos
+                                     ? -1
+                                     : std::stoi(text.substr(open + 1, at - open - 1)));
+    }
+    std::printf("[ INFO     ] %s\n", run.describe().c_str());
+    return run;
+  }
+
   fs::path dir_;
   std::unique_ptr<NetworkNamespace> namespace_;
 };
@@ -252,6 +334,76 @@ TEST_F(PlannerProcessTest, LcmLogplayerReplaysALogOntoABusWhereAPlannerListens) 
   EXPECT_EQ(summary["complete"], true);
   EXPECT_EQ(summary["reports"]["received"], 32);
   EXPECT_EQ(summary["reports"]["conflict"], 0);
+}
+
+// DESIGN.md section 3 across processes: four reporters whose caches lag three site sets behind
+// (`report --lag 3`) act on site sets older than the newest, as robots reading lagging caches
+// do. With a lease, every site ever published stays outstanding until it is reported built and
+// new sites are safe together with all of them (joint site safety, the default), so no order of
+// the stale deposits can reach a dead state. Without one (the sequential protocol), a site of an
+// old set is no longer protected and the same reporters drive the structure into a dead state.
+//
+// The vault, not the wall: on the one-thick wall a dead state needs two reporters to start the
+// same row at two places (rows only grow at their ends, and the planner never promotes a cell
+// above an empty one), which these reporters rarely do (about one run in ten). The vault's walls,
+// roof and inner post have many rows and the hollow rule besides. Which site sets the planner
+// publishes depends on how it batches the reports, that is on how the processes are scheduled,
+// so a run does not repeat exactly: without a lease, 38 of 40 runs of this configuration reached
+// a dead state (seeds 1 to 5, each 8 times, on the project's 2-core machine), so the second half
+// tries up to 5 seeds and asks for one. With a lease none may ever be dead: two seeds.
+TEST_F(PlannerProcessTest, LaggingReportersReachNoDeadStateUnderALeaseAndDoWithout) {
+  const std::vector<int> lags = {3, 3, 3, 3};
+  for (int seed : {1, 2}) {
+    SCOPED_TRACE("--lease 30, seed " + std::to_string(seed));
+    const LaggingRun run = runLagging("lease_" + std::to_string(seed), "vault", "30", seed, lags);
+    ASSERT_EQ(run.planner, 0) << run.plannerOutput;
+    ASSERT_TRUE(run.summary.is_object()) << run.plannerOutput;
+    EXPECT_NE(run.plannerOutput.find("complete: 147 of 147 cubes"), std::string::npos)
+        << run.plannerOutput;
+    EXPECT_EQ(run.summary["complete"], true);
+    EXPECT_EQ(run.summary["dead_state"], false);
+    EXPECT_EQ(run.summary["lease"], 30.0);
+    EXPECT_EQ(run.summary["site_safety"], "joint");
+    // Every outstanding site is insertable with all the others filled: no stale deposit breaks
+    // a rule. Every report named a site set that promoted its cell.
+    EXPECT_EQ(run.summary["reports"]["conflict"], 0);
+    EXPECT_EQ(run.summary["reports"]["off_site"], 0);
+    for (std::size_t i = 0; i < lags.size(); ++i) {
+      EXPECT_EQ(run.reporters[i], 0) << run.reporterOutputs[i];
+      EXPECT_NE(run.reporterOutputs[i].find("the planner said complete"), std::string::npos)
+          << run.reporterOutputs[i];
+      EXPECT_GT(run.staleReports[i], 0) << run.reporterOutputs[i];
+    }
+    // The log's start status carries the lease: a replay re-plans every site set exactly.
+    const fs::path check = dir_ / ("check_" + std::to_string(seed) + ".txt");
+    EXPECT_EQ(runHere("replay --check " + run.log.string(), check.string()), 0) << slurp(check);
+    EXPECT_NE(slurp(check).find("reproduced exactly"), std::string::npos) << slurp(check);
+  }
+
+  bool dead = false;
+  for (int seed = 1; seed <= 5 && !dead; ++seed) {
+    SCOPED_TRACE("--lease 0, seed " + std::to_string(seed));
+    const LaggingRun run =
+        runLagging("sequential_" + std::to_string(seed), "vault", "0", seed, lags);
+    ASSERT_TRUE(run.planner == 0 || run.planner == 3) << run.plannerOutput;
+    ASSERT_TRUE(run.summary.is_object()) << run.plannerOutput;
+    EXPECT_EQ(run.summary["lease"], 0.0);
+    EXPECT_EQ(run.summary["reports"]["off_site"], 0);
+    EXPECT_GT(run.staleReports[0], 0) << run.reporterOutputs[0];
+    if (run.planner != 3) continue;  // completed: this scheduling missed every trap
+    dead = true;
+    EXPECT_NE(run.plannerOutput.find("swarmbuild: planner: dead state: all 40 samples got stuck"),
+              std::string::npos)
+        << run.plannerOutput;
+    EXPECT_EQ(run.summary["dead_state"], true);
+    EXPECT_EQ(run.summary["complete"], false);
+    EXPECT_LT(run.summary["placed"].get<int>(), 147);
+    // The planner's stuck site set told every reporter (exit 3: the planner said stuck).
+    for (std::size_t i = 0; i < lags.size(); ++i) {
+      EXPECT_EQ(run.reporters[i], 3) << run.reporterOutputs[i];
+    }
+  }
+  EXPECT_TRUE(dead) << "no dead state in 5 runs without a lease";
 }
 
 }  // namespace
