@@ -47,28 +47,6 @@ double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-void validateSeconds(const char* flag, double value, bool zeroAllowed) {
-  if (!(value > 0 || (zeroAllowed && value == 0))) {
-    throw Error(fmt::format("{} {}: expected a number of seconds {} 0", flag, value,
-                            zeroAllowed ? ">=" : ">"));
-  }
-}
-
-// A lease in seconds that fromSeconds turns into a positive number of microseconds, or 0.
-void validateLease(double lease) {
-  constexpr double kLongest = 1e12;  // seconds; far from the microsecond clock's overflow
-  if (!(lease == 0 || (lease >= 1e-6 && lease <= kLongest))) {
-    throw Error(fmt::format(
-        "--lease {}: expected a number of seconds, 0 (the sequential protocol) or from 1e-06 to "
-        "{:g}",
-        lease, kLongest));
-  }
-}
-
-void validateQueue(int queue) {
-  if (queue < 1) throw Error(fmt::format("--queue {}: expected at least 1 message", queue));
-}
-
 std::string countersLine(const ReportCounters& c, int32_t held) {
   // "reports: R received, A applied; then every other counter, H held".
   std::string line = "reports:";
@@ -137,10 +115,7 @@ RunDescription describeNode(const std::string& command, const std::string& shape
 
 int runPlanner(const PlannerOptions& options) {
   const PlanningOptions& o = options.planning;
-  validateSeconds("--max-idle", options.maxIdle, true);
-  validateSeconds("--republish", options.republish, false);
-  validateLease(options.lease);
-  validateQueue(options.queue);
+  validateFields(options);
 
   // The node: fresh, or rebuilt from the log of an earlier one.
   std::unique_ptr<PlannerNode> node;
@@ -172,9 +147,9 @@ int runPlanner(const PlannerOptions& options) {
     shape = state.target().source();
     startCensus = o.assembled;
     initiallyBuilt = state.assembled().size();
-    node = std::make_unique<PlannerNode>(options.name, std::move(state),
+    node = std::make_unique<PlannerNode>(options.node.name, std::move(state),
                                          SamplingPlanner(o.planner, startRates), o.seed);
-    node->setLease(fromSeconds(options.lease));
+    node->setLease(fromSeconds(options.node.leaseSeconds));
   }
   std::optional<ShapeMap> census;
   if (!options.census.empty()) census = loadShape(options.census);
@@ -267,14 +242,9 @@ int runPlanner(const PlannerOptions& options) {
 }
 
 int runReport(const ReportOptions& options) {
-  validateSeconds("--max-idle", options.maxIdle, true);
-  validateQueue(options.queue);
+  validateFields(options);
   const AttachmentRates rates = AttachmentRates::parse(options.rates);
   if (options.name.empty()) throw Error("--name \"\": expected a reporter name");
-  constexpr int kLongestLag = 1000000;
-  if (options.lag < 0 || options.lag > kLongestLag) {
-    throw Error(fmt::format("--lag {}: expected 0 to {} site sets", options.lag, kLongestLag));
-  }
   MessageBus bus(options.lcmUrl, options.queue);
   ReporterService service(GillespieReporter(options.name, rates, options.seed), bus, options.lag);
   if (!options.quiet) {

@@ -7,6 +7,7 @@
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
 #include "world/bus/event_log.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -72,17 +73,41 @@ struct PlannerOptions {
   PlanningOptions planning;
   std::string census;  ///< MAP of the cubes present at the start (lenient: physical truth).
   std::string resume;  ///< LOG of an earlier planner to resume exactly where it stopped.
+  PlannerNodeConfig node;
   std::string lcmUrl;  ///< "" is LCM's default (LCM_DEFAULT_URL, else udpm).
   std::string out = "out/planner";
-  std::string name = "planner";
   bool untilComplete = false;  ///< Exit when the target is complete (or dead).
   double maxIdle = 0;          ///< Exit after this many wall seconds without a message; 0: never.
   double republish = 1;        ///< Send the latest site set again after this many idle seconds.
   int queue = 100000;          ///< Messages each subscription holds.
-  /// Lease of a published site, seconds: 0 is the paper's sequential protocol; positive, the
-  /// asynchronous one of DESIGN.md section 3 (PlannerNode::setLease).
-  double lease = 0;
   bool quiet = false;
+
+  /// The field list of the service (the planning flags are PlanningOptions').
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("census", self.census,
+           "Shape map of the cubes present at the start, as found (cubes outside the target or "
+           "not yet connected are recorded, not refused)");
+    v.text("resume", self.resume,
+           "Event log of an earlier planner: resume exactly where it stopped (its target, "
+           "configuration, state, counters, lease and epoch)");
+    PlannerNodeConfig::visitFields(self.node, v);
+    v.text("lcm-url", self.lcmUrl,
+           "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304 between "
+           "processes (\"\": LCM's default)");
+    v.text("out", self.out, "Output directory (events.lcm, summary.json, ...)");
+    v.field("until-complete", self.untilComplete,
+            "Exit when the target is complete (or the state is dead)");
+    v.field("max-idle", self.maxIdle,
+            "Exit after this many wall-clock seconds without a message (0: never)",
+            checks::kIdleSeconds);
+    v.field("republish", self.republish,
+            "Publish the latest site set again after this many idle wall-clock seconds",
+            FieldCheck{0, checks::kInf, true, true, {}, "a number of seconds > 0"});
+    v.field("queue", self.queue, "Messages held per subscription",
+            checks::atLeast(1, "at least 1 message"));
+    v.field("quiet", self.quiet, "Print nothing but errors");
+  }
 };
 
 /// `swarmbuild report`: the paper's arrival process as a reporter on a bus.
@@ -96,6 +121,26 @@ struct ReportOptions {
   /// Site sets its cache lags behind the newest (ReporterService); 0: answers the newest.
   int lag = 0;
   bool quiet = false;
+
+  /// The field list.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("lcm-url", self.lcmUrl, "LCM URL (as for `planner`)");
+    v.text("name", self.name, "Reporter name, unique on the bus");
+    v.text("rates", self.rates,
+           "The environment's true expected attachment times (as for `assemble`)");
+    v.field("seed", self.seed, "Seed of the arrivals (as for `assemble`)", checks::kSeed);
+    v.field("max-idle", self.maxIdle,
+            "Exit after this many wall-clock seconds without a message (0: never)",
+            checks::kIdleSeconds);
+    v.field("queue", self.queue, "Messages held per subscription",
+            checks::atLeast(1, "at least 1 message"));
+    v.field("lag", self.lag,
+            "Site sets its cache lags behind: on each newer set it acts on the one this many sets "
+            "older (a robot reading a lagging cache); 0: the newest",
+            checks::between(0, 1000000, "0 to 1000000 site sets"));
+    v.field("quiet", self.quiet, "Print nothing but errors");
+  }
 };
 
 /// `swarmbuild replay`: a run rebuilt from its event log.

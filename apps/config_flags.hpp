@@ -23,7 +23,7 @@ namespace swarmbuild {
 /// A flag's short form, where it has one.
 inline std::string flagSpelling(std::string_view name) {
   static const std::map<std::string_view, std::string_view> kShort = {
-      {"samples", "-S"}, {"sites", "-N"}, {"robots", "-R"}};
+      {"samples", "-S"}, {"sites", "-N"}, {"robots", "-R"}, {"quiet", "-q"}};
   std::string flag = "--" + std::string(name);
   if (const auto it = kShort.find(name); it != kShort.end()) flag += "," + std::string(it->second);
   return flag;
@@ -61,9 +61,11 @@ class FlagAdder {
       cmd_->add_option(flagSpelling(name), value, std::string(help))->capture_default_str();
     }
   }
+  // A switch: `--name` sets it, `--name=false` clears one that is on by default.
   void field(std::string_view name, bool& value, std::string_view help) {
-    cmd_->add_option(flagSpelling(name), value, std::string(help) + " (true or false)")
-        ->capture_default_str();
+    cmd_->add_flag(
+        flagSpelling(name), value,
+        std::string(help) + (value ? " (on; --" + std::string(name) + "=false: off)" : ""));
   }
   template <class T>
   void choice(std::string_view name, T& value, std::string_view help, const FieldChoice<T>& c) {

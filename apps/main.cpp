@@ -85,76 +85,19 @@ int main(int argc, char** argv) {
       "The central planner as a service on an LCM bus: takes placement reports, publishes "
       "promotion sites, logs everything to OUT/events.lcm");
   addPlanningFlags(*plannerCmd, planner.planning);
-  CLI::Option* censusOpt = plannerCmd->add_option(
-      "--census", planner.census,
-      "Shape map of the cubes present at the start, as found (cubes outside the target or not "
-      "yet connected are recorded, not refused)");
-  CLI::Option* resumeOpt = plannerCmd->add_option(
-      "--resume", planner.resume,
-      "Event log of an earlier planner: resume exactly where it stopped (its target, "
-      "configuration, state, counters and epoch)");
-  for (const char* flag :
-       {"--shape", "--assembled", "--samples", "--sites", "--heuristic", "--rates", "--seed"}) {
+  swarmbuild::addFlags(*plannerCmd, planner);
+  CLI::Option* resumeOpt = plannerCmd->get_option("--resume");
+  for (const char* flag : {"--shape", "--assembled", "--samples", "--sites", "--heuristic",
+                           "--site-safety", "--rates", "--seed", "--census", "--lease"}) {
     resumeOpt->excludes(plannerCmd->get_option(flag));
   }
-  resumeOpt->excludes(censusOpt);
-  CLI::Option* leaseOpt =
-      plannerCmd
-          ->add_option("--lease", planner.lease,
-                       "Lease of a published site, seconds. 0: the paper's sequential protocol "
-                       "(each site set replaces the last); positive: sites stay outstanding until "
-                       "reported built, and new sites are safe together with them (DESIGN.md "
-                       "section 3)")
-          ->capture_default_str();
-  resumeOpt->excludes(leaseOpt);
-  plannerCmd->add_option("--lcm-url", planner.lcmUrl,
-                         "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size="
-                         "4194304 between processes (\"\": LCM's default)");
-  plannerCmd->add_option("--name", planner.name, "The planner's name in its status messages")
-      ->capture_default_str();
-  plannerCmd->add_option("--out", planner.out, "Output directory (events.lcm, summary.json, ...)")
-      ->capture_default_str();
-  plannerCmd->add_flag("--until-complete", planner.untilComplete,
-                       "Exit when the target is complete (or the state is dead)");
-  plannerCmd
-      ->add_option("--max-idle", planner.maxIdle,
-                   "Exit after this many wall-clock seconds without a message (0: never)")
-      ->capture_default_str();
-  plannerCmd
-      ->add_option("--republish", planner.republish,
-                   "Publish the latest site set again after this many idle wall-clock "
-                   "seconds")
-      ->capture_default_str();
-  plannerCmd->add_option("--queue", planner.queue, "Messages held per subscription")
-      ->capture_default_str();
-  plannerCmd->add_flag("--quiet,-q", planner.quiet, "Print nothing but errors");
 
   swarmbuild::ReportOptions report;
   CLI::App* reportCmd = app.add_subcommand(
       "report",
       "A reporter for tests and demos: answers each site set on the bus with one placement, "
       "drawn by the paper's arrival process (Gillespie) in simulated time");
-  reportCmd->add_option("--lcm-url", report.lcmUrl, "LCM URL (as for `planner`)");
-  reportCmd->add_option("--name", report.name, "Reporter name, unique on the bus")
-      ->capture_default_str();
-  reportCmd
-      ->add_option("--rates", report.rates,
-                   "The environment's true expected attachment times (as for `assemble`)")
-      ->capture_default_str();
-  reportCmd->add_option("--seed", report.seed, "Seed of the arrivals (as for `assemble`)")
-      ->capture_default_str();
-  reportCmd
-      ->add_option("--max-idle", report.maxIdle,
-                   "Exit after this many wall-clock seconds without a message (0: never)")
-      ->capture_default_str();
-  reportCmd->add_option("--queue", report.queue, "Messages held per subscription")
-      ->capture_default_str();
-  reportCmd
-      ->add_option("--lag", report.lag,
-                   "Site sets its cache lags behind: on each newer set it acts on the one this "
-                   "many sets older (a robot reading a lagging cache); 0: the newest")
-      ->capture_default_str();
-  reportCmd->add_flag("--quiet,-q", report.quiet, "Print nothing but errors");
+  swarmbuild::addFlags(*reportCmd, report);
 
   swarmbuild::ReplayCommandOptions replay;
   CLI::App* replayCmd = app.add_subcommand(

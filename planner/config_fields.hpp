@@ -64,6 +64,7 @@ inline const FieldCheck kProbability{0, 1, false, true, {}, "a probability in [0
 inline const FieldCheck kAnySeconds{-kInf, kInf, true, true, {}, "a finite number of seconds"};
 inline const FieldCheck kPositive{0, kInf, true, true, {}, "a finite number > 0"};
 inline const FieldCheck kSeed{0, 18446744073709551615.0, false, false, {}, "a whole number"};
+inline const FieldCheck kIdleSeconds{0, kInf, false, true, {}, "a number of seconds >= 0"};
 inline const FieldCheck kFailureRate{0, kInf, false, true, {}, "failures per robot-hour >= 0"};
 /// Whole numbers from `lo` to `hi`, "LO to HI" unless `expected` says otherwise.
 inline FieldCheck between(double lo, double hi, std::string expected) {

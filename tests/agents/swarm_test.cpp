@@ -7,6 +7,7 @@
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "tests/support/reference_rules.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/log_replay.hpp"
 
@@ -234,8 +235,8 @@ TEST_P(ControllerTest, BuildsLegallyLiveAndRepeatably) {
   SwarmConfig c;
   c.robots = 30;
   c.controller = controller;
-  const fs::path dir = fs::temp_directory_path() / "swarmbuild_controller_test";
-  fs::create_directories(dir);
+  const support::ScratchDir scratch(std::string("controller_") + controller + "_" + shapeName);
+  const fs::path& dir = scratch.path();
   auto once = [&](const std::string& name) {
     EventLogWriter log((dir / name).string());
     SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 4, &log);

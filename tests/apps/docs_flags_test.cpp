@@ -3,6 +3,7 @@
 // belongs to one of the project's scripts or to a named outside tool.
 #include "agents/swarm.hpp"
 #include "tests/support/program.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
 
 #include <gtest/gtest.h>
@@ -40,8 +41,6 @@ std::set<std::string> flagsIn(const std::string& text) {
 class DocsFlagsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "swarmbuild_docs_flags";
-    fs::create_directories(dir_);
     for (const std::string& cmd : kCommands) {
       const auto r = runProgram(cmd + " --help", dir_);
       ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
@@ -52,7 +51,6 @@ class DocsFlagsTest : public ::testing::Test {
       scripts_ += slurp(entry.path());
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   bool anyCommandAccepts(const std::string& flag) const {
     for (const auto& [cmd, flags] : accepted_) {
@@ -61,7 +59,8 @@ class DocsFlagsTest : public ::testing::Test {
     return false;
   }
 
-  fs::path dir_;
+  swarmbuild::support::ScratchDir scratch_{"docs_flags"};
+  fs::path dir_ = scratch_.path();
   std::map<std::string, std::set<std::string>> accepted_;
   std::string scripts_;  // every script's text: where a script's own flags are defined
 };

@@ -3,6 +3,7 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_run.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/bus/messages.hpp"
@@ -22,6 +23,29 @@ namespace swarmbuild {
 /// The one conversion used by every planner of a run (OnlineAssembly's log, PlannerNode).
 SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
                   const AssemblyState& state, int32_t targetVersion);
+
+/// The parameters of a planner node that are not the planner's (PlannerConfig): its name on the
+/// bus and the lease of its sites. One field list for every command that runs a node.
+struct PlannerNodeConfig {
+  std::string name = "planner";  ///< Its name in its status messages.
+  /// Lease of a published site, seconds: 0 is the paper's sequential protocol; positive, the
+  /// asynchronous one of DESIGN.md section 3 (PlannerNode::setLease).
+  double leaseSeconds = 0;
+
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp).
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("name", self.name, "The planner's name in its status messages");
+    v.field("lease", self.leaseSeconds,
+            "Lease of a published site, seconds. 0: the paper's sequential protocol (each site "
+            "set replaces the last); positive: sites stay outstanding until reported built, and "
+            "new sites are safe together with them (DESIGN.md section 3)",
+            FieldCheck{1e-6, 1e12, false, false, 0,
+                       "a number of seconds, 0 (the sequential protocol) or from 1e-06 to 1e+12"});
+  }
+};
 
 /// The central planner as a service, without any transport: placement reports, target
 /// changes, rate updates and censuses go in; site sets and statuses come out. It keeps the
