@@ -110,6 +110,20 @@ std::string compareStatuses(const PlannerStatus& logged, const PlannerStatus& mi
   d.compare("off_target", logged.offTarget, mine.offTarget);
   d.compare("changes_accepted", logged.changesAccepted, mine.changesAccepted);
   d.compare("changes_refused", logged.changesRefused, mine.changesRefused);
+  d.compare("node", logged.node, mine.node);
+  d.compare("target", logged.target, mine.target);
+  d.compare("samples", logged.planner.samples, mine.planner.samples);
+  d.compare("sites", logged.planner.sites, mine.planner.sites);
+  d.compare("heuristic", std::string(toString(logged.planner.heuristic)),
+            std::string(toString(mine.planner.heuristic)));
+  d.compare("site_safety", std::string(toString(logged.planner.siteSafety)),
+            std::string(toString(mine.planner.siteSafety)));
+  d.compare("rates", logged.rates.name, mine.rates.name);
+  for (std::size_t k = 0; k < 3; ++k) {
+    d.compare(fmt::format("expected[{}]", k), logged.rates.expected[k], mine.rates.expected[k]);
+  }
+  d.compare("seed", logged.seed, mine.seed);
+  d.compare("lease", logged.lease, mine.lease);
   const ReportCounters& a = logged.reports;
   const ReportCounters& b = mine.reports;
   std::vector<int64_t> replayed;
