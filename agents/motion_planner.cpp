@@ -257,14 +257,15 @@ std::string_view toString(MotionStatus status) {
   return "unknown";
 }
 
+double stepSeconds(Cell from, Cell to, const MotionPlannerConfig& config) {
+  const int32_t dz = to.z - from.z;
+  return 1.0 / (dz > 0 ? config.climbUpSpeed : dz < 0 ? config.climbDownSpeed : config.flatSpeed);
+}
+
 double travelSeconds(std::span<const Cell> route, const MotionPlannerConfig& config) {
   double seconds = 0;
-  for (std::size_t i = 1; i < route.size(); ++i) {
-    const int32_t dz = route[i].z - route[i - 1].z;
-    seconds += 1.0 / (dz > 0   ? config.climbUpSpeed
-                      : dz < 0 ? config.climbDownSpeed
-                               : config.flatSpeed);
-  }
+  for (std::size_t i = 1; i < route.size(); ++i)
+    seconds += stepSeconds(route[i - 1], route[i], config);
   return seconds;
 }
 

@@ -75,6 +75,9 @@ struct MotionPlan {
 /// Travel time of a face-connected route, seconds: per step 1 / flatSpeed (same z),
 /// 1 / climbUpSpeed (z + 1) or 1 / climbDownSpeed (z - 1).
 double travelSeconds(std::span<const Cell> route, const MotionPlannerConfig& config);
+/// The time of one step from `from` to the face neighbour `to`: 1 / the speed for its kind
+/// (flat, climbing up, climbing down), seconds.
+double stepSeconds(Cell from, Cell to, const MotionPlannerConfig& config);
 
 /// Seeds OMPL's process-global generator (ompl::RNG::setSeed, with a 32-bit seed derived from
 /// `seed`) and silences OMPL's logging below warnings (warnings and errors go to stderr, never

@@ -392,12 +392,6 @@ class Swarm final : public TransportModel {
     return true;
   }
 
-  double stepSeconds(Cell from, Cell to) const {
-    if (to.z > from.z) return 1.0 / config_.motion.climbUpSpeed;
-    if (to.z < from.z) return 1.0 / config_.motion.climbDownSpeed;
-    return 1.0 / config_.motion.flatSpeed;
-  }
-
   void step(int id) {
     Robot& r = robot(id);
     if (r.routePos + 1 >= r.route.size()) {
@@ -424,7 +418,7 @@ class Swarm final : public TransportModel {
     }
     space_.setRobot(r.cell, false);
     space_.setRobot(next, true);
-    const double seconds = stepSeconds(r.cell, next);
+    const double seconds = stepSeconds(r.cell, next, config_.motion);
     r.cell = next;
     r.record.distance += 1;
     ++r.routePos;
@@ -554,7 +548,7 @@ class Swarm final : public TransportModel {
     const Cell to = moves[r.rng.uniformBelow(moves.size())];
     space_.setRobot(r.cell, false);
     space_.setRobot(to, true);
-    const double seconds = stepSeconds(r.cell, to);
+    const double seconds = stepSeconds(r.cell, to, config_.motion);
     r.cell = to;
     r.record.distance += 1;
     touch(r);
