@@ -8,7 +8,6 @@ confidence interval (Student's t over the seeds; scipy.stats) and the difference
 controllers on the same seeds (a paired interval). docs/swarm.md's table is this script's
 output with the defaults.
 """
-import argparse
 import csv
 import json
 import statistics
@@ -19,6 +18,7 @@ from pathlib import Path
 from scipy import stats
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import study_common  # noqa: E402  (the study scripts' common flags)
 import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 
@@ -32,14 +32,9 @@ def interval(values):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--binary", default="build/bin/swarmbuild")
-    p.add_argument("--shape", default="hand")
+    p = study_common.parser(__doc__, seeds=5, out="out/controller-study")
     p.add_argument("--robots", default="30,100")
     p.add_argument("--controllers", default="nearest,oldest")
-    p.add_argument("--seeds", type=int, default=5, help="seeds 1..SEEDS")
-    p.add_argument("--out", default="out/controller-study")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
     a = p.parse_args()
     out = Path(a.out)

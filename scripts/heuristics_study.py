@@ -3,22 +3,19 @@
 (`--rates case2`), the time per cube and the placements with k = 2 under each site heuristic,
 mean over seeds. The README's table is this script's output with the defaults.
 """
-import argparse
 import json
 import statistics
 import subprocess
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import study_common  # noqa: E402  (the study scripts' common flags)
+
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--binary", default="build/bin/swarmbuild")
-    p.add_argument("--shape", default="hand")
+    p = study_common.parser(__doc__, seeds=3, out="out/heuristics-study")
     p.add_argument("--rates", default="case2")
-    p.add_argument("--seeds", type=int, default=3, help="seeds 1..SEEDS")
-    p.add_argument("--out", default="out/heuristics-study")
     a = p.parse_args()
     rows = []
     for heuristic in ("quickest", "random", "most"):

@@ -7,7 +7,6 @@ OUT/swarm_study.csv
 (one row per run), OUT/swarm_study.md (means per setting) and OUT/completion_time.png (mean
 completion time against robot count, one line per failure rate, with the seeds' spread).
 """
-import argparse
 import csv
 import json
 import statistics
@@ -16,20 +15,16 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import study_common  # noqa: E402  (the study scripts' common flags)
 import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--binary", default="build/bin/swarmbuild")
-    p.add_argument("--shape", default="hand")
+    p = study_common.parser(__doc__, seeds=3, out="out/swarm-study")
     p.add_argument("--robots", default="1,3,10,30,100,300")
     p.add_argument("--failure-rates", default="0,0.5,2", help="failures per robot-hour")
     p.add_argument("--failure-mode", default="vanish", choices=["stall", "vanish"],
                    help="vanish by default: a stalled robot in a target cell blocks it for ever")
-    p.add_argument("--seeds", type=int, default=3)
-    p.add_argument("--out", default="out/swarm-study")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
     a = p.parse_args()
     out = Path(a.out)

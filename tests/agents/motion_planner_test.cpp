@@ -21,8 +21,6 @@
 namespace swarmbuild {
 namespace {
 
-std::string errorText(const MotionPlannerConfig& c) { return support::validationError(c); }
-
 // A random structure, a few robots, a start on the work area's rim and a goal next to the
 // structure.
 struct Trip {
@@ -213,22 +211,20 @@ TEST(MotionPlannerTest, TravelTimeUsesFlatUpAndDownSpeeds) {
 }
 
 TEST(MotionPlannerTest, RejectsBadConfigNamingTheFlag) {
+  using Config = MotionPlannerConfig;
+  EXPECT_EQ(support::validationError(Config{}), "no error");
+  EXPECT_EQ(support::refusal<Config>("motion-iterations", 0),
+            "--motion-iterations 0: expected at least 1");
+  EXPECT_EQ(support::refusal<Config>("motion-range", 0),
+            "--motion-range 0: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("flat-speed", -1),
+            "--flat-speed -1: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("climb-up-speed", NAN),
+            "--climb-up-speed nan: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("climb-down-speed", INFINITY),
+            "--climb-down-speed inf: expected a finite number > 0");
   MotionPlannerConfig config;
-  EXPECT_EQ(errorText(config), "no error");
-  config.maxIterations = 0;
-  EXPECT_EQ(errorText(config), "--motion-iterations 0: expected at least 1");
-  config = {};
-  config.range = 0;
-  EXPECT_EQ(errorText(config), "--motion-range 0: expected a finite number > 0");
-  config = {};
-  config.flatSpeed = -1;
-  EXPECT_EQ(errorText(config), "--flat-speed -1: expected a finite number > 0");
-  config = {};
-  config.climbUpSpeed = NAN;
-  EXPECT_EQ(errorText(config), "--climb-up-speed nan: expected a finite number > 0");
-  config = {};
   config.climbDownSpeed = INFINITY;
-  EXPECT_EQ(errorText(config), "--climb-down-speed inf: expected a finite number > 0");
   EXPECT_THROW(MotionPlanner{config}, Error);
 }
 

@@ -206,21 +206,16 @@ TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
 }
 
 TEST(SwarmTest, RejectsBadConfig) {
-  const auto message = [](const auto& c) { return support::validationError(c); };
-  SwarmConfig c;
-  c.cacheRadius = 1;
-  EXPECT_EQ(message(c),
+  EXPECT_EQ(support::refusal<SwarmConfig>("cache-radius", 1),
             "--cache-radius 1: expected 2 or more cells (a robot next to a site must read it), "
             "or -1 for every site");
-  c = {};
-  c.reportLoss = 1.5;
-  EXPECT_EQ(message(c), "--report-loss 1.5: expected a probability in [0, 1)");
-  c = {};
-  c.depots = -1;
-  EXPECT_EQ(message(c), "--depots -1: expected at least 1, or 0 for automatic");
-  c = {};
-  c.margin = -2;
-  EXPECT_EQ(message(c), "--margin -2: expected cells 0 to 1024, or -1 for automatic");
+  EXPECT_EQ(support::refusal<SwarmConfig>("cache-radius", -1), "no error");
+  EXPECT_EQ(support::refusal<SwarmConfig>("report-loss", 1.5),
+            "--report-loss 1.5: expected a probability in [0, 1)");
+  EXPECT_EQ(support::refusal<SwarmConfig>("depots", -1),
+            "--depots -1: expected at least 1, or 0 for automatic");
+  EXPECT_EQ(support::refusal<SwarmConfig>("margin", -2),
+            "--margin -2: expected cells 0 to 1024, or -1 for automatic");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
 }

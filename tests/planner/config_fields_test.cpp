@@ -27,8 +27,6 @@ struct ToyConfig {
   }
 };
 
-std::string errorOf(const ToyConfig& c) { return support::validationError(c); }
-
 TEST(FieldCheckTest, AcceptsExactlyWhatItSays) {
   const FieldCheck& positive = checks::kPositiveSeconds;
   EXPECT_TRUE(positive.accepts(0.001));
@@ -54,16 +52,10 @@ TEST(FieldCheckTest, AcceptsExactlyWhatItSays) {
 }
 
 TEST(FieldCheckTest, TheValidatorNamesTheFlagTheValueAndWhatIsExpected) {
-  ToyConfig c;
-  EXPECT_EQ(errorOf(c), "no error");
-  c.count = 0;
-  EXPECT_EQ(errorOf(c), "--count 0: expected 1 to 10");
-  c = {};
-  c.delay = -2.5;
-  EXPECT_EQ(errorOf(c), "--delay -2.5: expected seconds >= 0");
-  c = {};
-  c.loss = 1;
-  EXPECT_EQ(errorOf(c), "--loss 1: expected a probability in [0, 1)");
+  EXPECT_EQ(support::validationError(ToyConfig{}), "no error");
+  EXPECT_EQ(support::refusal<ToyConfig>("count", 0), "--count 0: expected 1 to 10");
+  EXPECT_EQ(support::refusal<ToyConfig>("delay", -2.5), "--delay -2.5: expected seconds >= 0");
+  EXPECT_EQ(support::refusal<ToyConfig>("loss", 1), "--loss 1: expected a probability in [0, 1)");
 }
 
 TEST(FieldCheckTest, TheListNamesEachFieldOnceInOrder) {

@@ -145,19 +145,13 @@ TEST(AsyncAssemblyTest, SameSeedSameRunAndSameMessages) {
 }
 
 TEST(AsyncAssemblyTest, RejectsBadConfig) {
-  const auto message = [](const auto& c) { return support::validationError(c); };
-  AsyncConfig c;
-  c.robots = 0;
-  EXPECT_EQ(message(c), "--robots 0: expected 1 to 100000");
-  c = {};
-  c.messageLoss = 1;
-  EXPECT_EQ(message(c), "--message-loss 1: expected a probability in [0, 1)");
-  c = {};
-  c.leaseSeconds = -2;
-  EXPECT_EQ(message(c), "--lease -2: expected a positive number of seconds");
-  c = {};
-  c.robotFailureRate = -1;
-  EXPECT_EQ(message(c), "--robot-failure-rate -1: expected failures per robot-hour >= 0");
+  EXPECT_EQ(support::refusal<AsyncConfig>("robots", 0), "--robots 0: expected 1 to 100000");
+  EXPECT_EQ(support::refusal<AsyncConfig>("message-loss", 1),
+            "--message-loss 1: expected a probability in [0, 1)");
+  EXPECT_EQ(support::refusal<AsyncConfig>("lease", -2),
+            "--lease -2: expected a positive number of seconds");
+  EXPECT_EQ(support::refusal<AsyncConfig>("robot-failure-rate", -1),
+            "--robot-failure-rate -1: expected failures per robot-hour >= 0");
 }
 
 }  // namespace
