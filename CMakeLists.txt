@@ -59,6 +59,11 @@ function(swarmbuild_warnings target)
   if(SWARMBUILD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  if(SWARMBUILD_SANITIZE)
+    # GCC 12's flow analysis on ASan-instrumented code reports uninitialised reads inside
+    # libstdc++ (std::regex's automaton) that are not there; the Release build keeps the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 add_subdirectory(maps)
