@@ -145,10 +145,6 @@ class FreeCellSampler : public ob::StateSampler {
   Rng draws_;
 };
 
-int manhattan(Cell a, Cell b) {
-  return std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z);
-}
-
 // A shortest face-connected route from `start` to `goal` through free cells that the polyline
 // `points` touches; empty if there is none. Breadth-first search over the touched cells, kept
 // sorted: deterministic.
@@ -245,23 +241,6 @@ void finish(MotionPlan& plan, const MotionPlannerConfig& config) {
 
 }  // namespace
 
-void MotionPlannerConfig::validate() const {
-  if (maxIterations < 1) {
-    throw Error(
-        fmt::format("MotionPlannerConfig.maxIterations {}: expected at least 1", maxIterations));
-  }
-  const std::pair<const char*, double> positive[] = {{"range", range},
-                                                     {"flatSpeed", flatSpeed},
-                                                     {"climbUpSpeed", climbUpSpeed},
-                                                     {"climbDownSpeed", climbDownSpeed}};
-  for (const auto& [name, value] : positive) {
-    if (!(std::isfinite(value) && value > 0)) {
-      throw Error(
-          fmt::format("MotionPlannerConfig.{} {}: expected a finite number > 0", name, value));
-    }
-  }
-}
-
 std::string_view toString(MotionStatus status) {
   switch (status) {
     case MotionStatus::kExact:
@@ -278,14 +257,15 @@ std::string_view toString(MotionStatus status) {
   return "unknown";
 }
 
+double stepSeconds(Cell from, Cell to, const MotionPlannerConfig& config) {
+  const int32_t dz = to.z - from.z;
+  return 1.0 / (dz > 0 ? config.climbUpSpeed : dz < 0 ? config.climbDownSpeed : config.flatSpeed);
+}
+
 double travelSeconds(std::span<const Cell> route, const MotionPlannerConfig& config) {
   double seconds = 0;
-  for (std::size_t i = 1; i < route.size(); ++i) {
-    const int32_t dz = route[i].z - route[i - 1].z;
-    seconds += 1.0 / (dz > 0   ? config.climbUpSpeed
-                      : dz < 0 ? config.climbDownSpeed
-                               : config.flatSpeed);
-  }
+  for (std::size_t i = 1; i < route.size(); ++i)
+    seconds += stepSeconds(route[i - 1], route[i], config);
   return seconds;
 }
 

@@ -2,6 +2,7 @@
 
 #include "agents/climbable_space.hpp"
 #include "maps/cell.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/random.hpp"
 
 #include <cstdint>
@@ -26,8 +27,26 @@ struct MotionPlannerConfig {
   /// Shorten the route found, deterministically: straight free segments between its cells.
   bool shortcut = true;
 
-  /// Throws Error naming the field and value when out of range.
-  void validate() const;
+  /// Throws Error naming the flag and value when out of range.
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp).
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("motion-iterations", self.maxIterations,
+            "Bound on OMPL's RRTConnect iterations per route", checks::atLeast(1, "at least 1"));
+    v.field("motion-range", self.range, "Longest motion RRTConnect adds at once, cells",
+            checks::kPositive);
+    v.field("flat-speed", self.flatSpeed, "Speed along a level step, cells per second",
+            checks::kPositive);
+    v.field("climb-up-speed", self.climbUpSpeed, "Speed climbing one cell up, cells per second",
+            checks::kPositive);
+    v.field("climb-down-speed", self.climbDownSpeed,
+            "Speed climbing one cell down, cells per second", checks::kPositive);
+    v.field("skip-hopeless-plans", self.skipHopelessPlans,
+            "Search the grid first and skip OMPL where no route exists");
+    v.field("shortcut", self.shortcut, "Shorten each route found along straight free segments");
+  }
 };
 
 /// How a plan ended: a value, as OMPL's PlannerStatus.
@@ -56,6 +75,9 @@ struct MotionPlan {
 /// Travel time of a face-connected route, seconds: per step 1 / flatSpeed (same z),
 /// 1 / climbUpSpeed (z + 1) or 1 / climbDownSpeed (z - 1).
 double travelSeconds(std::span<const Cell> route, const MotionPlannerConfig& config);
+/// The time of one step from `from` to the face neighbour `to`: 1 / the speed for its kind
+/// (flat, climbing up, climbing down), seconds.
+double stepSeconds(Cell from, Cell to, const MotionPlannerConfig& config);
 
 /// Seeds OMPL's process-global generator (ompl::RNG::setSeed, with a 32-bit seed derived from
 /// `seed`) and silences OMPL's logging below warnings (warnings and errors go to stderr, never

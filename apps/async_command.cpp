@@ -1,5 +1,6 @@
 // `swarmbuild async`: the asynchronous deposit model (world/async_assembly), with its outputs.
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
 #include "world/async_assembly.hpp"
@@ -14,24 +15,6 @@
 
 namespace swarmbuild {
 
-namespace {
-
-Json asyncConfigJson(const AsyncConfig& c) {
-  return {{"robots", c.robots},
-          {"trip_time", c.tripSeconds},
-          {"lease", c.leaseSeconds},
-          {"message_delay", c.messageDelay},
-          {"message_loss", c.messageLoss},
-          {"duplication", c.duplication},
-          {"retry", c.retrySeconds},
-          {"republish", c.republishSeconds},
-          {"robot_failure_rate", c.robotFailureRate},
-          {"replace_after", c.replaceAfterSeconds},
-          {"max_time", c.maxSeconds}};
-}
-
-}  // namespace
-
 int runAsync(const AsyncOptions& options) {
   const PlanningOptions& o = options.planning;
   options.config.validate();
@@ -43,7 +26,7 @@ int runAsync(const AsyncOptions& options) {
   const AsyncRun run = runAsyncAssembly(
       state, SamplingPlanner(o.planner, rates), options.config, o.seed,
       [&start](SimTime t, const Message& m) { start.log.write(t, m); },
-      [&start](std::size_t assembled, std::size_t) { start.progress(assembled); });
+      [&start](std::size_t assembled) { start.progress(assembled); });
   const double wall = start.finish();
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));
@@ -56,31 +39,12 @@ int runAsync(const AsyncOptions& options) {
   writeFile(out / "robots.csv", robots);
 
   const std::size_t placed = run.placements.size();
-  Json summary = runSummaryHead("async", start, placed, run.complete, run.stopReason);
-  summary["dead_states"] = run.deadStates;
-  summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
-  summary["dead_witness"] = run.deadWitness;
-  summary["final_state_live"] = run.finalLive;
-  summary["invalid_placements"] = run.invalidPlacements;
-  summary["total_time"] = toSeconds(run.totalTime);
-  summary["time_per_cube"] =
-      placed > 0 ? toSeconds(run.totalTime) / static_cast<double>(placed) : 0.0;
-  summary["wall_seconds"] = wall;
-  summary["plans"] = run.plans;
+  Json summary = transportRunSummary("async", start, run, wall);
   summary["mean_new_sites_per_plan"] = run.meanNewSitesPerPlan;
   summary["mean_published_sites"] = run.meanPublishedSites;
   summary["max_outstanding"] = run.maxOutstanding;
-  summary["plan_time_ms"] = distributionJson(run.planMillis);
-  summary["messages_sent"] = run.messagesSent;
-  summary["messages_lost"] = run.messagesLost;
-  summary["messages_duplicated"] = run.messagesDuplicated;
-  summary["reports"] = {{"received", run.counters.received},
-                        {"applied", run.counters.applied},
-                        {"duplicate", run.counters.duplicate},
-                        {"conflict", run.counters.conflict},
-                        {"unsupported", run.counters.unsupported}};
   addPlannerParameters(summary, o.planner, rates, o.seed);
-  summary["async"] = asyncConfigJson(options.config);
+  summary["async"] = fieldsJson(options.config);
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(
@@ -90,7 +54,7 @@ int runAsync(const AsyncOptions& options) {
       toString(o.planner.siteSafety), options.config.messageLoss, options.config.messageDelay,
       o.seed);
   fmt::print("{}: {} of {} cubes placed in {:.1f} s simulated, {} plans, {:.2f} s wall\n",
-             run.stopReason, initiallyBuilt + placed, state.target().size(),
+             toString(run.stopReason), initiallyBuilt + placed, state.target().size(),
              toSeconds(run.totalTime), run.plans, wall);
   fmt::print("dead states: {}{}\n", run.deadStates,
              run.deadWitness.empty() ? "" : " (" + run.deadWitness + ")");

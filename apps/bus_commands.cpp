@@ -47,33 +47,15 @@ double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-void validateSeconds(const char* flag, double value, bool zeroAllowed) {
-  if (!(value > 0 || (zeroAllowed && value == 0))) {
-    throw Error(fmt::format("{} {}: expected a number of seconds {} 0", flag, value,
-                            zeroAllowed ? ">=" : ">"));
-  }
-}
-
-void validateQueue(int queue) {
-  if (queue < 1) throw Error(fmt::format("--queue {}: expected at least 1 message", queue));
-}
-
 std::string countersLine(const ReportCounters& c, int32_t held) {
-  return fmt::format(
-      "reports: {} received, {} applied; {} duplicate, {} reordered, {} missing, {} late, {} not "
-      "in target, {} already full, {} conflicts, {} held, {} off-site, {} malformed, {} "
-      "undecodable; {} cubes from censuses",
-      c.received, c.applied, c.duplicate, c.reordered, c.missing, c.late, c.notInTarget,
-      c.alreadyFull, c.conflict, held, c.offSite, c.malformed, c.undecodable, c.censusCubes);
-}
-
-Json countersJson(const ReportCounters& c) {
-  return Json{
-      {"received", c.received},         {"applied", c.applied},          {"duplicate", c.duplicate},
-      {"reordered", c.reordered},       {"missing", c.missing},          {"late", c.late},
-      {"not_in_target", c.notInTarget}, {"already_full", c.alreadyFull}, {"conflict", c.conflict},
-      {"unsupported", c.unsupported},   {"off_site", c.offSite},         {"malformed", c.malformed},
-      {"undecodable", c.undecodable},   {"census_cubes", c.censusCubes}};
+  // "reports: R received, A applied; then every other counter, H held".
+  std::string line = "reports:";
+  int n = 0;
+  ReportCounters::forEachCounter(c, [&](std::string_view, int64_t value, std::string_view words) {
+    line += fmt::format("{} {} {}", n == 0 ? "" : n == 2 ? ";" : ",", value, words);
+    ++n;
+  });
+  return line + fmt::format(", {} held", held);
 }
 
 Json cellsJson(const std::vector<Cell>& cells) {
@@ -97,6 +79,7 @@ void writePlannerOutputs(const std::filesystem::path& out, RunDescription descri
   if (description.command == "planner") description.outputs.push_back("events.lcm");
   Json summary = summaryJson(description, run);
   summary["node"] = node.name();
+  summary["lease"] = toSeconds(node.lease());
   summary["epochs"] = node.nextEpoch();
   summary["reports"] = countersJson(node.counters());
   summary["conflicts"] = Json::array();
@@ -132,9 +115,7 @@ RunDescription describeNode(const std::string& command, const std::string& shape
 
 int runPlanner(const PlannerOptions& options) {
   const PlanningOptions& o = options.planning;
-  validateSeconds("--max-idle", options.maxIdle, true);
-  validateSeconds("--republish", options.republish, false);
-  validateQueue(options.queue);
+  validateFields(options);
 
   // The node: fresh, or rebuilt from the log of an earlier one.
   std::unique_ptr<PlannerNode> node;
@@ -166,8 +147,9 @@ int runPlanner(const PlannerOptions& options) {
     shape = state.target().source();
     startCensus = o.assembled;
     initiallyBuilt = state.assembled().size();
-    node = std::make_unique<PlannerNode>(options.name, std::move(state),
+    node = std::make_unique<PlannerNode>(options.node.name, std::move(state),
                                          SamplingPlanner(o.planner, startRates), o.seed);
+    node->setLease(fromSeconds(options.node.leaseSeconds));
   }
   std::optional<ShapeMap> census;
   if (!options.census.empty()) census = loadShape(options.census);
@@ -182,11 +164,13 @@ int runPlanner(const PlannerOptions& options) {
   PlannerService service(*node, bus, &log);
   if (!options.quiet) {
     fmt::print(
-        "swarmbuild planner: {} on {}: {} ({} cubes, {} built), S={} N={} {}, seed {}{}\n",
+        "swarmbuild planner: {} on {}: {} ({} cubes, {} built), S={} N={} {}, seed {}, {}{}\n",
         node->name(), options.lcmUrl.empty() ? "LCM's default URL" : options.lcmUrl,
         node->state().target().source(), node->state().target().size(),
         node->state().assembled().size(), node->planner().config().samples,
         node->planner().config().sites, toString(node->planner().config().heuristic), node->seed(),
+        node->lease() == 0 ? std::string("sequential protocol (no lease)")
+                           : fmt::format("lease {:g} s", toSeconds(node->lease())),
         options.resume.empty()
             ? ""
             : fmt::format("; resumed from {} at epoch {}", options.resume, node->nextEpoch()));
@@ -258,16 +242,16 @@ int runPlanner(const PlannerOptions& options) {
 }
 
 int runReport(const ReportOptions& options) {
-  validateSeconds("--max-idle", options.maxIdle, true);
-  validateQueue(options.queue);
+  validateFields(options);
   const AttachmentRates rates = AttachmentRates::parse(options.rates);
   if (options.name.empty()) throw Error("--name \"\": expected a reporter name");
   MessageBus bus(options.lcmUrl, options.queue);
-  ReporterService service(GillespieReporter(options.name, rates, options.seed), bus);
+  ReporterService service(GillespieReporter(options.name, rates, options.seed), bus, options.lag);
   if (!options.quiet) {
-    fmt::print("swarmbuild report: {} on {}, rates {}, seed {}: answering site sets\n",
+    fmt::print("swarmbuild report: {} on {}, rates {}, seed {}: answering site sets{}\n",
                options.name, options.lcmUrl.empty() ? "LCM's default URL" : options.lcmUrl,
-               rates.name, options.seed);
+               rates.name, options.seed,
+               options.lag == 0 ? "" : fmt::format(" from a cache {} behind", options.lag));
     std::fflush(stdout);
   }
   installStopHandlers();
@@ -290,11 +274,15 @@ int runReport(const ReportOptions& options) {
     }
   }
   if (!options.quiet) {
-    fmt::print("swarmbuild report: {}: {} placements reported, {} sent again; {}\n", options.name,
-               service.reports(), service.resent(),
-               service.finished()
-                   ? fmt::format("the planner said {}", toString(*service.finalStatus()))
-                   : stopReason);
+    fmt::print(
+        "swarmbuild report: {}: {} placements reported{}, {} sent again; {}\n", options.name,
+        service.reports(),
+        options.lag == 0
+            ? ""
+            : fmt::format(" ({} on a site set older than the newest)", service.staleReports()),
+        service.resent(),
+        service.finished() ? fmt::format("the planner said {}", toString(*service.finalStatus()))
+                           : stopReason);
   }
   if (service.undecodable() > 0) {
     std::fprintf(stderr, "swarmbuild: report: %lld site sets could not be decoded\n",

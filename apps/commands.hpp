@@ -7,6 +7,7 @@
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
 #include "world/bus/event_log.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -25,6 +26,21 @@ struct PlanningOptions {
   PlannerConfig planner;
   std::string rates = "experimental";
   uint64_t seed = 1;
+
+  /// The field list (planner/config_fields.hpp): the planning flags of every command.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("shape", self.shape,
+           "Target shape map: a file (.xyz .txt .csv .layers .vox .binvox) or a built-in name "
+           "(see `swarmbuild shapes`)");
+    v.text("assembled", self.assembled,
+           "Shape map of the cubes already built (a subset of the target)");
+    PlannerConfig::visitFields(self.planner, v);
+    v.text("rates", self.rates,
+           "Expected attachment times by configuration k=1,2,3: experimental, case1, case2, "
+           "case3 or E1,E2,E3 in seconds");
+    v.field("seed", self.seed, "Master seed of the run", checks::kSeed);
+  }
 };
 
 /// `swarmbuild assemble`: an on-line assembly under the paper's arrival model.
@@ -57,14 +73,41 @@ struct PlannerOptions {
   PlanningOptions planning;
   std::string census;  ///< MAP of the cubes present at the start (lenient: physical truth).
   std::string resume;  ///< LOG of an earlier planner to resume exactly where it stopped.
+  PlannerNodeConfig node;
   std::string lcmUrl;  ///< "" is LCM's default (LCM_DEFAULT_URL, else udpm).
   std::string out = "out/planner";
-  std::string name = "planner";
   bool untilComplete = false;  ///< Exit when the target is complete (or dead).
   double maxIdle = 0;          ///< Exit after this many wall seconds without a message; 0: never.
   double republish = 1;        ///< Send the latest site set again after this many idle seconds.
   int queue = 100000;          ///< Messages each subscription holds.
   bool quiet = false;
+
+  /// The field list of the service (the planning flags are PlanningOptions').
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("census", self.census,
+           "Shape map of the cubes present at the start, as found (cubes outside the target or "
+           "not yet connected are recorded, not refused)");
+    v.text("resume", self.resume,
+           "Event log of an earlier planner: resume exactly where it stopped (its target, "
+           "configuration, state, counters, lease and epoch)");
+    PlannerNodeConfig::visitFields(self.node, v);
+    v.text("lcm-url", self.lcmUrl,
+           "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304 between "
+           "processes (\"\": LCM's default)");
+    v.text("out", self.out, "Output directory (events.lcm, summary.json, ...)");
+    v.field("until-complete", self.untilComplete,
+            "Exit when the target is complete (or the state is dead)");
+    v.field("max-idle", self.maxIdle,
+            "Exit after this many wall-clock seconds without a message (0: never)",
+            checks::kIdleSeconds);
+    v.field("republish", self.republish,
+            "Publish the latest site set again after this many idle wall-clock seconds",
+            FieldCheck{0, checks::kInf, true, true, {}, "a number of seconds > 0"});
+    v.field("queue", self.queue, "Messages held per subscription",
+            checks::atLeast(1, "at least 1 message"));
+    v.field("quiet", self.quiet, "Print nothing but errors");
+  }
 };
 
 /// `swarmbuild report`: the paper's arrival process as a reporter on a bus.
@@ -75,7 +118,29 @@ struct ReportOptions {
   uint64_t seed = 1;
   double maxIdle = 0;
   int queue = 100000;
+  /// Site sets its cache lags behind the newest (ReporterService); 0: answers the newest.
+  int lag = 0;
   bool quiet = false;
+
+  /// The field list.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.text("lcm-url", self.lcmUrl, "LCM URL (as for `planner`)");
+    v.text("name", self.name, "Reporter name, unique on the bus");
+    v.text("rates", self.rates,
+           "The environment's true expected attachment times (as for `assemble`)");
+    v.field("seed", self.seed, "Seed of the arrivals (as for `assemble`)", checks::kSeed);
+    v.field("max-idle", self.maxIdle,
+            "Exit after this many wall-clock seconds without a message (0: never)",
+            checks::kIdleSeconds);
+    v.field("queue", self.queue, "Messages held per subscription",
+            checks::atLeast(1, "at least 1 message"));
+    v.field("lag", self.lag,
+            "Site sets its cache lags behind: on each newer set it acts on the one this many sets "
+            "older (a robot reading a lagging cache); 0: the newest",
+            checks::between(0, 1000000, "0 to 1000000 site sets"));
+    v.field("quiet", self.quiet, "Print nothing but errors");
+  }
 };
 
 /// `swarmbuild replay`: a run rebuilt from its event log.
@@ -112,10 +177,11 @@ struct RunStart {
 /// flags or maps, or an output directory or event log that cannot be made.
 RunStart startRun(const PlanningOptions& o, const std::string& outDir, std::string_view command,
                   bool quiet);
-/// The first keys of such a run's summary.json: version, command, shape, cubes, initially
-/// assembled, placed, complete, stop reason.
-Json runSummaryHead(std::string_view command, const RunStart& start, std::size_t placed,
-                    bool complete, const std::string& stopReason);
+/// The keys of such a run's summary.json that every transport model has: version, command,
+/// shape, cubes, initially assembled, placed, complete, stop reason, times, dead states,
+/// messages, plans and the planner node's counters.
+Json transportRunSummary(std::string_view command, const RunStart& start, const TransportRun& run,
+                         double wallSeconds);
 
 /// Each returns the process exit code; bad input throws Error (exit code 2 in main).
 int runAssemble(const AssembleOptions& options);

@@ -1,48 +1,33 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 namespace {
 
 using swarmbuild::PlanningOptions;
 
-void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) {
-  cmd.add_option("--shape", o.shape,
-                 "Target shape map: a file (.xyz .txt .csv .layers .vox "
-                 ".binvox) or a built-in name (see `swarmbuild shapes`)")
-      ->capture_default_str();
-  cmd.add_option("--assembled", o.assembled,
-                 "Shape map of the cubes already built (a subset of the target)");
-  cmd.add_option("--samples,-S", o.planner.samples, "Algorithm 1 runs per stage (S)")
-      ->capture_default_str();
-  cmd.add_option("--sites,-N", o.planner.sites, "Promotion sites chosen per stage (N)")
-      ->capture_default_str();
-  cmd.add_option_function<std::string>(
-         "--heuristic",
-         [&o](const std::string& v) { o.planner.heuristic = swarmbuild::parseSiteHeuristic(v); },
-         "Site selection: quickest, most or random")
-      ->default_str("quickest");
-  cmd.add_option_function<std::string>(
-         "--site-safety",
-         [&o](const std::string& v) { o.planner.siteSafety = swarmbuild::parseSiteSafety(v); },
-         "joint: the sites and every outstanding site are safe together, in any subset and "
-         "order; none: the paper, each site safe on its own")
-      ->default_str("joint");
-  cmd.add_option("--rates", o.rates,
-                 "Expected attachment times by configuration k=1,2,3: experimental, case1, "
-                 "case2, case3 or E1,E2,E3 in seconds")
-      ->capture_default_str();
-  cmd.add_option("--seed", o.seed, "Master seed of the run")->capture_default_str();
-  cmd.add_option("--threads", o.planner.threads,
-                 "Sampling threads (0: one per core); results do not depend on it")
-      ->capture_default_str();
+void addPlanningFlags(CLI::App& cmd, PlanningOptions& o) { swarmbuild::addFlags(cmd, o); }
+
+// A command that runs a transport model: the planning flags, the model's config, --out, --quiet.
+template <class Options>
+CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description, Options& o) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  addPlanningFlags(*cmd, o.planning);
+  swarmbuild::addFlags(*cmd, o.config);
+  cmd->add_option("--out", o.out, "Output directory")->capture_default_str();
+  cmd->add_flag("--quiet,-q", o.quiet, "No progress bar");
+  return cmd;
 }
 
 }  // namespace
@@ -66,115 +51,17 @@ int main(int argc, char** argv) {
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
 
   swarmbuild::AsyncOptions async;
-  CLI::App* asyncCmd = app.add_subcommand(
-      "async",
+  CLI::App* asyncCmd = addRunCommand(
+      app, "async",
       "Many uncoordinated depositors on lossy, delayed links: the asynchronous protocol of "
-      "joint site safety (no motion)");
-  addPlanningFlags(*asyncCmd, async.planning);
-  {
-    swarmbuild::AsyncConfig& c = async.config;
-    asyncCmd->add_option("--robots,-R", c.robots, "Depositors")->capture_default_str();
-    asyncCmd->add_option("--trip-time", c.tripSeconds, "Mean seconds between a robot's visits")
-        ->capture_default_str();
-    asyncCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
-        ->capture_default_str();
-    asyncCmd->add_option("--message-delay", c.messageDelay, "Mean one-way delay, seconds")
-        ->capture_default_str();
-    asyncCmd->add_option("--message-loss", c.messageLoss, "Probability a message is lost")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--duplication", c.duplication,
-                     "Probability a delivered message arrives twice")
-        ->capture_default_str();
-    asyncCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent deposit reports")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--republish", c.republishSeconds,
-                     "Seconds between re-sent site sets when nothing is reported")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--robot-failure-rate", c.robotFailureRate,
-                     "Failures per robot-hour (a failed robot vanishes with its cube)")
-        ->capture_default_str();
-    asyncCmd
-        ->add_option("--replace-after", c.replaceAfterSeconds,
-                     "Seconds until a failed robot is replaced; negative: never")
-        ->capture_default_str();
-    asyncCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
-        ->capture_default_str();
-  }
-  asyncCmd->add_option("--out", async.out, "Output directory")->capture_default_str();
-  asyncCmd->add_flag("--quiet,-q", async.quiet, "No progress bar");
-
+      "joint site safety (no motion)",
+      async);
   swarmbuild::SwarmOptions swarm;
-  CLI::App* swarmCmd = app.add_subcommand(
-      "swarm",
+  CLI::App* swarmCmd = addRunCommand(
+      app, "swarm",
       "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
-      "structure's caches and deposit them; reports and site sets go over LCM");
-  addPlanningFlags(*swarmCmd, swarm.planning);
-  {
-    swarmbuild::SwarmConfig& c = swarm.config;
-    swarmCmd->add_option("--robots,-R", c.robots, "Robots at the start")->capture_default_str();
-    swarmCmd
-        ->add_option("--depots", c.depots,
-                     "Cube depots on the work area's rim; 0: max(4, robots / 25)")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--cache-radius", c.cacheRadius,
-                     "Sites each cube's cache holds: within this many cells; -1: all")
-        ->capture_default_str();
-    swarmCmd->add_option("--lease", c.leaseSeconds, "Lease of a published site, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--message-delay", c.messageDelay,
-                     "Mean delay of a site set to each cache, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--message-loss", c.messageLoss, "Probability that a cache misses a site set")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--report-delay", c.reportDelay,
-                     "Mean delay of a deposit report or acknowledgement, seconds")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--report-loss", c.reportLoss,
-                     "Probability that a report or acknowledgement is lost")
-        ->capture_default_str();
-    swarmCmd->add_option("--retry", c.retrySeconds, "Seconds between re-sent reports")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--patience", c.patienceSeconds,
-                     "Seconds a robot waits for another in its way before re-planning")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--trip-patience", c.tripPatienceSeconds,
-                     "Seconds without a deposit before a robot takes its cube back to a depot")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--backoff", c.backoffSeconds,
-                     "Mean seconds a robot back from a fruitless trip waits in the depot")
-        ->capture_default_str();
-    swarmCmd->add_option("--robot-failure-rate", c.robotFailureRate, "Failures per robot-hour")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option_function<std::string>(
-            "--failure-mode",
-            [&c](const std::string& v) { c.failureMode = swarmbuild::parseFailureMode(v); },
-            "stall (stays as an obstacle, its cube lost) or vanish")
-        ->default_str("stall");
-    swarmCmd
-        ->add_option("--replace-after", c.replaceAfterSeconds,
-                     "Seconds until a failed robot is replaced from a depot; negative: never")
-        ->capture_default_str();
-    swarmCmd
-        ->add_option("--margin", c.margin,
-                     "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2))")
-        ->capture_default_str();
-    swarmCmd->add_option("--max-time", c.maxSeconds, "Simulated time limit, seconds")
-        ->capture_default_str();
-  }
-  swarmCmd->add_option("--out", swarm.out, "Output directory")->capture_default_str();
-  swarmCmd->add_flag("--quiet,-q", swarm.quiet, "No progress bar");
+      "structure's caches and deposit them; reports and site sets go over LCM",
+      swarm);
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
@@ -198,62 +85,19 @@ int main(int argc, char** argv) {
       "The central planner as a service on an LCM bus: takes placement reports, publishes "
       "promotion sites, logs everything to OUT/events.lcm");
   addPlanningFlags(*plannerCmd, planner.planning);
-  CLI::Option* censusOpt = plannerCmd->add_option(
-      "--census", planner.census,
-      "Shape map of the cubes present at the start, as found (cubes outside the target or not "
-      "yet connected are recorded, not refused)");
-  CLI::Option* resumeOpt = plannerCmd->add_option(
-      "--resume", planner.resume,
-      "Event log of an earlier planner: resume exactly where it stopped (its target, "
-      "configuration, state, counters and epoch)");
-  for (const char* flag :
-       {"--shape", "--assembled", "--samples", "--sites", "--heuristic", "--rates", "--seed"}) {
+  swarmbuild::addFlags(*plannerCmd, planner);
+  CLI::Option* resumeOpt = plannerCmd->get_option("--resume");
+  for (const char* flag : {"--shape", "--assembled", "--samples", "--sites", "--heuristic",
+                           "--site-safety", "--rates", "--seed", "--census", "--lease"}) {
     resumeOpt->excludes(plannerCmd->get_option(flag));
   }
-  resumeOpt->excludes(censusOpt);
-  plannerCmd->add_option("--lcm-url", planner.lcmUrl,
-                         "LCM URL: memq://, or udpm://239.255.76.67:7667?ttl=0&recv_buf_size="
-                         "4194304 between processes (\"\": LCM's default)");
-  plannerCmd->add_option("--name", planner.name, "The planner's name in its status messages")
-      ->capture_default_str();
-  plannerCmd->add_option("--out", planner.out, "Output directory (events.lcm, summary.json, ...)")
-      ->capture_default_str();
-  plannerCmd->add_flag("--until-complete", planner.untilComplete,
-                       "Exit when the target is complete (or the state is dead)");
-  plannerCmd
-      ->add_option("--max-idle", planner.maxIdle,
-                   "Exit after this many wall-clock seconds without a message (0: never)")
-      ->capture_default_str();
-  plannerCmd
-      ->add_option("--republish", planner.republish,
-                   "Publish the latest site set again after this many idle wall-clock "
-                   "seconds")
-      ->capture_default_str();
-  plannerCmd->add_option("--queue", planner.queue, "Messages held per subscription")
-      ->capture_default_str();
-  plannerCmd->add_flag("--quiet,-q", planner.quiet, "Print nothing but errors");
 
   swarmbuild::ReportOptions report;
   CLI::App* reportCmd = app.add_subcommand(
       "report",
       "A reporter for tests and demos: answers each site set on the bus with one placement, "
       "drawn by the paper's arrival process (Gillespie) in simulated time");
-  reportCmd->add_option("--lcm-url", report.lcmUrl, "LCM URL (as for `planner`)");
-  reportCmd->add_option("--name", report.name, "Reporter name, unique on the bus")
-      ->capture_default_str();
-  reportCmd
-      ->add_option("--rates", report.rates,
-                   "The environment's true expected attachment times (as for `assemble`)")
-      ->capture_default_str();
-  reportCmd->add_option("--seed", report.seed, "Seed of the arrivals (as for `assemble`)")
-      ->capture_default_str();
-  reportCmd
-      ->add_option("--max-idle", report.maxIdle,
-                   "Exit after this many wall-clock seconds without a message (0: never)")
-      ->capture_default_str();
-  reportCmd->add_option("--queue", report.queue, "Messages held per subscription")
-      ->capture_default_str();
-  reportCmd->add_flag("--quiet,-q", report.quiet, "Print nothing but errors");
+  swarmbuild::addFlags(*reportCmd, report);
 
   swarmbuild::ReplayCommandOptions replay;
   CLI::App* replayCmd = app.add_subcommand(
@@ -276,6 +120,19 @@ int main(int argc, char** argv) {
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
+  // An unknown first word is a misspelt command, not a missing one.
+  std::vector<std::string> names;
+  if (argc > 1 && argv[1][0] != '-') {
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names.push_back(sub->get_name());
+    }
+    if (std::find(names.begin(), names.end(), argv[1]) != names.end()) names.clear();
+  }
+  if (!names.empty()) {
+    std::fprintf(stderr, "swarmbuild: error: unknown command %s: expected one of %s (see --help)\n",
+                 argv[1], fmt::format("{}", fmt::join(names, ", ")).c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

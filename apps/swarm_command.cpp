@@ -1,6 +1,7 @@
 // `swarmbuild swarm`: climbing robots building a target (agents/swarm), with its outputs.
 #include "agents/swarm.hpp"
 #include "apps/commands.hpp"
+#include "apps/config_flags.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/shape_io.hpp"
 #include "world/bus/event_log.hpp"
@@ -18,33 +19,9 @@ namespace swarmbuild {
 namespace {
 
 Json swarmConfigJson(const SwarmConfig& c) {
-  return {{"robots", c.robots},
-          {"depots", c.depots},
-          {"margin_in_force", c.marginInForce()},
-          {"cache_radius", c.cacheRadius},
-          {"lease", c.leaseSeconds},
-          {"message_delay", c.messageDelay},
-          {"message_loss", c.messageLoss},
-          {"report_delay", c.reportDelay},
-          {"report_loss", c.reportLoss},
-          {"retry", c.retrySeconds},
-          {"republish", c.republishSeconds},
-          {"pickup_time", c.pickupSeconds},
-          {"deposit_time", c.depositSeconds},
-          {"patience", c.patienceSeconds},
-          {"trip_patience", c.tripPatienceSeconds},
-          {"backoff", c.backoffSeconds},
-          {"robot_failure_rate", c.robotFailureRate},
-          {"failure_mode", toString(c.failureMode)},
-          {"replace_after", c.replaceAfterSeconds},
-          {"no_progress", c.noProgressSeconds},
-          {"max_time", c.maxSeconds},
-          {"margin", c.margin},
-          {"headroom", c.headroom},
-          {"motion_iterations", c.motion.maxIterations},
-          {"flat_speed", c.motion.flatSpeed},
-          {"climb_up_speed", c.motion.climbUpSpeed},
-          {"climb_down_speed", c.motion.climbDownSpeed}};
+  Json json = fieldsJson(c);
+  json["margin_in_force"] = c.marginInForce();
+  return json;
 }
 
 }  // namespace
@@ -79,24 +56,12 @@ int runSwarmCommand(const SwarmOptions& options) {
 
   const std::size_t placed = run.placements.size();
   const double total = toSeconds(run.totalTime);
-  Json summary = runSummaryHead("swarm", start, placed, run.complete, run.stopReason);
-  summary["total_time"] = total;
-  summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
-  summary["wall_seconds"] = wall;
-  summary["speedup"] = wall > 0 ? total / wall : 0.0;
+  Json summary = transportRunSummary("swarm", start, run, wall);
   summary["robots"] = run.robots.size();
   summary["robots_failed"] =
       std::count_if(run.robots.begin(), run.robots.end(),
                     [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
   summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
-  summary["dead_states"] = run.deadStates;
-  summary["dead_witness"] = run.deadWitness;
-  summary["final_state_live"] = run.finalLive;
-  summary["invalid_placements"] = run.invalidPlacements;
-  summary["messages_sent"] = run.messagesSent;
-  summary["messages_lost"] = run.messagesLost;
-  summary["plans"] = run.plans;
-  summary["plan_time_ms"] = distributionJson(run.planMillis);
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;
@@ -106,15 +71,16 @@ int runSwarmCommand(const SwarmOptions& options) {
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(
-      "swarmbuild swarm: {} ({} cubes), {} robots, {} depots, failure rate {:g}/h ({}), "
-      "seed {}\n",
+      "swarmbuild swarm: {} ({} cubes), {} robots ({} controller), {} depots, failure rate "
+      "{:g}/h ({}), seed {}\n",
       state.target().source(), state.target().size(), options.config.robots,
+      options.config.controller,
       options.config.depots == 0 ? std::string("auto") : std::to_string(options.config.depots),
       options.config.robotFailureRate, toString(options.config.failureMode), o.seed);
   fmt::print(
       "{}: {} of {} cubes placed in {:.1f} s simulated ({:.2f} s per cube), {:.2f} s wall "
       "({:.0f}x simulated time)\n",
-      run.stopReason, initiallyBuilt + placed, state.target().size(), total,
+      toString(run.stopReason), initiallyBuilt + placed, state.target().size(), total,
       placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
   fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
              run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);

@@ -40,6 +40,7 @@ endfunction()
 swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
 swarmbuild_test(random_test planner/random_test.cpp unit swarmbuild::planner Boost::headers)
 swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
+swarmbuild_test(config_fields_test planner/config_fields_test.cpp unit swarmbuild::planner)
 swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
                 swarmbuild::planner Boost::headers
                 SLOW SequenceGeneratorTest.MatchesTheReferenceSamplerOnMediumShapes)
@@ -58,10 +59,22 @@ add_dependencies(cli_test swarmbuild)
 find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
+# Every flag the README and docs/ name is accepted by its command.
+swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents)
+add_dependencies(docs_flags_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)
 swarmbuild_test(event_log_test world/bus/event_log_test.cpp unit swarmbuild::bus PkgConfig::LCM)
 swarmbuild_test(message_bus_test world/bus/message_bus_test.cpp unit swarmbuild::bus)
+# The wire shapes generated from .lcm files: those of lcmtypes/, and test types with nested
+# structs of varying size (the generator and the check on what lcmtypes/ does not use yet).
+file(GLOB SWARMBUILD_WIRE_TEST_TYPES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/world/bus/wire_shape_types/*.lcm)
+swarmbuild_lcm_types(swarmbuild_wire_test_lcmtypes swarmbuild_wire_test
+                     ${SWARMBUILD_WIRE_TEST_TYPES})
+swarmbuild_test(wire_shape_test world/bus/wire_shape_test.cpp unit swarmbuild::bus
+                swarmbuild::lcmtypes swarmbuild_wire_test_lcmtypes)
+target_compile_definitions(wire_shape_test PRIVATE SWARMBUILD_PYTHON="${Python3_EXECUTABLE}")
 swarmbuild_test(planner_node_test world/bus/planner_node_test.cpp scenario swarmbuild::world)
 swarmbuild_test(log_replay_test world/bus/log_replay_test.cpp scenario swarmbuild::world)
 # Planner node and reporter as processes over udpm://, inside a network namespace of its own.

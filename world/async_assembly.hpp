@@ -2,9 +2,11 @@
 
 #include "maps/cell.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/bus/messages.hpp"
+#include "world/transport_model.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -32,16 +34,33 @@ struct AsyncConfig {
   double maxSeconds = 1e7;          ///< Simulated time limit.
 
   /// Throws Error naming the flag and value when out of range.
-  void validate() const;
-};
+  void validate() const { validateFields(*this); }
 
-/// One deposit, as it happened in the world (the asynchronous model and the swarm).
-struct DepositRecord {
-  int step = 0;  ///< 1, 2, 3, ... in the world's order.
-  SimTime t = 0;
-  Cell cell;
-  int robot = 0;
-  int64_t siteEpoch = -1;  ///< The site set the robot acted on.
+  /// The field list (planner/config_fields.hpp): flags, checks and summary keys come from it.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("robots", self.robots, "Depositors", checks::between(1, 100000, "1 to 100000"));
+    v.field("trip-time", self.tripSeconds, "Mean seconds between a robot's visits",
+            checks::kPositiveSeconds);
+    v.field("lease", self.leaseSeconds, "Lease of a published site, seconds",
+            checks::kPositiveSeconds);
+    v.field("message-delay", self.messageDelay, "Mean one-way delay, seconds",
+            checks::kSecondsAtLeastZero);
+    v.field("message-loss", self.messageLoss, "Probability a message is lost",
+            checks::kProbability);
+    v.field("duplication", self.duplication, "Probability a delivered message arrives twice",
+            checks::kProbability);
+    v.field("retry", self.retrySeconds, "Seconds between re-sent deposit reports",
+            checks::kPositiveSeconds);
+    v.field("republish", self.republishSeconds,
+            "Seconds between re-sent site sets when nothing is reported", checks::kPositiveSeconds);
+    v.field("robot-failure-rate", self.robotFailureRate,
+            "Failures per robot-hour (a failed robot vanishes with its cube)",
+            checks::kFailureRate);
+    v.field("replace-after", self.replaceAfterSeconds,
+            "Seconds until a failed robot is replaced; negative: never", checks::kAnySeconds);
+    v.field("max-time", self.maxSeconds, "Simulated time limit, seconds", checks::kPositiveSeconds);
+  }
 };
 
 /// Per robot.
@@ -52,46 +71,22 @@ struct RobotRecord {
   SimTime failedAt = -1;  ///< When it failed; -1 if it did not.
 };
 
-/// How a run went. A dead state is absorbing (cubes are never removed), so a run that
-/// completes never passed through one; `deadAt` is the first deposit after which a witness
-/// of death was seen (an unfilled target cell between two filled ones on a lattice line), and
-/// `finalLive` says whether a completion of the final state was found.
-struct AsyncRun {
-  std::vector<DepositRecord> placements;
+/// How a run went: the record every transport model keeps, and the protocol's own figures.
+struct AsyncRun : TransportRun {
   std::vector<RobotRecord> robots;
-  bool complete = false;
-  std::string stopReason;  ///< "complete", "no robot left", "planner dead", "time limit".
-  SimTime totalTime = 0;
-  int deadStates = 0;         ///< 1 if the world reached a dead state, else 0.
-  std::optional<int> deadAt;  ///< Step after which the death witness appeared.
-  std::string deadWitness;    ///< What made it dead.
-  bool finalLive = true;
-  int invalidPlacements = 0;  ///< Deposits the rules forbid (robots check, so 0).
-  int64_t messagesSent = 0;
-  int64_t messagesLost = 0;
-  int64_t messagesDuplicated = 0;
-  int64_t plans = 0;
   double meanNewSitesPerPlan = 0;
   double meanPublishedSites = 0;  ///< New plus renewed, per site set.
   int maxOutstanding = 0;
-  std::vector<double> planMillis;  ///< Wall-clock planning time per plan (figures only).
-  ReportCounters counters;         ///< The planner node's.
 };
 
 /// Runs one asynchronous assembly of `state`'s target from `state`, with `planner` (its
 /// site-safety switch decides whether the outstanding sites are planned around), and the
 /// master `seed`. Deterministic: the same inputs give the same placements. `onMessage`, if
 /// set, receives every site set and report the planner node handles, in order (for the
-/// event log). `onProgress` gets (placed, total) now and then.
+/// event log). `onProgress` gets the number of cubes assembled after each deposit.
 AsyncRun runAsyncAssembly(const AssemblyState& state, SamplingPlanner planner,
                           const AsyncConfig& config, uint64_t seed,
                           const std::function<void(SimTime, const Message&)>& onMessage = {},
-                          const std::function<void(std::size_t, std::size_t)>& onProgress = {});
-
-/// A witness that `state` is dead, if one of the cheap kinds is found: an unfilled target cell
-/// with both neighbours filled along an axis, or unfilled target cells along a lattice line
-/// between two filled ones (the last of them could never be inserted), looked for on the
-/// lines through `around`. Empty if none is found (which does not prove the state live).
-std::string deathWitness(const AssemblyState& state, Cell around);
+                          const std::function<void(std::size_t)>& onProgress = {});
 
 }  // namespace swarmbuild

@@ -3,6 +3,7 @@
 // when the grid search proves there is none; a route in most trials when there is one; the
 // same plan for the same seed, also within one process; travel times; config errors.
 #include "agents/motion_planner.hpp"
+#include "tests/support/validation.hpp"
 
 #include "agents/climbable_space.hpp"
 #include "agents/work_area.hpp"
@@ -19,15 +20,6 @@
 
 namespace swarmbuild {
 namespace {
-
-std::string errorText(const MotionPlannerConfig& config) {
-  try {
-    config.validate();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 // A random structure, a few robots, a start on the work area's rim and a goal next to the
 // structure.
@@ -218,25 +210,21 @@ TEST(MotionPlannerTest, TravelTimeUsesFlatUpAndDownSpeeds) {
   EXPECT_DOUBLE_EQ(plan.travelSeconds, 5 + 2 + 2 + 4);
 }
 
-TEST(MotionPlannerTest, RejectsBadConfigNamingTheField) {
+TEST(MotionPlannerTest, RejectsBadConfigNamingTheFlag) {
+  using Config = MotionPlannerConfig;
+  EXPECT_EQ(support::validationError(Config{}), "no error");
+  EXPECT_EQ(support::refusal<Config>("motion-iterations", 0),
+            "--motion-iterations 0: expected at least 1");
+  EXPECT_EQ(support::refusal<Config>("motion-range", 0),
+            "--motion-range 0: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("flat-speed", -1),
+            "--flat-speed -1: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("climb-up-speed", NAN),
+            "--climb-up-speed nan: expected a finite number > 0");
+  EXPECT_EQ(support::refusal<Config>("climb-down-speed", INFINITY),
+            "--climb-down-speed inf: expected a finite number > 0");
   MotionPlannerConfig config;
-  EXPECT_EQ(errorText(config), "no error");
-  config.maxIterations = 0;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.maxIterations 0: expected at least 1");
-  config = {};
-  config.range = 0;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.range 0: expected a finite number > 0");
-  config = {};
-  config.flatSpeed = -1;
-  EXPECT_EQ(errorText(config), "MotionPlannerConfig.flatSpeed -1: expected a finite number > 0");
-  config = {};
-  config.climbUpSpeed = NAN;
-  EXPECT_EQ(errorText(config),
-            "MotionPlannerConfig.climbUpSpeed nan: expected a finite number > 0");
-  config = {};
   config.climbDownSpeed = INFINITY;
-  EXPECT_EQ(errorText(config),
-            "MotionPlannerConfig.climbDownSpeed inf: expected a finite number > 0");
   EXPECT_THROW(MotionPlanner{config}, Error);
 }
 

@@ -2,10 +2,12 @@
 // simulator's own counters: every deposit replayed by the reference rules, two robots never in
 // one cell (ClimbableSpace aborts on it), the event log replayed by the planner.
 #include "agents/swarm.hpp"
+#include "tests/support/validation.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "tests/support/reference_rules.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/log_replay.hpp"
 
@@ -15,6 +17,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace swarmbuild {
 namespace {
@@ -32,7 +36,8 @@ void expectSafe(const ShapeMap& shape, const SwarmRun& run) {
   EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
   EXPECT_EQ(run.invalidPlacements, 0);
   EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
-  EXPECT_TRUE(run.complete || run.stopReason == "no robot left") << run.stopReason;
+  EXPECT_TRUE(run.complete || run.stopReason == StopReason::kNoRobotLeft)
+      << toString(run.stopReason);
 }
 
 TEST(SwarmTest, TenRobotsBuildTheWall) {
@@ -40,7 +45,7 @@ TEST(SwarmTest, TenRobotsBuildTheWall) {
   SwarmConfig c;
   c.robots = 10;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 1);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_EQ(run.placements.size(), shape.size());
   int deposits = 0;
@@ -54,7 +59,7 @@ TEST(SwarmTest, OneRobotBuildsTheArchAlone) {
   SwarmConfig c;
   c.robots = 1;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 2);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
 }
 
@@ -67,7 +72,7 @@ TEST(SwarmTest, LossAndDelayOnEveryLink) {
   c.reportLoss = 0.4;
   c.reportDelay = 5;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 3);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_GT(run.messagesLost, 0);
 }
@@ -93,7 +98,7 @@ TEST(SwarmTest, VanishedRobotsAreReplaced) {
   c.failureMode = FailureMode::kVanish;
   c.replaceAfterSeconds = 30;
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 5);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   EXPECT_GT(run.robots.size(), 4u);
 }
@@ -111,7 +116,7 @@ TEST(SwarmTest, WhenEveryRobotFailsItStopsLive) {
     log.flush();
   }
   EXPECT_FALSE(run.complete);
-  EXPECT_EQ(run.stopReason, "no robot left");
+  EXPECT_EQ(run.stopReason, StopReason::kNoRobotLeft);
   EXPECT_TRUE(run.finalLive);
   expectSafe(shape, run);
   // Each failure is in the log, as a fault event.
@@ -129,7 +134,7 @@ TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
   c.robots = 60;
   c.depots = 1;  // everyone through one door
   const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 7);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   expectSafe(shape, run);
   int replans = 0;
   for (const SwarmRobotRecord& r : run.robots) replans += r.replans;
@@ -201,30 +206,88 @@ TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
 }
 
 TEST(SwarmTest, RejectsBadConfig) {
-  auto message = [](SwarmConfig c) {
-    try {
-      c.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  SwarmConfig c;
-  c.cacheRadius = 1;
-  EXPECT_EQ(message(c),
+  EXPECT_EQ(support::refusal<SwarmConfig>("cache-radius", 1),
             "--cache-radius 1: expected 2 or more cells (a robot next to a site must read it), "
             "or -1 for every site");
-  c = {};
-  c.reportLoss = 1.5;
-  EXPECT_EQ(message(c), "--report-loss 1.5: expected a probability in [0, 1)");
-  c = {};
-  c.depots = -1;
-  EXPECT_EQ(message(c), "--depots -1: expected at least 1, or 0 for automatic");
-  c = {};
-  c.margin = -2;
-  EXPECT_EQ(message(c), "--margin -2: expected cells >= 0, or -1 for automatic");
+  EXPECT_EQ(support::refusal<SwarmConfig>("cache-radius", -1), "no error");
+  EXPECT_EQ(support::refusal<SwarmConfig>("report-loss", 1.5),
+            "--report-loss 1.5: expected a probability in [0, 1)");
+  EXPECT_EQ(support::refusal<SwarmConfig>("depots", -1),
+            "--depots -1: expected at least 1, or 0 for automatic");
+  EXPECT_EQ(support::refusal<SwarmConfig>("margin", -2),
+            "--margin -2: expected cells 0 to 1024, or -1 for automatic");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
+}
+
+// Both robot controllers, on a small and a large shape: every deposit legal by the reference
+// rules, no dead state, complete, and the same seed gives the same placements and log bytes.
+class ControllerTest : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+TEST_P(ControllerTest, BuildsLegallyLiveAndRepeatably) {
+  const auto [controller, shapeName] = GetParam();
+  const ShapeMap shape = builtin(shapeName);
+  SwarmConfig c;
+  c.robots = 30;
+  c.controller = controller;
+  const support::ScratchDir scratch(std::string("controller_") + controller + "_" + shapeName);
+  const fs::path& dir = scratch.path();
+  auto once = [&](const std::string& name) {
+    EventLogWriter log((dir / name).string());
+    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 4, &log);
+    log.flush();
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::pair{run, std::string(std::istreambuf_iterator<char>(in), {})};
+  };
+  const auto [a, logA] = once(std::string(controller) + "_a.lcm");
+  const auto [b, logB] = once(std::string(controller) + "_b.lcm");
+  EXPECT_TRUE(a.complete) << toString(a.stopReason);
+  expectSafe(shape, a);
+  EXPECT_TRUE(a.finalLive);
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  for (std::size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
+    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
+    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
+  }
+  EXPECT_GT(logA.size(), 1000u);
+  EXPECT_EQ(logA, logB);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, ControllerTest,
+                         ::testing::Combine(::testing::Values("nearest", "oldest"),
+                                            ::testing::Values("wall", "hand")),
+                         [](const auto& run) {
+                           return std::string(std::get<0>(run.param)) + "_" +
+                                  std::get<1>(run.param);
+                         });
+
+TEST(ControllerTest, TheTwoControllersBuildDifferently) {
+  // The flag changes the behaviour: the same seed, another controller, other placements.
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 30;
+  const SwarmRun nearest = runSwarm(AssemblyState(shape), planner(), c, 4);
+  c.controller = "oldest";
+  const SwarmRun oldest = runSwarm(AssemblyState(shape), planner(), c, 4);
+  ASSERT_TRUE(nearest.complete && oldest.complete);
+  bool differs = false;
+  for (std::size_t i = 0; i < nearest.placements.size(); ++i) {
+    differs |= nearest.placements[i].t != oldest.placements[i].t ||
+               nearest.placements[i].robot != oldest.placements[i].robot;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(ControllerTest, AnUnknownControllerIsRefusedByName) {
+  SwarmConfig c;
+  c.controller = "greedy";
+  try {
+    c.validate();
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "--controller greedy: expected nearest or oldest");
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The swarmbuild program as a user meets it: real processes, real files, exit codes and the
 // exact error texts.
 #include "tests/support/program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,29 +17,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using swarmbuild::testing::slurp;
-using Result = swarmbuild::testing::ProgramResult;
+using swarmbuild::support::slurp;
+using Result = swarmbuild::support::ProgramResult;
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  swarmbuild::support::ScratchDir scratch_{"cli"};
+  fs::path dir_ = scratch_.path();
 
-  Result run(const std::string& args) { return swarmbuild::testing::runProgram(args, dir_); }
+  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
 
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {
@@ -101,8 +94,8 @@ TEST_F(CliTest, ReplayCheckReproducesAnAssembleRun) {
     liveSummary.erase(key);
     replaySummary.erase(key);
   }
-  for (const char* key : {"node", "epochs", "reports", "conflicts", "held", "off_target", "log",
-                          "events", "until", "check"}) {
+  for (const char* key : {"node", "lease", "epochs", "reports", "conflicts", "held", "off_target",
+                          "log", "events", "until", "check"}) {
     EXPECT_TRUE(replaySummary.contains(key)) << key;
     replaySummary.erase(key);
   }
@@ -147,7 +140,7 @@ TEST_F(CliTest, APlannerNodeRunsStopsAndResumes) {
   const std::string p = (dir_ / "p").string(), q = (dir_ / "q").string();
   const fs::path built = write("built.xyz", "0 0 0\n1 0 0\n9 9 0\n");
   const Result first = run("planner --shape wall --census " + built.string() +
-                           " --lcm-url memq:// --max-idle 0.2 --out " + p);
+                           " --lease 30 --lcm-url memq:// --max-idle 0.2 --out " + p);
   ASSERT_EQ(first.code, 0) << first.err;
   EXPECT_NE(first.out.find("no message for 0.2 s (--max-idle)"), std::string::npos) << first.out;
   EXPECT_NE(first.out.find("2 cubes from censuses"), std::string::npos) << first.out;
@@ -156,12 +149,17 @@ TEST_F(CliTest, APlannerNodeRunsStopsAndResumes) {
   EXPECT_EQ(summary["reports"]["not_in_target"], 1);
   EXPECT_EQ(summary["off_target"], nlohmann::json::parse("[[9,9,0]]"));
   EXPECT_EQ(summary["epochs"], 1);
-  // Resumed from its own log, in the same directory: it goes on where it stopped.
+  EXPECT_EQ(summary["lease"], 30.0);
+  EXPECT_NE(first.out.find("seed 1, lease 30 s"), std::string::npos) << first.out;
+  // Resumed from its own log, in the same directory: it goes on where it stopped, with the
+  // lease its start status carries.
   const Result second =
       run("planner --resume " + p + "/events.lcm --lcm-url memq:// --max-idle 0.2 --out " + p);
   ASSERT_EQ(second.code, 0) << second.err;
   EXPECT_NE(second.out.find("resumed from " + p + "/events.lcm at epoch 1"), std::string::npos)
       << second.out;
+  EXPECT_NE(second.out.find("lease 30 s"), std::string::npos) << second.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(fs::path(p) / "summary.json"))["lease"], 30.0);
   EXPECT_NE(second.out.find("2 cubes from censuses"), std::string::npos) << second.out;
   const Result check = run("replay --check " + p + "/events.lcm");
   EXPECT_EQ(check.code, 0) << check.err;
@@ -196,10 +194,17 @@ TEST_F(CliTest, BadLogsAndBusFlagsGiveOneClearErrorAndExitCode2) {
       {"planner --max-idle -1 --lcm-url memq://", "--max-idle -1: expected a number of seconds"},
       {"planner --republish 0 --lcm-url memq://", "--republish 0: expected a number of seconds"},
       {"planner --resume " + a + "/events.lcm --shape hand", "excludes"},
+      {"planner --resume " + a + "/events.lcm --lease 30", "--resume excludes --lease"},
+      {"planner --lease -1 --lcm-url memq://",
+       "--lease -1: expected a number of seconds, 0 (the sequential protocol) or from 1e-06"},
+      {"planner --lease inf --lcm-url memq://", "--lease inf: expected a number of seconds"},
+      {"planner --lease nan --lcm-url memq://", "--lease nan: expected a number of seconds"},
+      {"planner --lease 1e-9 --lcm-url memq://", "--lease 1e-09: expected a number of seconds"},
       {"planner --resume " + text.string() + " --lcm-url memq://", "notalog.lcm: byte 0"},
       {"planner --census nosuchmap --lcm-url memq://", "nosuchmap: no such file"},
       {"report --rates 1,2 --lcm-url memq://", "--rates \"1,2\""},
       {"report --queue 0 --lcm-url memq://", "--queue 0: expected at least 1 message"},
+      {"report --lag -1 --lcm-url memq://", "--lag -1: expected 0 to 1000000 site sets"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -273,6 +278,13 @@ TEST_F(CliTest, BadFlagsGiveOneClearErrorAndExitCode2) {
       {"assemble --samples many", "--samples"},
       {"assemble --site-safety safe", "--site-safety safe: expected none or joint"},
       {"swarm --robots 0", "--robots 0: expected 1 to 100000"},
+      {"swarm --seed -1", "--seed -1: expected a whole number from 0 to 18446744073709551615"},
+      {"assemble --seed 1.5", "--seed 1.5: expected a whole number"},
+      {"swarm --controller greedy", "--controller greedy: expected nearest or oldest"},
+      {"swarm --pickup-time -1", "--pickup-time -1: expected seconds >= 0"},
+      {"swarm --motion-iterations 0", "--motion-iterations 0: expected at least 1"},
+      {"swarm --headroom 0", "--headroom 0: expected 1 to 1024 cells"},
+      {"asemble --shape hand", "unknown command asemble: expected one of assemble, async"},
       {"swarm --failure-mode explode", "--failure-mode explode: expected stall or vanish"},
       {"swarm --message-loss 1", "--message-loss 1: expected a probability in [0, 1)"},
       {"swarm --cache-radius 1", "--cache-radius 1: expected 2 or more cells"},

@@ -2,6 +2,7 @@
 // site safety every run completes (or stops for want of robots) without a dead state, and
 // every deposit is legal when replayed independently; with the paper's choice it goes dead.
 #include "world/async_assembly.hpp"
+#include "tests/support/validation.hpp"
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
@@ -51,7 +52,7 @@ TEST(AsyncAssemblyTest, ManyRobotsLossAndDelayCompleteWithoutADeadState) {
     c.duplication = 0.2;
     const AsyncRun run =
         runAsyncAssembly(AssemblyState(shape), planner(SiteSafety::kJoint), c, seed);
-    EXPECT_TRUE(run.complete) << "seed " << seed << ": " << run.stopReason;
+    EXPECT_TRUE(run.complete) << "seed " << seed << ": " << toString(run.stopReason);
     EXPECT_EQ(run.deadStates, 0) << run.deadWitness;
     EXPECT_EQ(run.invalidPlacements, 0);
     EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
@@ -88,7 +89,7 @@ TEST(AsyncAssemblyTest, TheHandWithAThousandRobots) {
   c.messageLoss = 0.2;
   const ShapeMap shape = builtin("hand");
   const AsyncRun run = runAsyncAssembly(AssemblyState(shape), planner(SiteSafety::kJoint), c, 3);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   EXPECT_EQ(run.deadStates, 0);
   EXPECT_EQ(reference::illegalPlacements(shape, run.placements), 0);
   EXPECT_GT(run.maxOutstanding, 4) << "sites accumulate beyond N when robots are many";
@@ -101,7 +102,7 @@ TEST(AsyncAssemblyTest, WhenEveryRobotFailsTheStateStaysLive) {
   const AsyncRun run =
       runAsyncAssembly(AssemblyState(builtin("hand")), planner(SiteSafety::kJoint), c, 4);
   EXPECT_FALSE(run.complete);
-  EXPECT_EQ(run.stopReason, "no robot left");
+  EXPECT_EQ(run.stopReason, StopReason::kNoRobotLeft);
   EXPECT_EQ(run.deadStates, 0);
   EXPECT_TRUE(run.finalLive);
   for (const RobotRecord& r : run.robots) EXPECT_GE(r.failedAt, 0);
@@ -114,7 +115,7 @@ TEST(AsyncAssemblyTest, ReplacedRobotsFinishTheJob) {
   c.replaceAfterSeconds = 60;
   const AsyncRun run =
       runAsyncAssembly(AssemblyState(builtin("wall")), planner(SiteSafety::kJoint), c, 4);
-  EXPECT_TRUE(run.complete) << run.stopReason;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
   EXPECT_GT(run.robots.size(), 5u);
   EXPECT_EQ(run.deadStates, 0);
 }
@@ -144,26 +145,13 @@ TEST(AsyncAssemblyTest, SameSeedSameRunAndSameMessages) {
 }
 
 TEST(AsyncAssemblyTest, RejectsBadConfig) {
-  auto message = [](AsyncConfig c) {
-    try {
-      c.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  AsyncConfig c;
-  c.robots = 0;
-  EXPECT_EQ(message(c), "--robots 0: expected 1 to 100000");
-  c = {};
-  c.messageLoss = 1;
-  EXPECT_EQ(message(c), "--message-loss 1: expected a probability in [0, 1)");
-  c = {};
-  c.leaseSeconds = -2;
-  EXPECT_EQ(message(c), "--lease -2: expected a positive number of seconds");
-  c = {};
-  c.robotFailureRate = -1;
-  EXPECT_EQ(message(c), "--robot-failure-rate -1: expected failures per robot-hour >= 0");
+  EXPECT_EQ(support::refusal<AsyncConfig>("robots", 0), "--robots 0: expected 1 to 100000");
+  EXPECT_EQ(support::refusal<AsyncConfig>("message-loss", 1),
+            "--message-loss 1: expected a probability in [0, 1)");
+  EXPECT_EQ(support::refusal<AsyncConfig>("lease", -2),
+            "--lease -2: expected a positive number of seconds");
+  EXPECT_EQ(support::refusal<AsyncConfig>("robot-failure-rate", -1),
+            "--robot-failure-rate -1: expected failures per robot-hour >= 0");
 }
 
 }  // namespace

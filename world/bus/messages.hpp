@@ -16,8 +16,9 @@
 namespace swarmbuild {
 
 /// The messages between robots, structure and planner, as the rest of the code sees them. On
-/// the wire they are the LCM types of lcmtypes/ (package kMessagePackage); world/message_codec
-/// is the one place that converts. Every message carries `utime`, simulated microseconds.
+/// the wire they are the LCM types of lcmtypes/ (package kMessagePackage);
+/// world/bus/message_codec is the one place that converts. Every message carries `utime`,
+/// simulated microseconds.
 
 /// The LCM package of the message types. The version is part of the name: a change to any
 /// type gets a new package, so logs written with the old one stay readable with its types.
@@ -109,6 +110,28 @@ struct ReportCounters {
   int64_t censusCubes = 0;
 
   friend bool operator==(const ReportCounters&, const ReportCounters&) = default;
+
+  /// The field list: f(name, counter, words) for each counter, in the order of
+  /// lcmtypes/report_counters_t.lcm. `name` is its field there and its key in summary.json;
+  /// `words` what the one-line summary calls it. The codec, the replay's comparison, the JSON
+  /// and the line all come from it.
+  template <class Self, class F>
+  static void forEachCounter(Self& self, F&& f) {
+    f("received", self.received, "received");
+    f("applied", self.applied, "applied");
+    f("duplicate", self.duplicate, "duplicate");
+    f("reordered", self.reordered, "reordered");
+    f("missing", self.missing, "missing");
+    f("late", self.late, "late");
+    f("not_in_target", self.notInTarget, "not in target");
+    f("already_full", self.alreadyFull, "already full");
+    f("conflict", self.conflict, "conflicts");
+    f("unsupported", self.unsupported, "unsupported");
+    f("off_site", self.offSite, "off-site");
+    f("malformed", self.malformed, "malformed");
+    f("undecodable", self.undecodable, "undecodable");
+    f("census_cubes", self.censusCubes, "cubes from censuses");
+  }
 };
 
 /// The planner's state, configuration and counters.
