@@ -30,9 +30,8 @@ CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description
   return cmd;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() below only keeps any exception from escaping it.
+int runProgram(int argc, char** argv) {
   CLI::App app{
       "swarmbuild: on-line assembly planning for stochastic and swarm construction "
       "(Tolley & Lipson, IJRR 2011)"};
@@ -167,4 +166,17 @@ int main(int argc, char** argv) {
     return 70;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return runProgram(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmbuild: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("swarmbuild: internal error\n", stderr);
+  }
+  return 70;
 }

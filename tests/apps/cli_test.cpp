@@ -28,7 +28,7 @@ class CliTest : public ::testing::Test {
   Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
 
   fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
+    fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }

@@ -152,8 +152,9 @@ class PlannerProcessTest : public ::testing::Test {
     return shell(std::string(SWARMBUILD_BINARY) + " " + args, output);
   }
 
-  /// What a planner and its lagging reporters did (runLagging).
-  struct LaggingRun {
+  /// What a planner and its lagging reporters did (runLagging). (clang-tidy 14 takes the
+  /// implicit, noexcept moves of nlohmann::json for throwing ones.)
+  struct LaggingRun {  // NOLINT(bugprone-exception-escape)
     int planner = -1;  ///< The planner's exit code.
     std::string plannerOutput;
     nlohmann::json summary;
