@@ -259,7 +259,8 @@ class Swarm final : public TransportModel {
     Robot& r = robot(id);
     const Cell exit = depots_[static_cast<std::size_t>(r.depot)];
     if (!space_.isFree(exit)) {
-      later(id, fromSeconds(0.5 + r.rng.uniform01()), [this, id] { enter(id); });
+      later(id, fromSeconds(config_.waitStepSeconds + r.rng.uniform01()),
+            [this, id] { enter(id); });
       return;
     }
     space_.setRobot(exit, true);
@@ -406,14 +407,14 @@ class Swarm final : public TransportModel {
         resume(id);
         return;
       }
-      r.waited += 0.5;  // another robot is in the way
+      r.waited += config_.waitStepSeconds;  // another robot is in the way
       if (r.waited >= config_.patienceSeconds) {
         ++r.record.replans;
         r.waited = 0;
         wander(id, [this, id] { resume(id); });
         return;
       }
-      later(id, fromSeconds(0.5), [this, id] { step(id); });
+      later(id, fromSeconds(config_.waitStepSeconds), [this, id] { step(id); });
       return;
     }
     space_.setRobot(r.cell, false);
@@ -542,7 +543,7 @@ class Swarm final : public TransportModel {
       if (space_.isFree(n) && !r.controller->keepsClear(n)) moves.push_back(n);
     }
     if (moves.empty()) {
-      later(id, fromSeconds(0.5 + r.rng.uniform01()), std::move(next));
+      later(id, fromSeconds(config_.waitStepSeconds + r.rng.uniform01()), std::move(next));
       return;
     }
     const Cell to = moves[r.rng.uniformBelow(moves.size())];

@@ -42,6 +42,9 @@ struct SwarmConfig {
   double pickupSeconds = 2;      ///< Loading a cube at a depot.
   double depositSeconds = 2;     ///< Placing a cube.
   double patienceSeconds = 8;    ///< Waiting for a robot in the way before re-planning.
+  /// A robot blocked by another looks again after this; at a busy depot exit, or with no free
+  /// neighbour to step to, after this plus a uniform draw in [0, 1) s.
+  double waitStepSeconds = 0.5;
   /// A robot that has not deposited this long after leaving its depot takes its cube back
   /// and waits there (exponential, mean `backoffSeconds`) before it tries again: crowds thin
   /// themselves out instead of locking up.
@@ -104,6 +107,10 @@ struct SwarmConfig {
             checks::kSecondsAtLeastZero);
     v.field("patience", self.patienceSeconds,
             "Seconds a robot waits for another in its way before re-planning",
+            checks::kPositiveSeconds);
+    v.field("wait-step", self.waitStepSeconds,
+            "Seconds a blocked robot waits before it looks again (plus U(0,1) s at a busy depot "
+            "exit or with no free neighbour)",
             checks::kPositiveSeconds);
     v.field("trip-patience", self.tripPatienceSeconds,
             "Seconds without a deposit before a robot takes its cube back to a depot",
