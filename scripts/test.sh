@@ -3,7 +3,7 @@
 # builds with warnings as errors, and runs every test (ctest); runs clang-tidy over our sources
 # (scripts/tidy.sh, failing on any finding); then builds again with AddressSanitizer + UBSan and
 # runs the suite under them, less the tests labelled `slow` (long statistical tests, which the
-# Release pass has run; under the sanitizers they take minutes).
+# Release pass has run; under the sanitizers they take 40 to 50 s each).
 #   scripts/test.sh            everything (what .ci/run does)
 #   scripts/test.sh --quick    the Release suite only
 set -euo pipefail
