@@ -18,6 +18,8 @@ add_library(swarmbuild_maps
   error.cpp
   shape_map.cpp
   shape_io.cpp
+  shape_io_common.cpp
+  voxel_io.cpp
   shape_generators.cpp
   builtin_shapes.cpp
   ${SWARMBUILD_BUILTIN_CPP})

@@ -38,6 +38,7 @@ endif()
 endfunction()
 
 swarmbuild_test(shape_io_test maps/shape_io_test.cpp unit swarmbuild::maps)
+swarmbuild_test(voxel_io_test maps/voxel_io_test.cpp unit swarmbuild::maps)
 swarmbuild_test(random_test planner/random_test.cpp unit swarmbuild::planner Boost::headers)
 swarmbuild_test(rules_test planner/rules_test.cpp unit swarmbuild::planner)
 swarmbuild_test(config_fields_test planner/config_fields_test.cpp unit swarmbuild::planner)

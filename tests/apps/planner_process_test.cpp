@@ -2,6 +2,8 @@
 // replaying a log onto a bus where a planner node listens. All traffic stays inside a network
 // namespace that the test creates (its own loopback, with the multicast route) and deletes;
 // where namespaces are not permitted, the test is skipped.
+#include "tests/support/program.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -34,12 +36,7 @@ constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194
 // Upper bound on any one process (the test itself normally takes a few seconds).
 constexpr const char* kProcessTimeout = "60";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using swarmbuild::support::slurp;
 
 // Runs a shell command, its output to `output` (default: discarded); returns the exit code.
 int shell(const std::string& command, const std::string& output = "/dev/null") {
