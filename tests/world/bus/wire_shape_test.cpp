@@ -4,6 +4,7 @@
 // field by field, and every damaged byte is refused or decodes; the generator refuses what it
 // does not understand with one line naming the file and line.
 #include "world/bus/wire_shape.hpp"
+#include "tests/support/sample_messages.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 #include "maps/error.hpp"
@@ -92,23 +93,9 @@ void expectShapeCovers(const Message& m) {
 }
 
 TEST(WireShapeTest, EachMessageTypesShapeCoversItsEncoding) {
-  SiteSet sites;
-  for (int i = 0; i < 3; ++i) {
-    Candidate c;
-    c.cell = {i, -i, 2};
-    c.configuration = 1 + i;
-    c.count = 5 + i;
-    c.totalCost = 10.5 * (i + 1);
-    sites.sites.push_back(c);
-  }
-  PlannerStatus status;
-  status.node = "planner-a";
-  status.target = "wall";
-  status.detail = "a detail";
-  status.rates = {"case2", {1, 100, 1}};
   expectShapeCovers<wire::placement_report_t>(PlacementReport{1, "robot-7", 42, {3, -4, 5}, 11});
-  expectShapeCovers<wire::site_set_t>(sites);
-  expectShapeCovers<wire::planner_status_t>(status);
+  expectShapeCovers<wire::site_set_t>(support::sampleSiteSet());
+  expectShapeCovers<wire::planner_status_t>(support::sampleStatus());
   expectShapeCovers<wire::target_change_t>(
       TargetChange{5, TargetKind::kInForce, 3, "tower", {{0, 0, 0}, {0, 0, 1}}});
   expectShapeCovers<wire::rate_update_t>(RateUpdate{6, {"custom", {2.5, 3.5, 4.5}}});
