@@ -9,7 +9,6 @@
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "world/arrival_model.hpp"
-#include "world/bus/assembly_logger.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/online_assembly.hpp"
 
@@ -145,48 +144,23 @@ int runAssemble(const AssembleOptions& options) {
   const std::filesystem::path out(options.out);
   // The run's LCM traffic, as a planner node and its reporter would have exchanged it.
   EventLogWriter log((out / "events.lcm").string());
-  AssemblyLogger logger([&log](SimTime t, const Message& m) { log.write(t, m); }, o.assembled);
-
   GillespieArrivals arrivals;
   OnlineAssembly assembly(std::move(state), SamplingPlanner(o.planner, rates), rates, arrivals,
                           o.seed);
   for (ScheduledChange& c : changes) assembly.schedule(std::move(c));
 
-  // Progress on stderr, and the event log, watch the same run.
-  struct Watchers final : AssemblyObserver {
-    AssemblyLogger* logger;
-    ProgressBar* bar;
-    std::size_t initiallyBuilt;
-    void onStart(const AssemblyState& s, const SamplingPlanner& p, uint64_t seed) override {
-      logger->onStart(s, p, seed);
-    }
-    void onChange(const ScheduledChange& c, const ChangeOutcome& outcome,
-                  const AssemblyState& s) override {
-      logger->onChange(c, outcome, s);
-    }
-    void onStage(const StageRecord& r, const StagePlan& p, uint64_t seed,
-                 const AssemblyState& s) override {
-      logger->onStage(r, p, seed, s);
-    }
-    void onPlacement(const PlacementRecord& r, const AssemblyState& s) override {
-      logger->onPlacement(r, s);
-      bar->update(s.assembled().size() - initiallyBuilt);
-    }
-    void onFinish(const AssemblyRun& run, const AssemblyState& s) override {
-      logger->onFinish(run, s);
-    }
-  };
   ProgressBar bar("assembling " + shapeName, cubes - initiallyBuilt, !options.quiet);
-  Watchers watchers;
-  watchers.logger = &logger;
-  watchers.bar = &bar;
-  watchers.initiallyBuilt = initiallyBuilt;
+  AssemblyWatch watch;
+  watch.onMessage = [&log](SimTime t, const Message& m) { log.write(t, m); };
+  watch.onProgress = [&bar, initiallyBuilt](std::size_t built) {
+    bar.update(built - initiallyBuilt);
+  };
+  watch.startCensusSource = o.assembled;
   const auto wallStart = std::chrono::steady_clock::now();
-  const AssemblyRun run = assembly.run(watchers);
+  const AssemblyRun run = assembly.run(watch);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   bar.finish();
-  logger.finish();
   log.flush();
 
   for (const ChangeOutcome& c : run.changes) {

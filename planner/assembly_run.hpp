@@ -1,8 +1,7 @@
 #pragma once
 
 // The records of an on-line assembly, whoever runs it (OnlineAssembly, a PlannerNode, a
-// replay): its placements, stages and changes, the target change rule, the stage seeds, and
-// the observer interface that event logs and progress bars use.
+// replay): its placements, stages and changes, the target change rule and the stage seeds.
 #include "maps/shape_map.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
@@ -94,24 +93,5 @@ inline constexpr int kRetargetAttempts = 64;
 /// "retarget"), built cubes)). `state` changes only if the outcome is accepted. Deterministic.
 ChangeOutcome applyTargetChange(AssemblyState& state, const ShapeMap& target, uint64_t seed,
                                 SimTime now);
-
-/// Watches an OnlineAssembly run as it happens (event logs, progress). Called on the run's
-/// thread, in the order things happen; the state passed is the state after the event. An
-/// observer must not throw (it keeps its own errors for later).
-class AssemblyObserver {
- public:
-  virtual ~AssemblyObserver() = default;
-  /// Before the first change or stage, with the run's planner and master seed.
-  virtual void onStart(const AssemblyState&, const SamplingPlanner&, uint64_t /*seed*/) {}
-  /// A scheduled change was applied or refused (its time is outcome.t).
-  virtual void onChange(const ScheduledChange&, const ChangeOutcome&, const AssemblyState&) {}
-  /// A stage was planned with `stageSeed`; record.t is the simulated time.
-  virtual void onStage(const StageRecord&, const StagePlan&, uint64_t /*stageSeed*/,
-                       const AssemblyState&) {}
-  /// A cube was placed.
-  virtual void onPlacement(const PlacementRecord&, const AssemblyState&) {}
-  /// The run ended (complete, or a dead state).
-  virtual void onFinish(const AssemblyRun&, const AssemblyState&) {}
-};
 
 }  // namespace swarmbuild

@@ -2,27 +2,128 @@
 
 #include "maps/error.hpp"
 #include "planner/random.hpp"
+#include "world/bus/planner_node.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
+#include <optional>
 #include <utility>
 
 namespace swarmbuild {
 
 namespace {
 
-// Adapts the progress callback of run() to an observer.
-class PlacementCallback final : public AssemblyObserver {
+// The paper's process as a transport model. One event is pending at a time: the next arrival.
+// Each arrival is deposited, reported to the node, the changes due are sent to it, and the
+// node plans the next stage, whose sites the arrival model draws the next arrival from.
+class GillespieModel final : public TransportModel {
  public:
-  explicit PlacementCallback(const std::function<void(const AssemblyState&)>& f) : f_(&f) {}
-  void onPlacement(const PlacementRecord&, const AssemblyState& state) override {
-    if (*f_) (*f_)(state);
+  GillespieModel(ConstructionWorld& world, PlannerNode& node, AttachmentRates trueRates,
+                 ArrivalModel& arrivals, std::vector<ScheduledChange>& changes,
+                 const AssemblyWatch& watch)
+      : world_(&world),
+        node_(&node),
+        trueRates_(std::move(trueRates)),
+        arrivals_(&arrivals),
+        changes_(&changes),
+        watch_(&watch),
+        rng_(deriveSeed(world.seed(), "arrivals")) {}
+
+  void start() override {
+    PlannerStatus status = node_->status();
+    status.state = NodeState::kStarting;
+    send(status);
+    const AssemblyState& state = node_->state();
+    send(TargetChange{0, TargetKind::kInForce, 0, state.target().source(), state.target().cells()});
+    send(Census{0, watch_->startCensusSource, state.assembled()});
+    nextStage();
+  }
+
+  std::optional<StopReason> stopReason() override {
+    if (world_->physical().complete()) return StopReason::kComplete;
+    if (node_->dead()) return StopReason::kPlannerDead;
+    return std::nullopt;
+  }
+
+  void finish() override {
+    send(node_->status());
+    world_->record().counters = node_->counters();
   }
 
  private:
-  const std::function<void(const AssemblyState&)>* f_;
+  // The node's clock stamps every message, as a node's own log would.
+  void send(const Message& message) {
+    if (watch_->onMessage) watch_->onMessage(node_->now(), message);
+  }
+
+  void applyChanges() {
+    const std::size_t placed = node_->state().assembled().size();
+    while (!changes_->empty() && changes_->front().atPlacement <= placed) {
+      const ScheduledChange change = std::move(changes_->front());
+      changes_->erase(changes_->begin());
+      if (change.target) {
+        const TargetChange request{node_->now(), TargetKind::kRequest, -1, change.target->source(),
+                                   change.target->cells()};
+        send(request);
+        const std::optional<ChangeOutcome> outcome = node_->onTargetChange(request);
+        if (outcome && outcome->accepted) {
+          const ShapeMap& target = node_->state().target();
+          world_->retarget(target);
+          send(TargetChange{node_->now(), TargetKind::kInForce, node_->targetVersion(),
+                            target.source(), target.cells()});
+        }
+        send(node_->status());
+      }
+      if (change.rates) {
+        const RateUpdate update{node_->now(), *change.rates};
+        send(update);
+        if (node_->onRates(update).accepted) trueRates_ = *change.rates;
+        send(node_->status());
+      }
+    }
+  }
+
+  // Between two arrivals: the changes due, then (unless the run is over) the next stage's
+  // site set and the arrival drawn among its sites.
+  void nextStage() {
+    applyChanges();
+    if (node_->state().complete()) return;
+    const SiteSet sites = node_->plan();
+    ++world_->record().plans;
+    send(sites);
+    if (node_->dead()) return;
+    const Arrival arrival = arrivals_->next(sites.sites, node_->state(), trueRates_, rng_);
+    SWARMBUILD_DEMAND(arrival.site < sites.sites.size() && arrival.delay >= 0,
+                      "arrival outside the promoted sites");
+    const Cell cell = sites.sites[arrival.site].cell;
+    const int64_t epoch = sites.epoch;
+    world_->queue().at(node_->now() + fromSeconds(arrival.delay),
+                       [this, cell, epoch] { arrive(cell, epoch); });
+  }
+
+  void arrive(Cell cell, int64_t epoch) {
+    SWARMBUILD_DEMAND(world_->deposit(cell, 0, epoch),
+                      fmt::format("the rules refused the promoted site {}", toString(cell)));
+    const PlacementReport report{world_->now(), kReporter, ++reports_, cell, epoch};
+    send(report);
+    const ReportOutcome outcome = node_->onPlacement(report);
+    SWARMBUILD_DEMAND(outcome == ReportOutcome::kApplied,
+                      fmt::format("the planner node found the placement at {} {}", toString(cell),
+                                  toString(outcome)));
+    nextStage();
+  }
+
+  static constexpr const char* kReporter = "arrivals";
+
+  ConstructionWorld* world_;
+  PlannerNode* node_;
+  AttachmentRates trueRates_;
+  ArrivalModel* arrivals_;
+  std::vector<ScheduledChange>* changes_;
+  const AssemblyWatch* watch_;
+  Rng rng_;
+  int64_t reports_ = 0;
 };
 
 }  // namespace
@@ -43,72 +144,14 @@ void OnlineAssembly::schedule(ScheduledChange change) {
   changes_.insert(at, std::move(change));
 }
 
-void OnlineAssembly::applyChanges(std::size_t placed, SimTime now, AssemblyRun& run,
-                                  AssemblyObserver& observer) {
-  while (!changes_.empty() && changes_.front().atPlacement <= placed) {
-    ScheduledChange change = std::move(changes_.front());
-    changes_.erase(changes_.begin());
-    if (change.target) {
-      run.changes.push_back(applyTargetChange(state_, *change.target, seed_, now));
-      observer.onChange(change, run.changes.back(), state_);
-    }
-    if (change.rates) {
-      trueRates_ = *change.rates;
-      planner_.setRates(*change.rates);
-      run.changes.push_back({placed, now, "rates", change.rates->name, true, ""});
-      observer.onChange(change, run.changes.back(), state_);
-    }
-  }
-}
-
-AssemblyRun OnlineAssembly::run(const std::function<void(const AssemblyState&)>& onStage) {
-  PlacementCallback observer(onStage);
-  return run(observer);
-}
-
-AssemblyRun OnlineAssembly::run(AssemblyObserver& observer) {
-  AssemblyRun run;
-  Rng arrivalRng(deriveSeed(seed_, "arrivals"));
-  SimTime now = 0;
-  observer.onStart(state_, planner_, seed_);
-  for (int stage = 0;; ++stage) {
-    applyChanges(state_.assembled().size(), now, run, observer);
-    if (state_.complete()) {
-      run.complete = true;
-      break;
-    }
-    const uint64_t seed = stageSeed(seed_, stage);
-    const StagePlan plan = planner_.plan(state_, seed);
-    StageRecord record{stage,
-                       now,
-                       state_.remainingCount(),
-                       plan.samples,
-                       plan.failedSamples,
-                       static_cast<int>(plan.candidates.size()),
-                       static_cast<int>(plan.sites.size()),
-                       plan.estimate};
-    run.stages.push_back(record);
-    observer.onStage(record, plan, seed, state_);
-    if (plan.status == PlanStatus::kStuck) {
-      run.stuck = true;
-      break;
-    }
-    const Arrival arrival = arrivals_->next(plan.sites, state_, trueRates_, arrivalRng);
-    SWARMBUILD_DEMAND(arrival.site < plan.sites.size() && arrival.delay >= 0,
-                      "arrival outside the promoted sites");
-    now += fromSeconds(arrival.delay);
-    const Cell cell = plan.sites[arrival.site].cell;
-    const int k = state_.configuration(cell);
-    state_.place(cell);
-    ++run.configurationCounts[static_cast<std::size_t>(k - 1)];
-    run.placements.push_back({static_cast<int>(state_.assembled().size()), now, cell, k, stage});
-    observer.onPlacement(run.placements.back(), state_);
-  }
-  run.totalTime = now;
-  run.finalTarget = state_.target().source();
-  run.finalTargetCubes = state_.target().size();
-  observer.onFinish(run, state_);
-  return run;
+AssemblyRun OnlineAssembly::run(const AssemblyWatch& watch) {
+  record_ = {};
+  ConstructionWorld world(state_, seed_, record_, watch.onProgress);
+  PlannerNode node("assemble", state_, std::move(planner_), seed_);
+  GillespieModel model(world, node, trueRates_, *arrivals_, changes_, watch);
+  world.run(model);
+  state_ = node.state();
+  return node.history();
 }
 
 }  // namespace swarmbuild

@@ -80,6 +80,8 @@ class ConstructionWorld {
   /// counted as invalid, unless the rules allow it; else placed, recorded as the next deposit
   /// and checked for a death witness. Returns whether the cube was placed.
   bool deposit(Cell cell, int robot, int64_t siteEpoch);
+  /// The target changes to `target` (accepted by the planner: it holds every built cube).
+  void retarget(const ShapeMap& target) { physical_.setTarget(target); }
   /// True when the next event lies beyond `limit` (the time limit of a run).
   bool nextEventAfter(SimTime limit) const { return !queue_.empty() && queue_.nextTime() > limit; }
 

@@ -5,13 +5,18 @@
 #include "maps/builtin_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 #include "world/arrival_model.hpp"
+#include "world/bus/messages.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <cmath>
 #include <map>
 #include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
 
 namespace swarmbuild {
 namespace {
@@ -166,39 +171,50 @@ TEST(OnlineAssemblyTest, EstimatesAreRecordedAndCoverageMeasured) {
   EXPECT_GT(coverage.gamma, 0.5);
 }
 
-TEST(OnlineAssemblyTest, AnObserverSeesEveryEventInOrder) {
-  // What an event log is built from: start, the changes, each stage and placement, the end.
-  struct Recorder final : AssemblyObserver {
-    std::string events;
-    void onStart(const AssemblyState& s, const SamplingPlanner&, uint64_t seed) override {
-      events += "start:" + std::to_string(s.assembled().size()) + ":" + std::to_string(seed);
-    }
-    void onChange(const ScheduledChange&, const ChangeOutcome& c, const AssemblyState&) override {
-      events += " change:" + c.kind + ":" + std::to_string(c.atPlacement);
-    }
-    void onStage(const StageRecord& r, const StagePlan&, uint64_t seed,
-                 const AssemblyState&) override {
-      events += " stage:" + std::to_string(r.stage);
-      EXPECT_EQ(seed, stageSeed(5, r.stage));
-    }
-    void onPlacement(const PlacementRecord& p, const AssemblyState& s) override {
-      events += " place:" + std::to_string(p.step);
-      EXPECT_TRUE(s.isAssembled(p.cell));
-    }
-    void onFinish(const AssemblyRun& run, const AssemblyState&) override {
-      events += run.complete ? " complete" : " stuck";
-    }
-  };
+TEST(OnlineAssemblyTest, ItsMessagesAreThoseOfAPlannerNodeAndItsReporter) {
+  // The event log of a run: the start records, then per stage its site set and the arrival's
+  // report, each change as a request and a status, and a final status; stamped in order.
   const ShapeMap row({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "row");
   GillespieArrivals arrivals;
   const AttachmentRates rates = AttachmentRates::experimental();
   OnlineAssembly dut(AssemblyState(row), SamplingPlanner({}, rates), rates, arrivals, 5);
   dut.schedule({1, std::nullopt, AttachmentRates::testCase(1)});
-  Recorder recorder;
-  const AssemblyRun run = dut.run(recorder);
-  EXPECT_EQ(recorder.events,
-            "start:0:5 stage:0 place:1 change:rates:1 stage:1 place:2 stage:2 place:3 complete");
-  EXPECT_EQ(run.placements.size(), 3u);
+  std::string events;
+  std::vector<std::size_t> progress;
+  SimTime last = 0;
+  AssemblyWatch watch;
+  watch.onMessage = [&](SimTime t, const Message& m) {
+    EXPECT_GE(t, last);
+    last = t;
+    std::string_view channel = channelOf(m);
+    channel.remove_prefix(std::string_view("SWARMBUILD_").size());
+    if (!events.empty()) events += ' ';
+    events += channel;
+    if (const auto* sites = std::get_if<SiteSet>(&m)) {
+      EXPECT_EQ(sites->seed, stageSeed(5, sites->epoch));
+      events += fmt::format(":{}", sites->epoch);
+    }
+    if (const auto* report = std::get_if<PlacementReport>(&m)) {
+      EXPECT_EQ(report->reporter, "arrivals");
+      events += fmt::format(":{}", report->seq);
+    }
+    if (const auto* status = std::get_if<PlannerStatus>(&m)) {
+      events += fmt::format(":{}", toString(status->state));
+    }
+  };
+  watch.onProgress = [&progress](std::size_t built) { progress.push_back(built); };
+  const AssemblyRun run = dut.run(watch);
+  EXPECT_EQ(events,
+            "STATUS:starting TARGET CENSUS SITES:0 PLACEMENT:1 RATES STATUS:running SITES:1 "
+            "PLACEMENT:2 SITES:2 PLACEMENT:3 STATUS:complete");
+  EXPECT_EQ(progress, (std::vector<std::size_t>{1, 2, 3}));
+  ASSERT_EQ(run.placements.size(), 3u);
+  ASSERT_EQ(run.changes.size(), 1u);
+  EXPECT_EQ(run.changes[0].kind, "rates");
+  EXPECT_TRUE(run.changes[0].accepted);
+  EXPECT_EQ(dut.transportRecord().stopReason, StopReason::kComplete);
+  EXPECT_EQ(dut.transportRecord().placements.size(), 3u);
+  EXPECT_TRUE(dut.state().complete());
 }
 
 TEST(GillespieArrivalsTest, SitesAreDrawnInProportionToTheirRates) {

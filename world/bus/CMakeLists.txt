@@ -7,7 +7,6 @@
 # generated types and their wire shapes (wire_shape.cpp walks bytes by a shape, knowing no type);
 # message_bus.cpp and event_log.cpp the only ones that include LCM itself.
 add_library(swarmbuild_bus
-  assembly_logger.cpp
   event_log.cpp
   gillespie_reporter.cpp
   log_replay.cpp

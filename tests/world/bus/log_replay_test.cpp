@@ -5,7 +5,6 @@
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
 #include "world/arrival_model.hpp"
-#include "world/bus/assembly_logger.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/message_codec.hpp"
 #include "world/online_assembly.hpp"
@@ -35,24 +34,23 @@ LoggedRun assembleLogged(AssemblyState state, uint64_t seed,
                          const std::vector<ScheduledChange>& changes = {},
                          const std::string& startCensus = "") {
   LoggedRun out;
-  AssemblyLogger logger(
-      [&out](SimTime t, const Message& m) {
-        LoggedEvent e;
-        e.eventNumber = static_cast<int64_t>(out.events.size());
-        e.timestamp = t;
-        e.channel = std::string(channelOf(m));
-        e.data = encodeMessage(m);
-        out.events.push_back(std::move(e));
-      },
-      startCensus);
+  AssemblyWatch watch;
+  watch.onMessage = [&out](SimTime t, const Message& m) {
+    LoggedEvent e;
+    e.eventNumber = static_cast<int64_t>(out.events.size());
+    e.timestamp = t;
+    e.channel = std::string(channelOf(m));
+    e.data = encodeMessage(m);
+    out.events.push_back(std::move(e));
+  };
+  watch.startCensusSource = startCensus;
   GillespieArrivals arrivals;
   PlannerConfig config;
   config.threads = 1;
   OnlineAssembly dut(std::move(state), SamplingPlanner(config, AttachmentRates::experimental()),
                      AttachmentRates::experimental(), arrivals, seed);
   for (const ScheduledChange& c : changes) dut.schedule(c);
-  out.run = dut.run(logger);
-  logger.finish();
+  out.run = dut.run(watch);
   return out;
 }
 
@@ -163,13 +161,11 @@ TEST(LogReplayTest, SameSeedSameLogBytes) {
   fs::create_directories(dir);
   const auto write = [&](uint64_t seed, const std::string& name) {
     EventLogWriter log((dir / name).string());
-    AssemblyLogger logger([&log](SimTime t, const Message& m) { log.write(t, m); }, "");
     GillespieArrivals arrivals;
     OnlineAssembly dut(AssemblyState(builtin("arch")),
                        SamplingPlanner({}, AttachmentRates::experimental()),
                        AttachmentRates::experimental(), arrivals, seed);
-    dut.run(logger);
-    logger.finish();
+    dut.run({[&log](SimTime t, const Message& m) { log.write(t, m); }, {}, ""});
     log.flush();
     std::ifstream in(dir / name, std::ios::binary);
     return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
