@@ -1,6 +1,7 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
+#include "apps/view_command.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -119,6 +120,20 @@ int runProgram(int argc, char** argv) {
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
+  swarmbuild::RenderOptions render;
+  CLI::App* renderCmd = app.add_subcommand(
+      "render",
+      "A picture of one moment of a run, from its event log: cubes coloured by placement time, "
+      "the missing cells as ghosts, the promoted sites, robots; rendered offscreen with MRPT");
+  renderCmd->add_option("run", render.run, "The run's directory or its events.lcm")->required();
+  renderCmd->add_option_function<double>(
+      "--at", [&render](double t) { render.at = t; },
+      "Simulated time of the picture, seconds (default: the end of the run)");
+  renderCmd->add_option("--out", render.out, "The PNG to write (default: RUN/render.png)");
+  renderCmd->add_option("--scene", render.scene,
+                        "Also write MRPT's .3Dscene of the moment (opens in SceneViewer3D)");
+  swarmbuild::addFlags(*renderCmd, render.view);
+
   // An unknown first word is a misspelt command, not a missing one.
   std::vector<std::string> names;
   if (argc > 1 && argv[1][0] != '-') {
@@ -158,6 +173,7 @@ int runProgram(int argc, char** argv) {
     if (*plannerCmd) return swarmbuild::runPlanner(planner);
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
+    if (*renderCmd) return swarmbuild::runRender(render);
   } catch (const swarmbuild::Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
     return 2;

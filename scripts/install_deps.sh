@@ -9,6 +9,8 @@ packages=(
   # the five packages swarmbuild stands on
   libeigen3-dev libbox2d-dev libompl-dev libmrpt-poses-dev libmrpt-opengl-dev
   liblcm-dev liblcm-bin libglib2.0-dev
+  # offscreen rendering for `render`: Mesa's EGL and its software rasteriser (no display)
+  libegl-mesa0 libgl1-mesa-dri
   # well-kept helpers: flags, JSON, formatting, Boost.Math distributions
   libcli11-dev nlohmann-json3-dev libfmt-dev libboost-dev
   # tests and benchmarks

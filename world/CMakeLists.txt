@@ -3,6 +3,7 @@
 # loops that drive the planner node with them. The planner node and everything that carries
 # its messages are the library below, world/bus (swarmbuild::bus), which knows no simulator.
 add_subdirectory(bus)
+add_subdirectory(view)
 
 add_library(swarmbuild_world
   arrival_model.cpp

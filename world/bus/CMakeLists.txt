@@ -1,8 +1,7 @@
 # swarmbuild::bus — the central planner as a service and everything that carries its messages:
 # the message types (messages.hpp) and their LCM codec, the message bus, event logs and their
-# replay, the planner node and its service, the logger that turns an assembly's records into a
-# planner's traffic, and the Gillespie reporter for tests and demos. It knows no simulator:
-# world/ drives it in simulated time, the `planner` command on a real bus.
+# replay, the planner node and its service, and the Gillespie reporter for tests and demos. It
+# knows no simulator: world/ drives it in simulated time, the `planner` command on a real bus.
 # LCM is wrapped here, in one place: message_codec.cpp is the only file that includes the
 # generated types and their wire shapes (wire_shape.cpp walks bytes by a shape, knowing no type);
 # message_bus.cpp and event_log.cpp the only ones that include LCM itself.
