@@ -5,6 +5,7 @@
 #include "tests/support/program.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
+#include "world/view/scene_builder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,8 +23,6 @@ namespace fs = std::filesystem;
 using swarmbuild::support::runProgram;
 using swarmbuild::support::slurp;
 
-const std::vector<std::string> kCommands = {"assemble", "async",  "swarm",  "plan",  "check",
-                                            "planner",  "report", "replay", "shapes"};
 // Flags of outside tools the docs show in use (cmake --build, lcm-logplayer --speed).
 const std::set<std::string> kOutsideTools = {"--build", "--speed", "--output-on-failure",
                                              "--version", "--help"};
@@ -41,7 +40,22 @@ std::set<std::string> flagsIn(const std::string& text) {
 class DocsFlagsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const std::string& cmd : kCommands) {
+    // The commands, as the program's --help lists them (the lines under "Subcommands:").
+    const auto help = runProgram("--help", dir_);
+    ASSERT_EQ(help.code, 0) << help.err;
+    std::istringstream lines(help.out.substr(help.out.find("Subcommands:")));
+    std::string line;
+    std::getline(lines, line);
+    static const std::regex kCommandLine(R"(^  ([a-z][a-z-]*)\s)");
+    while (std::getline(lines, line)) {
+      std::smatch m;
+      if (std::regex_search(line, m, kCommandLine)) commands_.push_back(m[1]);
+    }
+    ASSERT_GE(commands_.size(), 10u) << help.out;
+    std::string alternatives;
+    for (const std::string& c : commands_) alternatives += (alternatives.empty() ? "" : "|") + c;
+    run_ = std::regex("swarmbuild (" + alternatives + ")\\b");
+    for (const std::string& cmd : commands_) {
       const auto r = runProgram(cmd + " --help", dir_);
       ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
       accepted_[cmd] = flagsIn(r.out);
@@ -61,6 +75,8 @@ class DocsFlagsTest : public ::testing::Test {
 
   swarmbuild::support::ScratchDir scratch_{"docs_flags"};
   fs::path dir_ = scratch_.path();
+  std::vector<std::string> commands_;
+  std::regex run_;
   std::map<std::string, std::set<std::string>> accepted_;
   std::string scripts_;  // every script's text: where a script's own flags are defined
 };
@@ -70,8 +86,6 @@ TEST_F(DocsFlagsTest, EveryFlagTheDocsNameIsAccepted) {
   for (const auto& entry : fs::directory_iterator(fs::path(SWARMBUILD_SOURCE_DIR) / "docs")) {
     if (entry.path().extension() == ".md") docs.push_back(entry.path());
   }
-  static const std::regex kRun(
-      R"(swarmbuild (assemble|async|swarm|plan|check|planner|report|replay|shapes)\b)");
   int checked = 0, perCommand = 0;
   for (const fs::path& doc : docs) {
     std::istringstream lines(slurp(doc));
@@ -81,7 +95,7 @@ TEST_F(DocsFlagsTest, EveryFlagTheDocsNameIsAccepted) {
       ++number;
       const std::string where = doc.filename().string() + ":" + std::to_string(number);
       std::smatch run;
-      if (std::regex_search(line, run, kRun)) {
+      if (std::regex_search(line, run, run_)) {
         // The flags after `swarmbuild CMD`, up to the end of that cell of a table.
         std::string rest = run.suffix().str();
         rest = rest.substr(0, rest.find(" | "));
@@ -115,6 +129,7 @@ TEST_F(DocsFlagsTest, EveryFieldOfEveryConfigIsAFlagOfItsCommand) {
   };
   expectFlags("swarm", fieldNames<swarmbuild::SwarmConfig>());
   expectFlags("async", fieldNames<swarmbuild::AsyncConfig>());
+  expectFlags("render", fieldNames<swarmbuild::ViewConfig>());
   for (const char* cmd : {"assemble", "async", "swarm", "plan", "planner"}) {
     expectFlags(cmd, fieldNames<swarmbuild::PlannerConfig>());
   }
