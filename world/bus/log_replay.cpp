@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <variant>
@@ -226,6 +227,11 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
   PlannerNode& node = *out.node;
 
   // --- Everything after: inputs in order, planner outputs adopted or checked. ---
+  if (!std::is_sorted(options.stops.begin(), options.stops.end()) ||
+      (!options.stops.empty() && !options.onStop)) {
+    throw Error("replay: the stops must be in time order, with a function to call at each");
+  }
+  std::size_t stop = 0;  // the next of options.stops
   std::vector<uint8_t> lastSiteSetBytes;
   // A live node publishes the status of a new plan just before its site set: that status is
   // compared once the site set has been replayed.
@@ -252,6 +258,9 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
       error = x.what();
     }
     const SimTime t = message ? std::max(node.now(), utimeOf(*message)) : node.now();
+    while (stop < options.stops.size() && t > options.stops[stop]) {
+      options.onStop(options.stops[stop++], node);
+    }
     if (options.until && t > *options.until) {
       out.stoppedAtUntil = true;
       break;
@@ -326,6 +335,7 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
     out.mismatches.push_back(fmt::format("{}: status: no site set of epoch {} after it",
                                          pendingStatus->second, pendingStatus->first.epoch));
   }
+  while (stop < options.stops.size()) options.onStop(options.stops[stop++], node);
   out.events = static_cast<int64_t>(i);
   out.end = node.now();
   return out;

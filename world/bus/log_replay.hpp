@@ -4,6 +4,7 @@
 #include "world/bus/planner_node.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,10 @@ struct ReplayOptions {
   std::optional<SimTime> until;
   /// Sampling threads for --check (0: one per core); results do not depend on it.
   int threads = 0;
+  /// Moments to look at in one pass (in time order): onStop(t, node) is called with the node
+  /// as it stands after every event up to t (what `until = t` would leave), once per stop.
+  std::vector<SimTime> stops;
+  std::function<void(SimTime, const PlannerNode&)> onStop;
 };
 
 /// A run rebuilt from its log.

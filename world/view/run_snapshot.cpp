@@ -38,7 +38,7 @@ std::size_t RunSnapshot::activeRobots() const {
       robots.begin(), robots.end(), [](const auto& r) { return r.mode != RobotMode::kFailed; }));
 }
 
-RunSnapshot snapshotAt(const std::string& run, std::optional<double> atSeconds) {
+RunLog::RunLog(const std::string& run) {
   const fs::path path(run);
   const bool isDir = fs::is_directory(path);
   const fs::path logPath = isDir ? path / "events.lcm" : path;
@@ -46,70 +46,86 @@ RunSnapshot snapshotAt(const std::string& run, std::optional<double> atSeconds) 
     throw Error(isDir ? fmt::format("{}: no events.lcm in this directory", run)
                       : fmt::format("{}: no such file", run));
   }
-  RunSnapshot snap;
-  snap.log = logPath.string();
-  const EventLogContents contents = readEventLog(snap.log);
-  if (contents.events.empty()) throw Error(fmt::format("{}: the log holds no events", snap.log));
-  snap.end = contents.events.back().timestamp;
-  for (const LoggedEvent& e : contents.events) snap.end = std::max(snap.end, e.timestamp);
+  path_ = logPath.string();
+  events_ = readEventLog(path_).events;
+  if (events_.empty()) throw Error(fmt::format("{}: the log holds no events", path_));
+  for (const LoggedEvent& e : events_) end_ = std::max(end_, e.timestamp);
+  if (isDir) command_ = commandFromSummary(path);
+}
 
-  snap.at = snap.end;
-  if (atSeconds) {
-    if (!(*atSeconds >= 0)) {
-      throw Error(fmt::format("--at {}: expected a simulated time >= 0 seconds", *atSeconds));
+RunSnapshot RunLog::at(std::optional<double> seconds) const {
+  SimTime t = end_;
+  if (seconds) {
+    if (!(*seconds >= 0)) {
+      throw Error(fmt::format("--at {}: expected a simulated time >= 0 seconds", *seconds));
     }
-    const SimTime at = fromSeconds(*atSeconds);
-    if (at > snap.end) {
-      throw Error(fmt::format("--at {}: past the end of the run ({} s simulated, {})", *atSeconds,
-                              toSeconds(snap.end), snap.log));
+    t = fromSeconds(*seconds);
+    if (t > end_) {
+      throw Error(fmt::format("--at {}: past the end of the run ({} s simulated, {})", *seconds,
+                              toSeconds(end_), path_));
     }
-    snap.at = at;
   }
+  return at(std::vector<SimTime>{t}).front();
+}
 
+std::vector<RunSnapshot> RunLog::at(const std::vector<SimTime>& times) const {
+  std::vector<RunSnapshot> out;
+  std::map<std::string, RobotState> robots;  // each robot's newest state so far
+  std::size_t robotEvent = 0;
   ReplayOptions options;
-  options.until = snap.at;
-  const LogReplay replay = replayLog(contents.events, snap.log, options);
-  const PlannerNode& node = *replay.node;
-  snap.command = isDir ? commandFromSummary(path) : std::string();
-  if (snap.command.empty()) snap.command = node.name();
-  snap.shape = node.state().target().source();
-  snap.target = node.state().target().cells();
-  std::sort(snap.target.begin(), snap.target.end());
+  options.stops = times;
+  options.until = times.empty() ? SimTime{0} : times.back();
+  options.onStop = [&](SimTime at, const PlannerNode& node) {
+    RunSnapshot snap;
+    snap.log = path_;
+    snap.command = command_.empty() ? node.name() : command_;
+    snap.at = at;
+    snap.end = end_;
+    snap.shape = node.state().target().source();
+    snap.target = node.state().target().cells();
+    std::sort(snap.target.begin(), snap.target.end());
 
-  std::map<Cell, SimTime> placedAt;
-  for (const PlacementRecord& p : node.history().placements) placedAt.emplace(p.cell, p.t);
-  std::vector<RunSnapshot::Built> initial, placed;
-  for (const Cell& c : node.state().assembled()) {
-    const auto it = placedAt.find(c);
-    if (it == placedAt.end()) {
-      initial.push_back({c, 0, true});
-    } else {
-      placed.push_back({c, it->second, false});
+    std::map<Cell, SimTime> placedAt;
+    for (const PlacementRecord& p : node.history().placements) placedAt.emplace(p.cell, p.t);
+    std::vector<RunSnapshot::Built> placed;
+    for (const Cell& c : node.state().assembled()) {
+      const auto it = placedAt.find(c);
+      if (it == placedAt.end()) {
+        snap.built.push_back({c, 0, true});
+      } else {
+        placed.push_back({c, it->second, false});
+      }
     }
-  }
-  std::stable_sort(placed.begin(), placed.end(),
-                   [](const auto& a, const auto& b) { return a.t < b.t; });
-  snap.built = std::move(initial);
-  snap.built.insert(snap.built.end(), placed.begin(), placed.end());
-
-  for (const Cell& c : node.outstanding()) {
-    if (!node.state().isAssembled(c) && node.state().target().contains(c)) snap.sites.push_back(c);
-  }
-
-  // Robots: each one's newest state up to the moment.
-  std::map<std::string, RobotState> robots;
-  for (const LoggedEvent& e : contents.events) {
-    if (e.timestamp > snap.at || e.channel != channels::kRobotState) continue;
-    try {
-      RobotState state = std::get<RobotState>(decodeMessage(e.channel, e.data));
-      robots[state.robot] = std::move(state);
-    } catch (const Error& error) {
-      throw Error(fmt::format("{}: event {} (byte {}) on {}: {}", snap.log, e.eventNumber, e.offset,
-                              e.channel, error.what()));
+    std::stable_sort(placed.begin(), placed.end(),
+                     [](const auto& a, const auto& b) { return a.t < b.t; });
+    snap.built.insert(snap.built.end(), placed.begin(), placed.end());
+    for (const Cell& c : node.outstanding()) {
+      if (!node.state().isAssembled(c) && node.state().target().contains(c)) {
+        snap.sites.push_back(c);
+      }
     }
-  }
-  for (auto& [name, state] : robots) snap.robots.push_back(std::move(state));
-  return snap;
+
+    // Robots: the states logged up to this moment (the log is in time order).
+    for (; robotEvent < events_.size() && events_[robotEvent].timestamp <= at; ++robotEvent) {
+      const LoggedEvent& e = events_[robotEvent];
+      if (e.channel != channels::kRobotState) continue;
+      try {
+        RobotState state = std::get<RobotState>(decodeMessage(e.channel, e.data));
+        robots[state.robot] = std::move(state);
+      } catch (const Error& error) {
+        throw Error(fmt::format("{}: event {} (byte {}) on {}: {}", path_, e.eventNumber, e.offset,
+                                e.channel, error.what()));
+      }
+    }
+    for (const auto& [name, state] : robots) snap.robots.push_back(state);
+    out.push_back(std::move(snap));
+  };
+  replayLog(events_, path_, options);
+  return out;
+}
+
+RunSnapshot snapshotAt(const std::string& run, std::optional<double> atSeconds) {
+  return RunLog(run).at(atSeconds);
 }
 
 }  // namespace swarmbuild

@@ -2,6 +2,7 @@
 
 #include "maps/cell.hpp"
 #include "planner/sim_time.hpp"
+#include "world/bus/event_log.hpp"
 #include "world/bus/messages.hpp"
 
 #include <cstddef>
@@ -34,10 +35,30 @@ struct RunSnapshot {
   std::size_t activeRobots() const;
 };
 
-/// The moment `atSeconds` (default: the end) of the run whose event log is `run`: a run's
-/// output directory (its events.lcm, and its summary.json if there is one, for the command)
-/// or an events.lcm. Throws Error naming the log for a log that is not a run, and for a time
-/// before 0 or past the log's last event.
+/// A run's event log, read once, from which any moments are rebuilt. `run` is a run's output
+/// directory (its events.lcm, and its summary.json if there is one, for the command) or an
+/// events.lcm. Throws Error naming the log for a log that cannot be read or holds no events.
+class RunLog {
+ public:
+  explicit RunLog(const std::string& run);
+
+  const std::string& path() const { return path_; }
+  /// The time of the log's last event.
+  SimTime end() const { return end_; }
+  /// The moment `seconds` (default: the end). Throws Error, naming the log, for a time before
+  /// 0 or past the end, and for a log that is not a planner's run.
+  RunSnapshot at(std::optional<double> seconds = std::nullopt) const;
+  /// The moments `times` (in order, from 0 to end()), rebuilt in one pass of replay.
+  std::vector<RunSnapshot> at(const std::vector<SimTime>& times) const;
+
+ private:
+  std::string path_;
+  std::string command_;  // from summary.json, if any
+  std::vector<LoggedEvent> events_;
+  SimTime end_ = 0;
+};
+
+/// RunLog(run).at(atSeconds).
 RunSnapshot snapshotAt(const std::string& run, std::optional<double> atSeconds = std::nullopt);
 
 }  // namespace swarmbuild

@@ -37,7 +37,11 @@ LoggedAssembly logAssembly(const fs::path& dir, const std::string& shape, uint64
   LoggedAssembly out;
   EventLogWriter log((dir / "events.lcm").string());
   AssemblyWatch watch;
+  std::size_t next = 0;  // `extra` (in time order) goes in where its times fall
   watch.onMessage = [&](SimTime t, const Message& m) {
+    for (; next < extra.size() && extra[next].first < t; ++next) {
+      log.write(extra[next].first, extra[next].second);
+    }
     log.write(t, m);
     if (const auto* s = std::get_if<SiteSet>(&m)) out.siteSets.push_back(*s);
   };
@@ -48,7 +52,7 @@ LoggedAssembly logAssembly(const fs::path& dir, const std::string& shape, uint64
   OnlineAssembly assembly(AssemblyState(loadBuiltinShape(*findBuiltinShape(shape))),
                           SamplingPlanner(config, rates), rates, arrivals, seed);
   out.run = assembly.run(watch);
-  for (const auto& [t, m] : extra) log.write(t, m);
+  for (; next < extra.size(); ++next) log.write(extra[next].first, extra[next].second);
   log.flush();
   return out;
 }
@@ -80,6 +84,30 @@ TEST(RunSnapshotTest, AMomentHoldsWhatWasBuiltAndPromotedByThen) {
   EXPECT_EQ(end.end, logged.run.totalTime);
   EXPECT_EQ(end.built.size(), 32u);
   EXPECT_TRUE(end.sites.empty());
+}
+
+TEST(RunSnapshotTest, ManyMomentsInOnePassAreThoseRebuiltOneByOne) {
+  ScratchDir dir("view");
+  logAssembly(dir.path(), "wall", 5);
+  const RunLog log(dir.path().string());
+  std::vector<SimTime> times;
+  for (int i = 0; i <= 8; ++i) times.push_back(log.end() * i / 8);
+  const std::vector<RunSnapshot> moments = log.at(times);
+  ASSERT_EQ(moments.size(), times.size());
+  std::size_t built = 0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const RunSnapshot one = log.at(toSeconds(times[i]));
+    EXPECT_EQ(moments[i].at, times[i]);
+    ASSERT_EQ(moments[i].built.size(), one.built.size()) << i;
+    for (std::size_t j = 0; j < one.built.size(); ++j) {
+      EXPECT_EQ(moments[i].built[j].cell, one.built[j].cell);
+    }
+    EXPECT_EQ(moments[i].sites, one.sites) << i;
+    EXPECT_GE(moments[i].built.size(), built);
+    built = moments[i].built.size();
+  }
+  EXPECT_EQ(moments.front().built.size(), 0u);
+  EXPECT_EQ(moments.back().built.size(), 32u);
 }
 
 TEST(RunSnapshotTest, ATimePastTheEndOrAMissingLogIsAnError) {
