@@ -108,6 +108,7 @@ RunDescription describeNode(const std::string& command, const std::string& shape
   d.rates = rates;
   d.seed = node.seed();
   d.assembledMap = startCensus;
+  d.world = node.state().world();
   return d;
 }
 

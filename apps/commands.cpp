@@ -27,10 +27,11 @@ namespace swarmbuild {
 
 AssemblyState loadState(const PlanningOptions& o) {
   ShapeMap target = loadShape(o.shape);
-  if (o.assembled.empty()) return AssemblyState(std::move(target));
+  if (o.assembled.empty()) return AssemblyState(std::move(target), o.world.world);
+  validateForWorld(target, o.world.world);  // the target's error before any of the built cubes'
   const ShapeMap built = loadShape(o.assembled);
   try {
-    return AssemblyState(std::move(target), built.cells());
+    return AssemblyState(std::move(target), built.cells(), o.world.world);
   } catch (const Error& e) {
     throw Error(fmt::format("--assembled {}: {}", o.assembled, e.what()));
   }
@@ -98,6 +99,7 @@ Json transportRunSummary(std::string_view command, const RunStart& start, const 
   summary["swarmbuild"] = SWARMBUILD_VERSION;
   summary["command"] = command;
   summary["shape"] = start.state.target().source();
+  summary["world"] = toString(start.state.world());
   summary["cubes"] = start.state.target().size();
   summary["initially_assembled"] = start.initiallyBuilt;
   summary["placed"] = placed;
@@ -175,7 +177,8 @@ int runAssemble(const AssembleOptions& options) {
       initiallyBuilt, 0,
       o.planner,      rates,
       o.seed,         o.assembled,
-      wall,           {"placements.csv", "stages.csv", "summary.json", "events.lcm"}};
+      wall,           {"placements.csv", "stages.csv", "summary.json", "events.lcm"},
+      o.world.world};
   writeFile(out / "placements.csv", placementsCsv(run));
   writeFile(out / "stages.csv", stagesCsv(run));
   writeFile(out / "summary.json", summaryJson(description, run).dump(2) + "\n");
@@ -209,6 +212,7 @@ int runPlan(const PlanningOptions& o) {
   out["cubes"] = state.target().size();
   out["assembled"] = state.assembled().size();
   out["remaining"] = state.remainingCount();
+  out["world"] = toString(state.world());
   out["status"] = toString(plan.status);
   out["samples"] = o.planner.samples;
   out["failed_samples"] = plan.failedSamples;
@@ -230,16 +234,21 @@ int runPlan(const PlanningOptions& o) {
   return 0;
 }
 
-int runCheck(const std::string& shape, bool json, uint64_t seed) {
+int runCheck(const std::string& shape, bool json, uint64_t seed, LatticeWorld world) {
   const ShapeMap map = loadShape(shape);
-  const AssemblyState state(map);
+  const AssemblyState state(map, world);
   const GridLayout& layout = state.layout();
-  // Enclosed cavities: empty cells of the box that no module from outside can reach.
+  // Enclosed cavities: empty cells of the box that no module from outside can reach (in the
+  // planar world, empty cells of the plane shut in within it).
   std::vector<uint8_t> reachable;
-  computeReachable(layout, state.states().data(), reachable);
+  computeReachable(layout, state.states().data(), reachable, world);
   std::size_t enclosed = 0;
   for (int32_t i = 0; i < layout.size(); ++i) {
-    if (state.states()[i] == CellState::kEmpty && !reachable[i]) ++enclosed;
+    const bool counted = world == LatticeWorld::k3d || layout.cell(i).z == 0;
+    if (counted && layout.inBox(layout.cell(i)) && state.states()[i] == CellState::kEmpty &&
+        !reachable[i]) {
+      ++enclosed;
+    }
   }
   std::size_t groundCubes = 0;
   int top = 0;
@@ -258,6 +267,7 @@ int runCheck(const std::string& shape, bool json, uint64_t seed) {
     Json out;
     out["shape"] = map.source();
     out["cubes"] = map.size();
+    out["world"] = toString(world);
     out["bounds"] = {{"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}};
     out["layers"] = top + 1;
     out["ground_cubes"] = groundCubes;
@@ -270,6 +280,7 @@ int runCheck(const std::string& shape, bool json, uint64_t seed) {
   } else {
     fmt::print("shape: {}\n", map.source());
     fmt::print("cubes: {}\n", map.size());
+    fmt::print("world: {}\n", toString(world));
     fmt::print("bounds: ({},{},{}) to ({},{},{}), {} layers\n", lo.x(), lo.y(), lo.z(), hi.x(),
                hi.y(), hi.z(), top + 1);
     fmt::print("on the ground: {} cubes; every cube connected to the ground: yes\n", groundCubes);

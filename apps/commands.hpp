@@ -4,6 +4,7 @@
 #include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/lattice_world.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
 #include "world/bus/event_log.hpp"
@@ -23,6 +24,7 @@ namespace swarmbuild {
 struct PlanningOptions {
   std::string shape = "hand";  ///< MAP: a file or a built-in name.
   std::string assembled;       ///< Optional MAP of cubes already built.
+  WorldConfig world;           ///< The world of the rules (--world).
   PlannerConfig planner;
   std::string rates = "experimental";
   uint64_t seed = 1;
@@ -35,6 +37,7 @@ struct PlanningOptions {
            "(see `swarmbuild shapes`)");
     v.text("assembled", self.assembled,
            "Shape map of the cubes already built (a subset of the target)");
+    WorldConfig::visitFields(self.world, v);
     PlannerConfig::visitFields(self.planner, v);
     v.text("rates", self.rates,
            "Expected attachment times by configuration k=1,2,3: experimental, case1, case2, "
@@ -188,7 +191,8 @@ int runAssemble(const AssembleOptions& options);
 int runPlan(const PlanningOptions& options);
 int runAsync(const AsyncOptions& options);
 int runSwarmCommand(const SwarmOptions& options);
-int runCheck(const std::string& shape, bool json, uint64_t seed);
+int runCheck(const std::string& shape, bool json, uint64_t seed,
+             LatticeWorld world = LatticeWorld::k3d);
 int runShapes(bool json);
 int runPlanner(const PlannerOptions& options);
 int runReport(const ReportOptions& options);

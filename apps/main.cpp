@@ -62,6 +62,8 @@ int runProgram(int argc, char** argv) {
       "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
       "structure's caches and deposit them; reports and site sets go over LCM",
       swarm);
+  // The climbing robots need the 3-D world.
+  swarmCmd->remove_option(swarmCmd->get_option("--world"));
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
@@ -78,6 +80,8 @@ int runProgram(int argc, char** argv) {
       ->capture_default_str();
   checkCmd->add_flag("--json", checkJson, "Print the report as JSON");
   checkCmd->add_option("--seed", checkSeed, "Seed of the trial assemblies")->capture_default_str();
+  swarmbuild::WorldConfig checkWorld;
+  swarmbuild::addFlags(*checkCmd, checkWorld);
 
   swarmbuild::PlannerOptions planner;
   CLI::App* plannerCmd = app.add_subcommand(
@@ -85,6 +89,8 @@ int runProgram(int argc, char** argv) {
       "The central planner as a service on an LCM bus: takes placement reports, publishes "
       "promotion sites, logs everything to OUT/events.lcm");
   addPlanningFlags(*plannerCmd, planner.planning);
+  // A planner service plans in the 3-D world (its logs carry no world record).
+  plannerCmd->remove_option(plannerCmd->get_option("--world"));
   swarmbuild::addFlags(*plannerCmd, planner);
   CLI::Option* resumeOpt = plannerCmd->get_option("--resume");
   for (const char* flag : {"--shape", "--assembled", "--samples", "--sites", "--heuristic",
@@ -168,7 +174,7 @@ int runProgram(int argc, char** argv) {
     if (*planCmd) return swarmbuild::runPlan(plan);
     if (*asyncCmd) return swarmbuild::runAsync(async);
     if (*swarmCmd) return swarmbuild::runSwarmCommand(swarm);
-    if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed);
+    if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed, checkWorld.world);
     if (*shapesCmd) return swarmbuild::runShapes(shapesJson);
     if (*plannerCmd) return swarmbuild::runPlanner(planner);
     if (*reportCmd) return swarmbuild::runReport(report);

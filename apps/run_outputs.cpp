@@ -106,6 +106,7 @@ Json summaryJson(const RunDescription& d, const AssemblyRun& run) {
   summary["swarmbuild"] = SWARMBUILD_VERSION;
   summary["command"] = d.command;
   summary["shape"] = d.shape;
+  summary["world"] = toString(d.world);
   summary["cubes"] = run.finalTargetCubes;
   summary["initially_assembled"] = d.initiallyBuilt;
   summary["placed"] = placed;

@@ -2,6 +2,7 @@
 
 #include "planner/assembly_run.hpp"
 #include "planner/attachment_rates.hpp"
+#include "planner/lattice_world.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/async_assembly.hpp"
@@ -29,9 +30,10 @@ struct RunDescription {
   PlannerConfig planner;
   AttachmentRates rates;  ///< The rates at the start.
   uint64_t seed = 1;
-  std::string assembledMap;           ///< Where the cubes built at the start came from, or "".
-  std::optional<double> wallSeconds;  ///< Wall-clock duration (the apps' only clock use).
-  std::vector<std::string> outputs;   ///< File names written next to summary.json.
+  std::string assembledMap;                ///< Where the cubes built at the start came from, or "".
+  std::optional<double> wallSeconds;       ///< Wall-clock duration (the apps' only clock use).
+  std::vector<std::string> outputs;        ///< File names written next to summary.json.
+  LatticeWorld world = LatticeWorld::k3d;  ///< The world of the rules.
 };
 
 /// Exact decimal seconds of a simulated time ("12.000250").

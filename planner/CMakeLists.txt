@@ -5,6 +5,7 @@ add_library(swarmbuild_planner
   assembly_state.cpp
   attachment_rates.cpp
   lattice_grid.cpp
+  lattice_world.cpp
   plane_cut_check.cpp
   rules.cpp
   sampling_planner.cpp

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <utility>
 
 namespace swarmbuild {
@@ -36,10 +37,16 @@ std::string_view describe(PlacementVerdict verdict) {
   return "unknown verdict";
 }
 
-AssemblyState::AssemblyState(ShapeMap target) : target_(std::move(target)) { rebuildGrid(); }
+AssemblyState::AssemblyState(ShapeMap target, LatticeWorld world)
+    : target_(std::move(target)), world_(world) {
+  validateForWorld(target_, world_);
+  rebuildGrid();
+}
 
-AssemblyState::AssemblyState(ShapeMap target, const std::vector<Cell>& assembled)
-    : target_(std::move(target)) {
+AssemblyState::AssemblyState(ShapeMap target, const std::vector<Cell>& assembled,
+                             LatticeWorld world)
+    : target_(std::move(target)), world_(world) {
+  validateForWorld(target_, world_);
   rebuildGrid();
   for (const Cell& c : assembled) {
     if (!target_.contains(c)) {
@@ -92,7 +99,7 @@ void AssemblyState::rebuildGrid() {
   // Seen as a structure to take apart, every target cell is occupied at every stage, so the
   // reachable space and the accessible cells are the same for all stages of this target.
   std::vector<uint8_t> reachable;
-  computeReachable(layout_, states_.data(), reachable);
+  computeReachable(layout_, states_.data(), reachable, world_);
   // Every cell's mask, the margin and ground included (their neighbours may leave the grid:
   // those count as empty), so that the sampler's updates around a removed cube stay exact.
   targetCells_.assign(layout_.size(), 0);
@@ -112,6 +119,16 @@ void AssemblyState::rebuildGrid() {
       targetSealed_ = true;
     }
     targetCells_[i] = static_cast<uint8_t>(cell);
+  }
+  if (world_ == LatticeWorld::kPlanar) {
+    // The lid: the layer above the plane (z == 1, the grid's third) reads as occupied and
+    // never flagged, so that no removal frees it and no flood opens through it, while the
+    // plane's face masks keep it empty (it blocks no insertion, and k counts the substrate
+    // and the in-plane neighbours alone). Every removable planar cube stands on the
+    // substrate, so the diagonals settle every draw and no connectivity test reads it.
+    const int32_t layer = layout_.faceStride(4);
+    std::fill(targetCells_.begin() + 2 * layer, targetCells_.begin() + 3 * layer,
+              sample_cell::kOccupied);
   }
   targetAccessible_.clear();
   for (const Cell& c : target_.cells()) {
@@ -145,7 +162,7 @@ PlacementVerdict AssemblyState::checkPlacement(Cell c) const {
       return PlacementVerdict::kNotInsertable;
     }
   }
-  if (!isReachableFromOutside(layout_, states_.data(), i, /*remainingIsEmpty=*/true)) {
+  if (!isReachableFromOutside(layout_, states_.data(), i, /*remainingIsEmpty=*/true, world_)) {
     return PlacementVerdict::kUnreachable;
   }
   return PlacementVerdict::kLegal;
@@ -188,6 +205,7 @@ void AssemblyState::setTarget(ShapeMap target) {
                               toString(c)));
     }
   }
+  validateForWorld(target, world_);
   target_ = std::move(target);
   rebuildGrid();
 }

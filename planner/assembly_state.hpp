@@ -2,6 +2,7 @@
 
 #include "maps/shape_map.hpp"
 #include "planner/lattice_grid.hpp"
+#include "planner/lattice_world.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -25,16 +26,22 @@ std::string_view describe(PlacementVerdict verdict);
 
 /// What is built so far of a target: the planner's input at every stage. Holds the target, the
 /// assembled cubes in placement order, and the grid of cell states (kFixed for assembled,
-/// kRemaining for the rest of the target). Not thread safe; copyable.
+/// kRemaining for the rest of the target), in its world (the rules of DESIGN.md section 1, or
+/// 1b for the planar world). Not thread safe; copyable.
 class AssemblyState {
  public:
-  /// Nothing assembled yet. `target` must be admissible (validateAdmissible).
-  explicit AssemblyState(ShapeMap target);
+  /// Nothing assembled yet. `target` must be admissible (validateAdmissible). Throws Error if
+  /// `target` cannot be a target of `world` (validateForWorld).
+  explicit AssemblyState(ShapeMap target, LatticeWorld world = LatticeWorld::k3d);
 
   /// With `assembled` already built (any order). Throws Error if a cube is outside the target,
-  /// listed twice, or not connected to the ground through assembled cubes.
-  AssemblyState(ShapeMap target, const std::vector<Cell>& assembled);
+  /// listed twice, or not connected to the ground through assembled cubes, or if `target`
+  /// cannot be a target of `world`.
+  AssemblyState(ShapeMap target, const std::vector<Cell>& assembled,
+                LatticeWorld world = LatticeWorld::k3d);
 
+  /// The world the rules are decided in; it never changes (setTarget keeps it).
+  LatticeWorld world() const { return world_; }
   const ShapeMap& target() const { return target_; }
   const GridLayout& layout() const { return layout_; }
   /// Cell states over layout(); size layout().size().
@@ -72,15 +79,16 @@ class AssemblyState {
   /// joint site safety), O(grid cells) to copy, with the target's caches kept.
   AssemblyState withFilled(const std::vector<Cell>& cells) const;
 
-  /// Replaces the target, keeping what is built. Throws Error naming a built cube that is not
-  /// in `target`. Whether the new target can still be completed is the planner's question
-  /// (findCompletion).
+  /// Replaces the target, keeping what is built and the world. Throws Error naming a built
+  /// cube that is not in `target`, or a cube of `target` the world cannot hold. Whether the new
+  /// target can still be completed is the planner's question (findCompletion).
   void setTarget(ShapeMap target);
 
  private:
   void rebuildGrid();
 
   ShapeMap target_;
+  LatticeWorld world_ = LatticeWorld::k3d;
   GridLayout layout_;
   std::vector<CellState> states_;
   std::vector<Cell> assembled_;

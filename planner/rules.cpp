@@ -340,8 +340,49 @@ bool ConnectivityChecker::keepsConnected(const View& view, int32_t i, int32_t* c
   }
 }
 
-void computeReachable(const GridLayout& layout, const CellState* s,
-                      std::vector<uint8_t>& reachable) {
+namespace {
+
+// The planar world's reachable cells: the plane z == 0 is the grid's second layer, indices
+// [faceStride(4), 2 faceStride(4)); its margin ring is the plane's exterior. Only the four
+// in-plane moves are taken, so no index leaves the plane.
+void computeReachableInPlane(const GridLayout& layout, const CellState* s,
+                             std::vector<uint8_t>& reachable) {
+  reachable.assign(layout.size(), 0);
+  const int32_t begin = layout.faceStride(4);
+  const int32_t end = 2 * begin;
+  std::vector<int32_t> queue;
+  for (int32_t i = begin; i < end; ++i) {
+    if (layout.isExterior(i)) reachable[i] = 1;
+  }
+  for (int32_t i = begin; i < end; ++i) {
+    if (reachable[i] || s[i] != CellState::kEmpty) continue;
+    for (int d = 0; d < 4; ++d) {
+      if (layout.isExterior(i + layout.faceStride(d))) {
+        reachable[i] = 1;
+        queue.push_back(i);
+        break;
+      }
+    }
+  }
+  for (std::size_t h = 0; h < queue.size(); ++h) {
+    for (int d = 0; d < 4; ++d) {
+      const int32_t n = queue[h] + layout.faceStride(d);
+      if (!reachable[n] && s[n] == CellState::kEmpty) {
+        reachable[n] = 1;
+        queue.push_back(n);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void computeReachable(const GridLayout& layout, const CellState* s, std::vector<uint8_t>& reachable,
+                      LatticeWorld world) {
+  if (world == LatticeWorld::kPlanar) {
+    computeReachableInPlane(layout, s, reachable);
+    return;
+  }
   reachable.assign(layout.size(), 0);
   std::vector<int32_t> queue;
   for (int32_t i = 0; i < layout.size(); ++i) {
@@ -372,17 +413,21 @@ void computeReachable(const GridLayout& layout, const CellState* s,
 }
 
 bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_t i,
-                            bool remainingIsEmpty) {
+                            bool remainingIsEmpty, LatticeWorld world) {
   if (layout.isExterior(i)) return true;
   auto free = [&](CellState st) {
     return st == CellState::kEmpty || (remainingIsEmpty && st == CellState::kRemaining);
   };
+  // The planar world moves in the plane alone: the first four faces (+x, -x, +y, -y).
+  const std::size_t moves = world == LatticeWorld::kPlanar ? 4 : 6;
+  const std::array<int32_t, 6>& faces = layout.faceStrides();
   std::unordered_set<int32_t> seen = {i};
   std::deque<int32_t> queue = {i};
   while (!queue.empty()) {
     const int32_t c = queue.front();
     queue.pop_front();
-    for (int32_t d : layout.faceStrides()) {
+    for (std::size_t f = 0; f < moves; ++f) {
+      const int32_t d = faces[f];
       const int32_t n = c + d;
       if (!free(s[n]) || !seen.insert(n).second) continue;
       if (layout.isExterior(n)) return true;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "planner/lattice_grid.hpp"
+#include "planner/lattice_world.hpp"
 #include "planner/sample_cell.hpp"
 
 #include <array>
@@ -76,14 +77,18 @@ class ConnectivityChecker {
 
 /// Marks, in `reachable` (size layout.size()), every empty cell connected to the exterior
 /// through empty cells of z >= 0 (face moves): where a module from the outside can get to.
-void computeReachable(const GridLayout& layout, const CellState* s,
-                      std::vector<uint8_t>& reachable);
+/// Under LatticeWorld::kPlanar, only cells of the plane z == 0 connected to the exterior of
+/// that plane through empty cells of it (the four in-plane moves); every other cell is marked
+/// unreachable (the lid above, the ground below).
+void computeReachable(const GridLayout& layout, const CellState* s, std::vector<uint8_t>& reachable,
+                      LatticeWorld world = LatticeWorld::k3d);
 
 /// True if cell i is reachable from the exterior through empty cells (face moves), found by a
 /// breadth-first search from i that stops at the first exterior cell; O(cells visited). With
 /// `remainingIsEmpty`, kRemaining cells count as empty: the physical view, where only the
-/// assembled cubes and the ground are there.
+/// assembled cubes and the ground are there. Under kPlanar, i must lie in the plane z == 0 and
+/// the search moves in that plane only.
 bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_t i,
-                            bool remainingIsEmpty = false);
+                            bool remainingIsEmpty = false, LatticeWorld world = LatticeWorld::k3d);
 
 }  // namespace swarmbuild

@@ -98,7 +98,7 @@ std::optional<std::string> JointSiteSet::check(int32_t i) const {
 bool JointSiteSet::reachableWorstCase() const {
   // A simple path from a site to the outside leaves the site once, so the site is reachable
   // with itself empty exactly when a face neighbour is reachable with it filled.
-  computeReachable(layout_, worst_.data(), reachable_);
+  computeReachable(layout_, worst_.data(), reachable_, state_->world());
   auto reachable = [&](int32_t i) {
     for (int32_t d : layout_.faceStrides()) {
       if (reachable_[i + d]) return true;

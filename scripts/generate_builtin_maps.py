@@ -359,6 +359,52 @@ def build_protrusions() -> list[Cell]:
     return b.cubes
 
 
+# ---- planar shapes (one layer, z = 0: for --world planar) ------------------------------------
+
+DISK_CENTRE, DISK_RADIUS_SQUARED = 6, 40  # radius about 6.3
+
+
+def build_disk() -> list[Cell]:
+    """A solid disk in the plane: every cell whose centre is within the radius."""
+    b = Builder()
+    for x in range(0, 2 * DISK_CENTRE + 1):
+        for y in range(0, 2 * DISK_CENTRE + 1):
+            if (x - DISK_CENTRE) ** 2 + (y - DISK_CENTRE) ** 2 <= DISK_RADIUS_SQUARED:
+                b.cells([(x, y, 0)])
+    return b.cubes
+
+
+FRAME_SIDE = 9  # outer side of the square frame
+
+
+def frame_ring(b: Builder) -> None:
+    """A square frame, one cube wide, with no opening."""
+    last = FRAME_SIDE - 1
+    for x in range(FRAME_SIDE):
+        for y in range(FRAME_SIDE):
+            if x in (0, last) or y in (0, last):
+                b.cells([(x, y, 0)])
+
+
+def build_frame_post() -> list[Cell]:
+    b = Builder()
+    frame_ring(b)
+    b.box((3, 5), (4, 4), (0, 0))  # a post of three cubes in the middle, clear of the frame
+    return b.cubes
+
+
+COMB_TEETH, COMB_TOOTH_LENGTH = 8, 5
+
+
+def build_comb() -> list[Cell]:
+    """A spine with teeth one cell apart: the slots between them are one cell wide."""
+    b = Builder()
+    b.box((0, 2 * COMB_TEETH - 2), (0, 0), (0, 0))  # the spine
+    for t in range(COMB_TEETH):
+        b.box((2 * t, 2 * t), (1, COMB_TOOTH_LENGTH), (0, 0))
+    return b.cubes
+
+
 # --------------------------------------------------------------------------------------------
 # The shapes
 # --------------------------------------------------------------------------------------------
@@ -370,6 +416,7 @@ class ShapeSpec:
     description: str
     build: Callable[[], list[Cell]]
     size_range: tuple[int, int]  # the number of cubes it is meant to have, inclusive
+    world: str = "3d"  # the world it is checked in (`swarmbuild check --world`)
 
 
 SHAPES: tuple[ShapeSpec, ...] = (
@@ -413,6 +460,18 @@ SHAPES: tuple[ShapeSpec, ...] = (
     ShapeSpec("wall",
               "a small simple wall, 8 long, 1 thick, 4 high, for quick demos and tests",
               build_wall, (32, 32)),
+    ShapeSpec("disk",
+              "planar (one layer, for --world planar): a solid disk of radius about 6",
+              build_disk, (100, 160), "planar"),
+    ShapeSpec("frame_post",
+              "planar (one layer, for --world planar): a closed square frame 9x9 with a post "
+              "of three cubes inside: in the plane the post must be built before the frame "
+              "closes",
+              build_frame_post, (35, 35), "planar"),
+    ShapeSpec("comb",
+              "planar (one layer, for --world planar): a spine with eight teeth 5 long, "
+              "reached through slots one cell wide",
+              build_comb, (55, 55), "planar"),
 )
 
 
@@ -432,10 +491,12 @@ def check_conventions(spec: ShapeSpec, cubes: list[Cell]) -> None:
         raise ShapeError(f"{count} cubes, outside the intended {lo}..{hi}")
 
 
-def check_with_program(program: Path, path: Path, cubes: int) -> str:
-    """Asks `swarmbuild check --shape PATH --json` whether the map is admissible: loaded (no
-    cube twice, every part connected to the ground) and assemblable."""
-    run = subprocess.run([str(program), "check", "--shape", str(path), "--json"],
+def check_with_program(program: Path, path: Path, cubes: int, world: str = "3d") -> str:
+    """Asks `swarmbuild check --shape PATH --json --world WORLD` whether the map is admissible
+    in its world: loaded (no cube twice, every part connected to the ground, one layer if
+    planar) and assemblable."""
+    run = subprocess.run([str(program), "check", "--shape", str(path), "--json",
+                          "--world", world],
                          capture_output=True, text=True, check=False)
     if run.returncode == 2:  # a map the program refuses: its one line names what is wrong
         raise ShapeError(f"swarmbuild check: {run.stderr.strip()}")
@@ -536,7 +597,7 @@ def main(argv: list[str]) -> int:
                 text = xyz_text(spec, cubes)
                 path = Path(scratch) / f"{spec.name}.xyz"
                 path.write_bytes(text.encode("utf-8"))
-                result = check_with_program(args.swarmbuild, path, len(cubes))
+                result = check_with_program(args.swarmbuild, path, len(cubes), spec.world)
             except ShapeError as e:
                 result = f"FAILED: {e}"
                 failed = True

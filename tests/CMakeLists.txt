@@ -48,6 +48,8 @@ swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(site_safety_test planner/site_safety_test.cpp unit swarmbuild::planner)
+swarmbuild_test(planar_world_test planner/planar_world_test.cpp unit swarmbuild::planner
+                Boost::headers SLOW PlanarWorldTest.MatchesTheReferenceSamplerOnMediumPlanarShapes)
 swarmbuild_test(async_assembly_test world/async_assembly_test.cpp scenario swarmbuild::world)
 swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scenario
                 swarmbuild::planner)

@@ -31,10 +31,12 @@ class GillespieModel final : public TransportModel {
         rng_(deriveSeed(world.seed(), "arrivals")) {}
 
   void start() override {
+    const AssemblyState& state = node_->state();
+    // Only a run outside the 3-D world says so, so that 3-D logs keep their bytes.
+    if (state.world() != LatticeWorld::k3d) send(WorldRecord{0, state.world()});
     PlannerStatus status = node_->status();
     status.state = NodeState::kStarting;
     send(status);
-    const AssemblyState& state = node_->state();
     send(TargetChange{0, TargetKind::kInForce, 0, state.target().source(), state.target().cells()});
     send(Census{0, watch_->startCensusSource, state.assembled()});
     nextStage();

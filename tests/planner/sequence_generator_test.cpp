@@ -5,12 +5,12 @@
 #include "maps/builtin_shapes.hpp"
 #include "maps/shape_io.hpp"
 #include "planner/sampling_planner.hpp"
+#include "tests/support/chi_square.hpp"
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 #include "tests/support/reference_sampler.hpp"
 
 #include <gtest/gtest.h>
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include <map>
 #include <set>
@@ -23,19 +23,7 @@ namespace {
 
 const AttachmentRates kUnit{"unit", {1, 1, 1}};
 
-// Replays `order` onto `state` with the oracle checking every placement; returns the number
-// of illegal ones.
-int countIllegal(const ShapeMap& target, const std::vector<Cell>& built,
-                 const std::vector<Cell>& order) {
-  reference::CellSet present(built.begin(), built.end());
-  int illegal = 0;
-  for (const Cell& c : order) {
-    if (!reference::legalPlacement(present, target, c)) ++illegal;
-    present.insert(c);
-  }
-  if (present.size() != target.size()) ++illegal;  // must complete the target
-  return illegal;
-}
+using reference::illegalInOrder;  // the oracle's replay of a sampled sequence
 
 TEST(SequenceGeneratorTest, ARefusedCubeIsFreeOnceTheCubesOfItsPartNextToItAreGone) {
   // What the sampler's refusals rest on (DisassemblySampler::AccessibleCube), checked with the
@@ -144,7 +132,7 @@ TEST(SequenceGeneratorTest, SequencesAreLegalOnRandomShapesAndPartialStates) {
     SequenceGenerator g0(first);
     const SequenceSample full = g0.sample(rng, kUnit, /*recordOrder=*/true);
     ASSERT_EQ(full.status, PlanStatus::kOk) << "trial " << trial;
-    ASSERT_EQ(countIllegal(target, {}, full.order), 0) << "trial " << trial;
+    ASSERT_EQ(illegalInOrder(target, {}, full.order), 0) << "trial " << trial;
     const std::size_t prefix = rng.uniformBelow(full.order.size());
     const std::vector<Cell> built(full.order.begin(),
                                   full.order.begin() + static_cast<long>(prefix));
@@ -156,7 +144,7 @@ TEST(SequenceGeneratorTest, SequencesAreLegalOnRandomShapesAndPartialStates) {
       ASSERT_EQ(sample.status, PlanStatus::kOk) << "trial " << trial;
       EXPECT_EQ(sample.steps, static_cast<int32_t>(target.size() - prefix));
       EXPECT_EQ(sample.order.front(), sample.first);
-      EXPECT_EQ(countIllegal(target, built, sample.order), 0) << "trial " << trial;
+      EXPECT_EQ(illegalInOrder(target, built, sample.order), 0) << "trial " << trial;
       ++checked;
     }
   }
@@ -200,25 +188,7 @@ TEST(SequenceGeneratorTest, SamplesRepeatForASeed) {
   }
 }
 
-// Chi-square statistic's p-value of `observed` counts against `expected` probabilities
-// (cells of probability zero must have no counts: returns 0 then).
-double chiSquarePValue(const std::map<Cell, int>& observed, const std::map<Cell, double>& expected,
-                       int total, int* degrees = nullptr) {
-  double statistic = 0;
-  for (const auto& [cell, count] : observed) {
-    if (!expected.count(cell)) return 0.0;
-  }
-  for (const auto& [cell, p] : expected) {
-    const double e = p * total;
-    const auto it = observed.find(cell);
-    const double o = it == observed.end() ? 0 : it->second;
-    statistic += (o - e) * (o - e) / e;
-  }
-  const int df = static_cast<int>(expected.size()) - 1;
-  if (degrees) *degrees = df;
-  if (df < 1) return 1.0;
-  return boost::math::cdf(boost::math::complement(boost::math::chi_squared(df), statistic));
-}
+using support::chiSquarePValue;
 
 struct DistributionCase {
   const char* name;
@@ -345,28 +315,10 @@ TEST(SequenceGeneratorTest, MatchesTheReferenceSamplerOnMediumShapes) {
       ++counts[*r].second;
     }
     ASSERT_GE(counts.size(), 3u) << "the state must offer a choice";
-    // Pool cells whose expected count per sampler is below 5.
-    std::vector<std::pair<double, double>> bins;
-    std::pair<double, double> pooled{0, 0};
-    for (const auto& [cell, c] : counts) {
-      if ((c.first + c.second) / 2.0 < 5) {
-        pooled.first += c.first;
-        pooled.second += c.second;
-      } else {
-        bins.emplace_back(c.first, c.second);
-      }
-    }
-    if (pooled.first + pooled.second > 0) bins.push_back(pooled);
-    double statistic = 0;
-    for (const auto& [a, b] : bins) {
-      const double e = (a + b) / 2;
-      statistic += (a - e) * (a - e) / e + (b - e) * (b - e) / e;
-    }
-    const int df = static_cast<int>(bins.size()) - 1;
-    ASSERT_GE(df, 1);
-    const double p =
-        boost::math::cdf(boost::math::complement(boost::math::chi_squared(df), statistic));
-    EXPECT_GT(p, 1e-3) << "fast and reference first placements differ (" << bins.size() << " bins)";
+    int bins = 0;
+    const double p = support::homogeneityPValue(counts, &bins);
+    ASSERT_GE(bins, 2);
+    EXPECT_GT(p, 1e-3) << "fast and reference first placements differ (" << bins << " bins)";
   }
 }
 

@@ -34,4 +34,19 @@ inline ShapeMap randomShape(Rng& rng, int cubes, int side, const std::string& na
   return ShapeMap(list, name);
 }
 
+/// A random planar shape (every cube at z == 0, for the planar world) of `cubes` cubes (at most
+/// half the square) inside a square of side `side`: any set of cells of the plane stands on the
+/// substrate, so admissible.
+inline ShapeMap randomPlanarShape(Rng& rng, int cubes, int side, const std::string& name) {
+  cubes = std::min(cubes, side * side / 2);
+  std::set<Cell> cells;
+  std::vector<Cell> list;
+  while (static_cast<int>(list.size()) < cubes) {
+    const Cell c{static_cast<int32_t>(rng.uniformBelow(side)),
+                 static_cast<int32_t>(rng.uniformBelow(side)), 0};
+    if (cells.insert(c).second) list.push_back(c);
+  }
+  return ShapeMap(list, name);
+}
+
 }  // namespace swarmbuild::test_support

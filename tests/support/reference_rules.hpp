@@ -1,10 +1,13 @@
 #pragma once
 // A straightforward reference implementation of the lattice rules (DESIGN.md section 1), kept
 // in the tests as an oracle for the fast grid code: sets of cells, plain breadth-first
-// searches, no incremental state. Slow on purpose; small shapes only.
+// searches, no incremental state. Slow on purpose; small shapes only. Every rule that depends
+// on the world takes it (DESIGN.md section 1b: the planar world reaches cells through the plane
+// z == 0 alone), 3-D by default.
 
 #include "maps/cell.hpp"
 #include "maps/shape_map.hpp"
+#include "planner/lattice_world.hpp"
 
 #include <Eigen/Geometry>
 
@@ -63,8 +66,11 @@ inline CellSet cutOff(const CellSet& present) {
 /// Every cube of `present` reaches the ground through face-adjacent cubes.
 inline bool connected(const CellSet& present) { return cutOff(present).empty(); }
 
-/// A free path of empty cells (z >= 0) from c to outside `box` (the target's bounding box).
-inline bool reachable(const CellSet& present, Cell c, const Eigen::AlignedBox3i& box) {
+/// A free path of empty cells (z >= 0; in the planar world z == 0) from c to outside `box`
+/// (the target's bounding box).
+inline bool reachable(const CellSet& present, Cell c, const Eigen::AlignedBox3i& box,
+                      LatticeWorld world = LatticeWorld::k3d) {
+  const bool planar = world == LatticeWorld::kPlanar;
   CellSet seen = {c};
   std::deque<Cell> queue = {c};
   while (!queue.empty()) {
@@ -73,7 +79,8 @@ inline bool reachable(const CellSet& present, Cell c, const Eigen::AlignedBox3i&
     if (!box.contains(toVector(x))) return true;
     for (const Cell& d : kFaceOffsets) {
       const Cell n = x + d;
-      if (n.z >= 0 && !present.count(n) && seen.insert(n).second) queue.push_back(n);
+      const bool inWorld = planar ? n.z == 0 : n.z >= 0;
+      if (inWorld && !present.count(n) && seen.insert(n).second) queue.push_back(n);
     }
   }
   return false;
@@ -81,30 +88,48 @@ inline bool reachable(const CellSet& present, Cell c, const Eigen::AlignedBox3i&
 
 /// Removable during disassembly: c is a remaining cube that could be assembled last onto
 /// `present` minus c (insertable, supported, reachable) and whose removal keeps all connected.
-inline bool removable(const CellSet& present, Cell c, const Eigen::AlignedBox3i& box) {
+inline bool removable(const CellSet& present, Cell c, const Eigen::AlignedBox3i& box,
+                      LatticeWorld world = LatticeWorld::k3d) {
   CellSet rest = present;
   rest.erase(c);
   return insertable(rest, c) && occupiedFaces(rest, c) >= 1 && connected(rest) &&
-         reachable(rest, c, box);
+         reachable(rest, c, box, world);
 }
 
 /// Legal placement of c onto the built cubes `built`, for target `target`.
-inline bool legalPlacement(const CellSet& built, const ShapeMap& target, Cell c) {
+inline bool legalPlacement(const CellSet& built, const ShapeMap& target, Cell c,
+                           LatticeWorld world = LatticeWorld::k3d) {
   return target.contains(c) && !built.count(c) && insertable(built, c) &&
-         occupiedFaces(built, c) >= 1 && reachable(built, c, target.bounds());
+         occupiedFaces(built, c) >= 1 && reachable(built, c, target.bounds(), world);
 }
 
 /// Replays a run's deposits in order onto nothing built, checking each with legalPlacement:
 /// the number of illegal ones. `Deposit` is anything with a `cell` (DepositRecord of the
 /// asynchronous model and the swarm), so that the oracle needs no world headers.
 template <typename Deposit>
-int illegalPlacements(const ShapeMap& target, const std::vector<Deposit>& deposits) {
+int illegalPlacements(const ShapeMap& target, const std::vector<Deposit>& deposits,
+                      LatticeWorld world = LatticeWorld::k3d) {
   CellSet built;
   int illegal = 0;
   for (const Deposit& p : deposits) {
-    if (!legalPlacement(built, target, p.cell)) ++illegal;
+    if (!legalPlacement(built, target, p.cell, world)) ++illegal;
     built.insert(p.cell);
   }
+  return illegal;
+}
+
+/// Replays `order` onto the cubes `built` of `target`, checking each placement with
+/// legalPlacement in `world`: the number of illegal ones, plus one if the order does not
+/// complete the target (a sampled assembly sequence must).
+inline int illegalInOrder(const ShapeMap& target, const std::vector<Cell>& built,
+                          const std::vector<Cell>& order, LatticeWorld world = LatticeWorld::k3d) {
+  CellSet present(built.begin(), built.end());
+  int illegal = 0;
+  for (const Cell& c : order) {
+    if (!legalPlacement(present, target, c, world)) ++illegal;
+    present.insert(c);
+  }
+  if (present.size() != target.size()) ++illegal;
   return illegal;
 }
 
@@ -115,7 +140,8 @@ int illegalPlacements(const ShapeMap& target, const std::vector<Deposit>& deposi
 /// `weight` biases the removal choice (1 everywhere for the specified distribution).
 template <typename Weight>
 std::map<Cell, double> exactFirstPlacement(const ShapeMap& target, const CellSet& fixed,
-                                           Weight weight, double* stuckProbability = nullptr) {
+                                           Weight weight, double* stuckProbability = nullptr,
+                                           LatticeWorld world = LatticeWorld::k3d) {
   std::vector<Cell> remaining;
   for (const Cell& c : target.cells()) {
     if (!fixed.count(c)) remaining.push_back(c);
@@ -134,7 +160,7 @@ std::map<Cell, double> exactFirstPlacement(const ShapeMap& target, const CellSet
     std::vector<std::size_t> options;
     double total = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if ((mask >> i & 1u) && removable(present, remaining[i], target.bounds())) {
+      if ((mask >> i & 1u) && removable(present, remaining[i], target.bounds(), world)) {
         options.push_back(i);
         total += weight(remaining[i]);
       }

@@ -13,10 +13,10 @@
 
 namespace swarmbuild::reference {
 
-/// One disassembly of `target` with `fixed` cubes never removed; returns the cube removed
-/// last (assembled first), or nullopt if stuck.
+/// One disassembly of `target` in `world` with `fixed` cubes never removed; returns the cube
+/// removed last (assembled first), or nullopt if stuck.
 inline std::optional<Cell> sampleFirstPlacement(const ShapeMap& target, const CellSet& fixed,
-                                                Rng& rng) {
+                                                Rng& rng, LatticeWorld world = LatticeWorld::k3d) {
   CellSet present(target.cells().begin(), target.cells().end());
   std::vector<Cell> remaining;
   for (const Cell& c : target.cells()) {
@@ -26,7 +26,7 @@ inline std::optional<Cell> sampleFirstPlacement(const ShapeMap& target, const Ce
   while (!remaining.empty()) {
     std::vector<std::size_t> removableIndex;
     for (std::size_t i = 0; i < remaining.size(); ++i) {
-      if (removable(present, remaining[i], target.bounds())) removableIndex.push_back(i);
+      if (removable(present, remaining[i], target.bounds(), world)) removableIndex.push_back(i);
     }
     if (removableIndex.empty()) return std::nullopt;
     const std::size_t pick = removableIndex[rng.uniformBelow(removableIndex.size())];

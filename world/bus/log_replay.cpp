@@ -147,9 +147,12 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
 
   // --- The start records: status (starting), target in force, start census. ---
   std::optional<PlannerStatus> start;
+  LatticeWorld world = LatticeWorld::k3d;  // unless a world record before the start says not
   for (; i < events.size() && !start; ++i) {
     const LoggedEvent& e = events[i];
-    if (e.channel == channels::kStatus) {
+    if (e.channel == channels::kWorld) {
+      world = decodeAs<WorldRecord>(logName, e).world;
+    } else if (e.channel == channels::kStatus) {
       PlannerStatus status = decodeAs<PlannerStatus>(logName, e);
       if (status.state != NodeState::kStarting) {
         throw Error(
@@ -197,7 +200,7 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
   try {
     ShapeMap target(targetMessage.cells, targetMessage.source);
     validateAdmissible(target);
-    state.emplace(std::move(target), census.cells);
+    state.emplace(std::move(target), census.cells, world);
   } catch (const Error& e) {
     throw Error(fmt::format("{}: the start target and census are not a planner's start: {}",
                             where(logName, censusEvent), e.what()));

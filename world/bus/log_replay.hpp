@@ -48,7 +48,8 @@ struct LogReplay {
 };
 
 /// Rebuilds a planner run from the events of a log: a PlannerNode built from the start records
-/// (status kStarting, target kInForce, start census) takes every logged input in order, as the
+/// (status kStarting, target kInForce, start census; in the world of the WorldRecord before
+/// them, if any, else the 3-D one) takes every logged input in order, as the
 /// live node did; logged site sets are adopted (or, with `check`, re-planned and compared).
 /// Placements are checked against the rules and the target as they are applied (the node's
 /// counters). Throws Error naming `logName`, the event and what is wrong for a log that cannot

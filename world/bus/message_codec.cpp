@@ -19,6 +19,7 @@
 #include <swarmbuild_v1/site_set_t.hpp>
 #include <swarmbuild_v1/target_change_t.hpp>
 #include <swarmbuild_v1/wire_shapes.hpp>
+#include <swarmbuild_v1/world_t.hpp>
 
 #include <array>
 #include <climits>
@@ -261,6 +262,14 @@ std::vector<uint8_t> encode(const Census& m) {
   return encodeLcm(w);
 }
 
+std::vector<uint8_t> encode(const WorldRecord& m) {
+  wire::world_t w;
+  w.utime = m.utime;
+  w.world =
+      m.world == LatticeWorld::kPlanar ? wire::world_t::WORLD_PLANAR : wire::world_t::WORLD_3D;
+  return encodeLcm(w);
+}
+
 std::vector<uint8_t> encode(const RobotState& m) {
   wire::robot_state_t w;
   w.utime = m.utime;
@@ -432,6 +441,12 @@ Census decodeCensus(std::string_view channel, std::span<const uint8_t> bytes) {
   return {w.utime, w.source, fromWire(w.cells)};
 }
 
+WorldRecord decodeWorld(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::world_t>(channel, bytes);
+  return {w.utime,
+          checkedEnum<LatticeWorld>(channel, "world", w.world, wire::world_t::WORLD_PLANAR)};
+}
+
 RobotState decodeRobotState(std::string_view channel, std::span<const uint8_t> bytes) {
   const auto w = decodeLcm<wire::robot_state_t>(channel, bytes);
   RobotState m;
@@ -482,7 +497,7 @@ struct ChannelType {
   Message (*decode)(std::string_view channel, std::span<const uint8_t> bytes);
 };
 
-constexpr std::array<ChannelType, 9> kChannelTypes = {{
+constexpr std::array<ChannelType, 10> kChannelTypes = {{
     {channels::kPlacement, &lcmTypeName<wire::placement_report_t>, &asMessage<decodePlacement>},
     {channels::kSites, &lcmTypeName<wire::site_set_t>, &asMessage<decodeSiteSet>},
     {channels::kStatus, &lcmTypeName<wire::planner_status_t>, &asMessage<decodeStatus>},
@@ -492,6 +507,7 @@ constexpr std::array<ChannelType, 9> kChannelTypes = {{
     {channels::kRobotState, &lcmTypeName<wire::robot_state_t>, &asMessage<decodeRobotState>},
     {channels::kFault, &lcmTypeName<wire::fault_event_t>, &asMessage<decodeFault>},
     {channels::kPlacementAck, &lcmTypeName<wire::placement_ack_t>, &asMessage<decodePlacementAck>},
+    {channels::kWorld, &lcmTypeName<wire::world_t>, &asMessage<decodeWorld>},
 }};
 
 const ChannelType* findChannel(std::string_view channel) {

@@ -17,6 +17,7 @@ std::string_view channelOf(const Message& message) {
         if constexpr (std::is_same_v<T, RobotState>) return channels::kRobotState;
         if constexpr (std::is_same_v<T, FaultEvent>) return channels::kFault;
         if constexpr (std::is_same_v<T, PlacementAck>) return channels::kPlacementAck;
+        if constexpr (std::is_same_v<T, WorldRecord>) return channels::kWorld;
       },
       message);
 }

@@ -2,6 +2,7 @@
 
 #include "maps/cell.hpp"
 #include "planner/attachment_rates.hpp"
+#include "planner/lattice_world.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "planner/time_estimate.hpp"
@@ -34,6 +35,7 @@ inline constexpr std::string_view kRates = "SWARMBUILD_RATES";             ///< 
 inline constexpr std::string_view kCensus = "SWARMBUILD_CENSUS";           ///< Census
 inline constexpr std::string_view kRobotState = "SWARMBUILD_ROBOT_STATE";  ///< RobotState
 inline constexpr std::string_view kFault = "SWARMBUILD_FAULT";             ///< FaultEvent
+inline constexpr std::string_view kWorld = "SWARMBUILD_WORLD";             ///< WorldRecord
 
 /// The planner's answer to each placement report it handled.
 inline constexpr std::string_view kPlacementAck = "SWARMBUILD_PLACEMENT_ACK";  ///< PlacementAck
@@ -215,9 +217,19 @@ struct FaultEvent {
   std::string detail;  ///< One line.
 };
 
+/// The world whose rules a run used (planner/lattice_world.hpp). Only runs in a world other
+/// than the 3-D one log it, first, before the planner's start records; a log without one is a
+/// 3-D run.
+struct WorldRecord {
+  SimTime utime = 0;
+  LatticeWorld world = LatticeWorld::k3d;
+
+  friend bool operator==(const WorldRecord&, const WorldRecord&) = default;
+};
+
 /// Any message; its type fixes its channel.
 using Message = std::variant<PlacementReport, SiteSet, PlannerStatus, TargetChange, RateUpdate,
-                             Census, RobotState, FaultEvent, PlacementAck>;
+                             Census, RobotState, FaultEvent, PlacementAck, WorldRecord>;
 
 /// The channel a message travels on.
 std::string_view channelOf(const Message& message);

@@ -132,7 +132,7 @@ ReportOutcome PlannerNode::applyCube(Cell cell, const PlacementReport& r) {
     // touches a known cube (it is not unsupported), so the state stays connected.
     std::vector<Cell> cells = state_.assembled();
     cells.push_back(cell);
-    state_ = AssemblyState(state_.target(), cells);
+    state_ = AssemblyState(state_.target(), cells, state_.world());
     ++counters_.conflict;
     detail_ = fmt::format("{}: {}; conflict recorded, cube applied", describeReport(r),
                           describe(verdict));
@@ -168,7 +168,7 @@ void PlannerNode::addAll(std::vector<Cell> cells) {
   if (cells.empty()) return;
   std::vector<Cell> all = state_.assembled();
   all.insert(all.end(), cells.begin(), cells.end());
-  state_ = AssemblyState(state_.target(), all);
+  state_ = AssemblyState(state_.target(), all, state_.world());
   for (const Cell& c : cells) dropOutstanding(c);
   counters_.censusCubes += static_cast<int64_t>(cells.size());
   needsPlan_ = true;

@@ -54,6 +54,10 @@ void PlannerService::flush() {
 }
 
 void PlannerService::announceStart(const std::string& startCensusSource) {
+  // Only a node outside the 3-D world says so, so that 3-D logs keep their bytes.
+  if (node_->state().world() != LatticeWorld::k3d) {
+    emit(WorldRecord{node_->now(), node_->state().world()});
+  }
   PlannerStatus status = node_->status();
   status.state = NodeState::kStarting;
   emitStatus(status);

@@ -120,6 +120,38 @@ TEST(LogReplayTest, AnAssembleLogReplaysWithEverySiteSetReproduced) {
   }
 }
 
+TEST(LogReplayTest, APlanarLogSaysItsWorldAndReplaysInIt) {
+  // A planar run's log opens with its world record; replay plans in that world and reproduces
+  // every site set. Without the record it would plan in 3-D, and the frame's post, reachable
+  // from above there, shows up in the replayed site sets where the run had none.
+  for (const char* name : {"frame_post", "comb"}) {
+    SCOPED_TRACE(name);
+    const LoggedRun logged = assembleLogged(AssemblyState(builtin(name), LatticeWorld::kPlanar), 4);
+    ASSERT_TRUE(logged.run.complete);
+    ASSERT_FALSE(logged.events.empty());
+    EXPECT_EQ(logged.events.front().channel, channels::kWorld);
+    const LogReplay r = replay(logged.events);
+    EXPECT_TRUE(r.mismatches.empty()) << r.mismatches.front();
+    EXPECT_EQ(r.node->state().world(), LatticeWorld::kPlanar);
+    EXPECT_EQ(r.checkedSiteSets, static_cast<int64_t>(logged.run.stages.size()));
+    expectSameRun(r.node->history(), logged.run);
+    const ReportCounters& c = r.node->counters();
+    EXPECT_EQ(c.applied, static_cast<int64_t>(logged.run.placements.size()));
+    EXPECT_EQ(c.conflict, 0);
+  }
+  const LoggedRun logged =
+      assembleLogged(AssemblyState(builtin("frame_post"), LatticeWorld::kPlanar), 4);
+  std::vector<LoggedEvent> withoutWorld(logged.events.begin() + 1, logged.events.end());
+  const LogReplay r = replay(withoutWorld);
+  EXPECT_EQ(r.node->state().world(), LatticeWorld::k3d);
+  EXPECT_FALSE(r.mismatches.empty()) << "a 3-D replay of a planar run reproduced it";
+}
+
+TEST(LogReplayTest, A3dLogHasNoWorldRecord) {
+  const LoggedRun logged = assembleLogged(AssemblyState(builtin("wall")), 2);
+  for (const LoggedEvent& e : logged.events) EXPECT_NE(e.channel, channels::kWorld);
+}
+
 TEST(LogReplayTest, OnlineChangesAndAStartStateAreInTheLog) {
   const ShapeMap small({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, "small");
   const ShapeMap wall = builtin("wall");

@@ -208,7 +208,7 @@ TEST(MessageCodecTest, BadBytesGiveOneClearError) {
             "SWARMBUILD_NOPE: not a swarmbuild channel (expected one of SWARMBUILD_PLACEMENT, "
             "SWARMBUILD_SITES, SWARMBUILD_STATUS, SWARMBUILD_TARGET, SWARMBUILD_RATES, "
             "SWARMBUILD_CENSUS, SWARMBUILD_ROBOT_STATE, SWARMBUILD_FAULT, "
-            "SWARMBUILD_PLACEMENT_ACK)");
+            "SWARMBUILD_PLACEMENT_ACK, SWARMBUILD_WORLD)");
 }
 
 TEST(MessageCodecTest, AnAckWithAnUnknownOutcomeIsRefused) {
@@ -253,7 +253,8 @@ TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
       Census{1, "c", {{0, 0, 0}}},
       RobotState{},
       FaultEvent{},
-      PlacementAck{1, "r", 1, {0, 0, 0}, ReportOutcome::kNotInTarget}};
+      PlacementAck{1, "r", 1, {0, 0, 0}, ReportOutcome::kNotInTarget},
+      WorldRecord{1, LatticeWorld::kPlanar}};
   int decoded = 0, refused = 0;
   for (const Message& m : messages) {
     const std::vector<uint8_t> bytes = encodeMessage(m);
@@ -277,6 +278,19 @@ TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
   }
   EXPECT_GT(decoded, 0);
   EXPECT_GT(refused, 0);
+}
+
+TEST(MessageCodecTest, TheWorldRecordRoundTripsAndRefusesAnUnknownWorld) {
+  EXPECT_EQ(lcmTypeOf(channels::kWorld), "swarmbuild_v1.world_t");
+  for (const LatticeWorld world : {LatticeWorld::k3d, LatticeWorld::kPlanar}) {
+    const Message record = WorldRecord{5, world};
+    EXPECT_EQ(channelOf(record), channels::kWorld);
+    EXPECT_EQ(std::get<WorldRecord>(decodeMessage(channels::kWorld, encodeMessage(record))),
+              std::get<WorldRecord>(record));
+  }
+  std::vector<uint8_t> bytes = encodeMessage(WorldRecord{5, LatticeWorld::kPlanar});
+  bytes.back() = 2;  // the world byte, after the hash and utime
+  EXPECT_EQ(decodeError(channels::kWorld, bytes), "SWARMBUILD_WORLD: world 2: expected 0 to 1");
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ TEST(WireShapeTest, EachTypeHasTheSizesOfItsGeneratedClass) {
   expectShapeOfType<wire::site_t>();
   expectShapeOfType<wire::target_change_t>();
   expectShapeOfType<wire::time_estimate_t>();
+  expectShapeOfType<wire::world_t>();
   // The nested types of fixed size are checked as bytes; those with arrays are not fixed.
   EXPECT_EQ(wire::WireShapeOf<wire::site_t>::kShape.fixedBytes, 41);
   EXPECT_EQ(wire::WireShapeOf<wire::cell_t>::kShape.fixedBytes, 12);
@@ -106,6 +107,7 @@ TEST(WireShapeTest, EachMessageTypesShapeCoversItsEncoding) {
       FaultEvent{9, FaultKind::kDepositFailed, "r1", {2, 2, 0}, "site taken"});
   expectShapeCovers<wire::placement_ack_t>(
       PlacementAck{10, "module-3", 42, {3, -4, 5}, ReportOutcome::kHeld});
+  expectShapeCovers<wire::world_t>(WorldRecord{11, LatticeWorld::kPlanar});
 }
 
 // --- Nested structs of varying size (tests/world/bus/wire_shape_types/) ---
