@@ -60,6 +60,8 @@ swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swa
 add_dependencies(view_test swarmbuild)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+swarmbuild_test(planar_cli_test apps/planar_cli_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(planar_cli_test swarmbuild)
 # Golden hashes of one run of each simulator (OpenSSL's SHA-256).
 find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
