@@ -48,6 +48,8 @@ swarmbuild_test(sequence_generator_test planner/sequence_generator_test.cpp unit
 swarmbuild_test(sampling_planner_test planner/sampling_planner_test.cpp unit
                 swarmbuild::planner Boost::headers)
 swarmbuild_test(site_safety_test planner/site_safety_test.cpp unit swarmbuild::planner)
+swarmbuild_test(planar_world_test planner/planar_world_test.cpp unit swarmbuild::planner
+                Boost::headers SLOW PlanarWorldTest.MatchesTheReferenceSamplerOnMediumPlanarShapes)
 swarmbuild_test(async_assembly_test world/async_assembly_test.cpp scenario swarmbuild::world)
 swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scenario
                 swarmbuild::planner)
@@ -58,6 +60,8 @@ swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swa
 add_dependencies(view_test swarmbuild)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+swarmbuild_test(planar_cli_test apps/planar_cli_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(planar_cli_test swarmbuild)
 # Golden hashes of one run of each simulator (OpenSSL's SHA-256).
 find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
