@@ -1,6 +1,7 @@
 #include "apps/commands.hpp"
 
 #include "apps/progress_bar.hpp"
+#include "apps/run_directory.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
@@ -68,8 +69,7 @@ RunStart startRun(const PlanningOptions& o, const std::string& outDir, std::stri
   AttachmentRates rates = AttachmentRates::parse(o.rates);
   AssemblyState state = loadState(o);
   const std::size_t built = state.assembled().size();
-  createOutputDirectory(outDir);
-  const std::filesystem::path out(outDir);
+  const std::filesystem::path out = openRunDirectory(outDir, command, o.planner.threads);
   std::string label = fmt::format("{} {}", command, state.target().source());
   const std::size_t toPlace = state.target().size() - built;
   // Braced: members made in this order, the log and the bar in place (neither can move).
@@ -140,8 +140,7 @@ int runAssemble(const AssembleOptions& options) {
     changes.push_back({step, std::nullopt, AttachmentRates::parse(text)});
   }
 
-  createOutputDirectory(options.out);
-  const std::filesystem::path out(options.out);
+  const std::filesystem::path out = openRunDirectory(options.out, "assemble", o.planner.threads);
   // The run's LCM traffic, as a planner node and its reporter would have exchanged it.
   EventLogWriter log((out / "events.lcm").string());
   GillespieArrivals arrivals;

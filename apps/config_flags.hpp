@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -42,41 +43,67 @@ inline uint64_t parseUnsigned(std::string_view flag, const std::string& text) {
   return value;
 }
 
+/// What a flag made from a field accepts, for `swarmbuild flags COMMAND --json`: its value's
+/// type ("int", "uint", "float", "switch", "choice", "text") and, for a number, its check.
+struct FlagSpec {
+  std::string type;
+  std::optional<FieldCheck> check;
+};
+
+/// The specs of every flag made by addFlags() in this process, by option. Filled while the
+/// command line is built (one thread), read afterwards.
+inline std::map<const CLI::Option*, FlagSpec>& flagSpecs() {
+  static std::map<const CLI::Option*, FlagSpec> specs;
+  return specs;
+}
+
 /// Visits a config's fields and adds one CLI11 option per field to `cmd`, bound to the field.
 class FlagAdder {
  public:
   explicit FlagAdder(CLI::App& cmd) : cmd_(&cmd) {}
 
   template <class T>
-  void field(std::string_view name, T& value, std::string_view help, const FieldCheck&) {
+  void field(std::string_view name, T& value, std::string_view help, const FieldCheck& check) {
+    CLI::Option* option = nullptr;
     if constexpr (std::is_same_v<T, uint64_t>) {
       const std::string flag = "--" + std::string(name);
-      cmd_->add_option_function<std::string>(
-              flagSpelling(name),
-              [&value, flag](const std::string& v) { value = parseUnsigned(flag, v); },
-              std::string(help))
-          ->type_name("UINT")
-          ->default_str(std::to_string(value));
+      option = cmd_->add_option_function<std::string>(
+                       flagSpelling(name),
+                       [&value, flag](const std::string& v) { value = parseUnsigned(flag, v); },
+                       std::string(help))
+                   ->type_name("UINT")
+                   ->default_str(std::to_string(value));
     } else {
-      cmd_->add_option(flagSpelling(name), value, std::string(help))->capture_default_str();
+      option =
+          cmd_->add_option(flagSpelling(name), value, std::string(help))->capture_default_str();
     }
+    const char* type = std::is_same_v<T, bool>       ? "switch"
+                       : std::is_same_v<T, uint64_t> ? "uint"
+                       : std::is_integral_v<T>       ? "int"
+                                                     : "float";
+    flagSpecs()[option] = FlagSpec{type, check};
   }
   // A switch: `--name` sets it, `--name=false` clears one that is on by default.
   void field(std::string_view name, bool& value, std::string_view help) {
-    cmd_->add_flag(
+    CLI::Option* option = cmd_->add_flag(
         flagSpelling(name), value,
         std::string(help) + (value ? " (on; --" + std::string(name) + "=false: off)" : ""));
+    flagSpecs()[option] = FlagSpec{"switch", std::nullopt};
   }
   template <class T>
   void choice(std::string_view name, T& value, std::string_view help, const FieldChoice<T>& c) {
-    cmd_->add_option_function<std::string>(
-            flagSpelling(name),
-            [&value, parse = c.parse](const std::string& v) { value = parse(v); },
-            std::string(help))
-        ->default_str(c.show(value));
+    CLI::Option* option =
+        cmd_->add_option_function<std::string>(
+                flagSpelling(name),
+                [&value, parse = c.parse](const std::string& v) { value = parse(v); },
+                std::string(help))
+            ->default_str(c.show(value));
+    flagSpecs()[option] = FlagSpec{"choice", std::nullopt};
   }
   void text(std::string_view name, std::string& value, std::string_view help) {
-    cmd_->add_option(flagSpelling(name), value, std::string(help))->capture_default_str();
+    CLI::Option* option =
+        cmd_->add_option(flagSpelling(name), value, std::string(help))->capture_default_str();
+    flagSpecs()[option] = FlagSpec{"text", std::nullopt};
   }
 
  private:

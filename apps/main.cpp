@@ -1,6 +1,8 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
+#include "apps/flags_command.hpp"
+#include "apps/run_directory.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -27,6 +29,7 @@ CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description
   swarmbuild::addFlags(*cmd, o.config);
   cmd->add_option("--out", o.out, "Output directory")->capture_default_str();
   cmd->add_flag("--quiet,-q", o.quiet, "No progress bar");
+  swarmbuild::addRunDirectoryFlags(*cmd);
   return cmd;
 }
 
@@ -48,6 +51,7 @@ int runProgram(int argc, char** argv) {
   assembleCmd->add_option("--rates-at", assemble.rateChanges,
                           "Change the rates after STEP placements: STEP:RATES (repeatable)");
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
+  swarmbuild::addRunDirectoryFlags(*assembleCmd);
 
   swarmbuild::AsyncOptions async;
   CLI::App* asyncCmd = addRunCommand(
@@ -119,6 +123,13 @@ int runProgram(int argc, char** argv) {
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
+  std::string flagsCommand;
+  bool flagsJson = false;
+  CLI::App* flagsCmd = app.add_subcommand(
+      "flags", "List the flags a command takes, with type, default and allowed range");
+  flagsCmd->add_option("command", flagsCommand, "The command, e.g. swarm")->required();
+  flagsCmd->add_flag("--json", flagsJson, "Print the list as JSON");
+
   // An unknown first word is a misspelt command, not a missing one.
   std::vector<std::string> names;
   if (argc > 1 && argv[1][0] != '-') {
@@ -158,6 +169,10 @@ int runProgram(int argc, char** argv) {
     if (*plannerCmd) return swarmbuild::runPlanner(planner);
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
+    if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
+  } catch (const swarmbuild::ValidatedOnly& v) {
+    fmt::print("swarmbuild {}: valid (--validate-only: nothing was run)\n", v.command);
+    return 0;
   } catch (const swarmbuild::Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
     return 2;
@@ -172,7 +187,10 @@ int runProgram(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return runProgram(argc, argv);
+    swarmbuild::recordCommandLine(argc, argv);
+    const int code = runProgram(argc, argv);
+    swarmbuild::closeRunManifest(code);
+    return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmbuild: internal error: %s\n", e.what());
   } catch (...) {

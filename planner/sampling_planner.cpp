@@ -47,7 +47,7 @@ SamplingPlanner::SamplingPlanner(PlannerConfig config, AttachmentRates rates)
     : config_(config), rates_(std::move(rates)) {
   config_.validate();
   int threads = config_.threads;
-  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads == 0) threads = allowedCpus();
   threads = std::min(threads, config_.samples);
   workspace_ = std::make_unique<Workspace>(threads);
 }

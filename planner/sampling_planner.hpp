@@ -32,7 +32,7 @@ struct PlannerConfig {
   int samples = 40;  ///< S: Algorithm 1 runs per stage, >= 1.
   int sites = 4;     ///< N: promotion sites chosen per stage, >= 1.
   SiteHeuristic heuristic = SiteHeuristic::kQuickest;
-  /// Threads that sample in parallel, the caller included; 0: one per core. The results do
+  /// Threads that sample in parallel, the caller included; 0: allowedCpus(). The results do
   /// not depend on it.
   int threads = 0;
   /// kJoint: the sites, with the outstanding ones, are jointly safe (DESIGN.md section 3);
@@ -62,7 +62,8 @@ struct PlannerConfig {
              FieldChoice<SiteSafety>{parseSiteSafety,
                                      [](const SiteSafety& s) { return std::string(toString(s)); }});
     v.field("threads", self.threads,
-            "Sampling threads (0: one per core); results do not depend on it",
+            "Sampling threads (0: one per CPU the process may use: its affinity, Slurm's "
+            "SLURM_CPUS_PER_TASK); results do not depend on it",
             checks::between(0, kMaxThreads, fmt::format("0 (one per core) to {}", kMaxThreads)));
   }
 };

@@ -1,5 +1,12 @@
 #include "planner/worker_pool.hpp"
 
+#include <sched.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <string_view>
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
@@ -19,6 +26,22 @@ void relax() {
 }
 
 }  // namespace
+
+int allowedCpus() {
+  int cpus = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) cpus = std::max(1, CPU_COUNT(&set));
+  // Slurm's count of CPUs per task; a value that is not a positive whole number is ignored, as
+  // Slurm itself would not set one.
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+    const std::string_view text(slurm);
+    int n = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (ec == std::errc() && ptr == text.data() + text.size() && n > 0) cpus = std::min(cpus, n);
+  }
+  return cpus;
+}
 
 WorkerPool::WorkerPool(int threads) {
   for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { work(w); });

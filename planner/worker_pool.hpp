@@ -10,6 +10,11 @@
 
 namespace swarmbuild {
 
+/// The CPUs this process may run on: the smaller of its affinity mask's count
+/// (sched_getaffinity) and SLURM_CPUS_PER_TASK where Slurm sets it; at least 1. What a
+/// thread count of 0 ("automatic") means, so that a job given 2 CPUs of a 64-core node takes 2.
+int allowedCpus();
+
 /// A fixed set of worker threads for parallel loops. run() hands out the indices 0..count-1
 /// to the workers and the calling thread, one at a time, and returns when all are done. The
 /// task receives (worker, index) with worker in [0, threads()): a worker's own scratch space

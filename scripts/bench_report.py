@@ -78,7 +78,7 @@ def main():
     # The 8,000-cube sponge, one on-line assembly end to end (S=40, N=4, both cores).
     sponge_dir = os.path.join(a.out, "sponge")
     sponge_wall, _ = run_child([a.binary, "assemble", "--shape", "sponge:3", "--threads", "2",
-                                "--out", sponge_dir, "--quiet"])
+                                "--out", sponge_dir, "--quiet", "--force"])
     with open(os.path.join(sponge_dir, "summary.json")) as f:
         sponge = json.load(f)
     # Peak memory of one stage on the 85,320-cube pyramid (nothing built: the largest stage).

@@ -9,4 +9,4 @@ out=${1:-$root/out/hand}
 "$root/scripts/install_deps.sh"
 "$root/scripts/build.sh" "$root/build"
 "$root/build/bin/swarmbuild" swarm --shape hand --robots 100 --samples 40 --sites 4 \
-  --heuristic quickest --seed 1 --out "$out"
+  --heuristic quickest --seed 1 --out "$out" --force

@@ -23,7 +23,7 @@ def main():
         for seed in range(1, a.seeds + 1):
             run = Path(a.out) / f"{heuristic}-s{seed}"
             cmd = [a.binary, "assemble", "--shape", a.shape, "--rates", a.rates, "--heuristic",
-                   heuristic, "--seed", str(seed), "--out", str(run), "--quiet"]
+                   heuristic, "--seed", str(seed), "--out", str(run), "--quiet", "--force"]
             proc = subprocess.run(cmd, capture_output=True, text=True)
             if proc.returncode != 0:
                 sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")

@@ -1,4 +1,4 @@
-"""What the study scripts share: their command line's common flags."""
+"""What the study scripts and the sweep share: the common flags, and Markdown tables."""
 import argparse
 
 
@@ -11,3 +11,11 @@ def parser(doc, shape="hand", seeds=3, out="out/study"):
     p.add_argument("--seeds", type=int, default=seeds, help="seeds 1..SEEDS")
     p.add_argument("--out", default=out)
     return p
+
+
+def markdown_table(rows, columns):
+    """A Markdown table of `rows` (dicts) with one column per name in `columns`."""
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for r in rows:
+        lines.append("| " + " | ".join(str(r.get(c, "")) for c in columns) + " |")
+    return "\n".join(lines)

@@ -56,6 +56,11 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 SLOW OnlineAssemblyTest.HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
+# Run directories: manifest, refusal and --force, --validate-only, `flags --json`, --threads 0.
+swarmbuild_test(run_directory_test apps/run_directory_test.cpp scenario
+                nlohmann_json::nlohmann_json)
+add_dependencies(run_directory_test swarmbuild)
+target_compile_definitions(run_directory_test PRIVATE SWARMBUILD_VERSION_TEXT="${PROJECT_VERSION}")
 # Golden hashes of one run of each simulator (OpenSSL's SHA-256).
 find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
@@ -96,3 +101,12 @@ swarmbuild_test(climbable_space_test agents/climbable_space_test.cpp unit swarmb
 swarmbuild_test(cell_traversal_test agents/cell_traversal_test.cpp unit swarmbuild::agents)
 swarmbuild_test(motion_planner_test agents/motion_planner_test.cpp unit swarmbuild::agents)
 swarmbuild_test(swarm_test agents/swarm_test.cpp scenario swarmbuild::agents)
+# The sweep (scripts/sweep.sh, scripts/test_sweep.sh): bad experiment files (no run starts),
+# CI's tiny sweep, and the workflow (killed and resumed, the file changed, a failed check).
+# Skipped (77) where Snakemake or Debian's python3 packages are missing.
+foreach(part files tiny workflow)
+  add_test(NAME sweep_${part}
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/test_sweep.sh ${part} $<TARGET_FILE:swarmbuild>)
+  set_tests_properties(sweep_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS scenario)
+endforeach()
+set_tests_properties(sweep_workflow PROPERTIES LABELS "scenario;slow")

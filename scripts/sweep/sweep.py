@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""Runs an experiment file: every (condition, seed) a swarmbuild run, on Snakemake.
+
+    sweep.py EXPERIMENT.yaml [--out DIR] [--jobs J] [--profile local|slurm|PATH] [--dry-run]
+             [--binary PATH]
+
+Checks the file first (exit 2, nothing run, on any problem), writes DIR/plan.json, runs the
+runs that are missing or failed (Snakemake; --jobs at a time), prints progress, then writes
+DIR/runs.csv, DIR/summary.csv, DIR/survival.csv, DIR/report.md and the plots. Exit 0 when every
+run is done and passed its checks, 1 when some failed, 2 for a bad file or flags. See
+docs/experiments.md.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+import experiment  # noqa: E402
+
+
+def status_of(out, run_id):
+    """"ok", "failed" or None (not run, or not finished)."""
+    path = out / "runs" / f"{run_id}.status.json"
+    try:
+        return json.loads(path.read_text())["status"]
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def counts(out, run_ids):
+    done = failed = 0
+    for r in run_ids:
+        s = status_of(out, r)
+        done += s == "ok"
+        failed += s == "failed"
+    return done, failed
+
+
+def duration(seconds):
+    seconds = int(round(seconds))
+    if seconds < 60:
+        return f"{seconds} s"
+    if seconds < 3600:
+        return f"{seconds // 60} min {seconds % 60:02d} s"
+    return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
+
+
+class Progress(threading.Thread):
+    """Prints "done, failed, left" and an estimate of the time left whenever a run finishes.
+    The estimate: the wall time per run finished so far in this call, times the runs left."""
+
+    def __init__(self, out, run_ids, interval=2.0):
+        super().__init__(daemon=True)
+        self.out, self.run_ids, self.interval = out, run_ids, interval
+        self.stop = threading.Event()
+        self.start_done = sum(counts(out, run_ids))
+        self.start_time = time.time()
+        self.last = None
+
+    def line(self):
+        done, failed = counts(self.out, self.run_ids)
+        left = len(self.run_ids) - done - failed
+        finished_now = done + failed - self.start_done
+        eta = "unknown"
+        if left == 0:
+            eta = "0 s"
+        elif finished_now > 0:
+            eta = "about " + duration((time.time() - self.start_time) / finished_now * left)
+        return (done, failed, left), (f"sweep: {done} done, {failed} failed, {left} left "
+                                      f"of {len(self.run_ids)}; time left: {eta}")
+
+    def report(self, force=False):
+        key, text = self.line()
+        if force or key != self.last:
+            print(text, flush=True)
+            self.last = key
+
+    def run(self):
+        while not self.stop.wait(self.interval):
+            self.report()
+
+
+def profile_dir(name):
+    if name in ("local", "slurm"):
+        return HERE / "profiles" / name
+    path = Path(name)
+    if not (path / "config.yaml").is_file():
+        raise experiment.ExperimentError(
+            f"--profile {name}: expected local, slurm or a folder holding a Snakemake "
+            "config.yaml")
+    return path.resolve()
+
+
+def write_plan(out, exp, binary, threads):
+    runs = {}
+    for c in exp["conditions"]:
+        for seed in exp["seeds"]:
+            runs[f"{c['id']}/seed-{seed}"] = {
+                "condition": c["id"], "seed": seed,
+                "argv": [exp["command"]] + c["words"] + ["--seed", str(seed)]}
+    plan = {"name": exp["name"], "file": exp["file"], "command": exp["command"],
+            "binary": binary, "threads": threads, "mem_mb": 2000, "runtime_minutes": 60,
+            "seeds": exp["seeds"], "fixed": exp["fixed"], "grid": exp["grid"],
+            "results": exp["results"], "conditions": exp["conditions"], "runs": runs}
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = out / "plan.json.tmp"
+    tmp.write_text(json.dumps(plan, indent=1) + "\n")
+    os.replace(tmp, out / "plan.json")
+    return plan
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("experiment")
+    p.add_argument("--out", help="the sweep's directory (default: out/sweeps/NAME)")
+    p.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
+    p.add_argument("--profile", default="local", help="local, slurm, or a profile folder")
+    p.add_argument("--dry-run", action="store_true", help="list what would run; run nothing")
+    p.add_argument("--binary", default="build/bin/swarmbuild")
+    p.add_argument("--threads", type=int, default=1,
+                   help="sampling threads per run (0: the CPUs the job may use)")
+    a = p.parse_args()
+    try:
+        if a.jobs < 1:
+            raise experiment.ExperimentError(f"--jobs {a.jobs}: expected at least 1")
+        if a.threads < 0:
+            raise experiment.ExperimentError(f"--threads {a.threads}: expected 0 or more")
+        binary = shutil.which(a.binary) if os.sep not in a.binary else a.binary
+        if not binary or not os.access(binary, os.X_OK):
+            raise experiment.ExperimentError(
+                f"--binary {a.binary}: not an executable (build first: scripts/build.sh)")
+        binary = str(Path(binary).resolve())
+        profile = profile_dir(a.profile)
+        exp = experiment.load(a.experiment, binary)
+    except experiment.ExperimentError as e:
+        print(f"sweep: error: {e}", file=sys.stderr)
+        return 2
+
+    out = Path(a.out or f"out/sweeps/{exp['name']}").resolve()
+    plan = write_plan(out, exp, binary, a.threads)
+    run_ids = list(plan["runs"])
+    # A failed run is run again: its status goes, so Snakemake sees its output missing.
+    retried = 0
+    for r in run_ids:
+        if status_of(out, r) == "failed":
+            (out / "runs" / f"{r}.status.json").unlink()
+            retried += 1
+    todo = [r for r in run_ids if status_of(out, r) is None]
+    print(f"sweep: {exp['name']}: {len(exp['conditions'])} conditions x {len(exp['seeds'])} "
+          f"seeds = {len(run_ids)} runs of `swarmbuild {exp['command']}`; {len(todo)} to run"
+          + (f" ({retried} failed before)" if retried else "") + f"; in {out}", flush=True)
+    if a.dry_run:
+        for r in todo:
+            print(f"would run {r}: swarmbuild " + " ".join(plan["runs"][r]["argv"]))
+        return 0
+
+    snakemake = shutil.which("snakemake")
+    if snakemake is None:
+        print("sweep: error: snakemake is not installed (scripts/install_deps.sh installs it)",
+              file=sys.stderr)
+        return 2
+    (out / "slurm-logs").mkdir(exist_ok=True)
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(HERE / "Snakefile"),
+           "--directory", str(out), "--config", f"plan={out / 'plan.json'}",
+           "--profile", str(profile), "--jobs", str(a.jobs), "--nolock"]
+    if todo:
+        progress = Progress(out, run_ids)
+        progress.report(force=True)
+        progress.start()
+        with open(out / "snakemake.log", "a") as log:
+            log.write(f"\n# {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}: "
+                      f"{' '.join(cmd)}\n")
+            log.flush()
+            engine = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=out)
+        progress.stop.set()
+        progress.join()
+        progress.report()
+        if engine.returncode != 0:
+            tail = (out / "snakemake.log").read_text().splitlines()[-15:]
+            print("sweep: Snakemake exited {}; the end of {}:\n  {}".format(
+                engine.returncode, out / "snakemake.log", "\n  ".join(tail)), file=sys.stderr)
+    import report  # pandas, SciPy, statsmodels: loaded only when there are results to write
+    report.write(out, plan)
+    print(f"sweep: results: {out / 'runs.csv'}, {out / 'summary.csv'}, {out / 'report.md'}")
+    done, failed = counts(out, run_ids)
+    for r in run_ids:
+        if status_of(out, r) == "failed":
+            reason = json.loads((out / "runs" / f"{r}.status.json").read_text())["reason"]
+            print(f"sweep: FAILED {r}: {reason}", file=sys.stderr)
+    return 0 if done == len(run_ids) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
