@@ -16,6 +16,10 @@ packages=(
   # scripts (study tables and plots)
   python3
   python3-matplotlib python3-scipy
+  # experiments (scripts/sweep.sh): the workflow engine, the results' statistics
+  snakemake python3-yaml python3-pandas python3-statsmodels
+  # the sweep's Slurm test (scripts/test_slurm.sh): a one-node cluster on this machine
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()
