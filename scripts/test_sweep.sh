@@ -5,7 +5,8 @@
 #   workflow: a tiny sweep killed half way and resumed (only the missing runs rerun; the killed
 #             one is redone whole: its files equal a fresh run's); the file changed (new
 #             conditions run, old runs kept); a run whose replay check fails is marked failed
-#             with the reason, and a second call runs it again.
+#             with the reason, and a second call runs it again; unfinished runs summarised as
+#             survival (Kaplan-Meier), and a `require` not met.
 #   tiny:     experiments/ci-tiny.yaml (two conditions, two seeds): every output there.
 #   scripts/test_sweep.sh [files|tiny|workflow|all] [BINARY]   (ctest: sweep_files, sweep_tiny,
 #                                                               sweep_workflow)
@@ -253,6 +254,36 @@ import pandas; s = pandas.read_csv('$tmp/fail/summary.csv'); print(s.n[0], s.n_o
   check "failed check: the second call runs only the failed run" \
     grep -q "2 runs of \`swarmbuild swarm\`; 1 to run (1 failed before)" "$tmp/refail.out"
   check "failed check: now ok" [ "$(status_field "$failed_status" status)" = ok ]
+
+  # 5. Unfinished runs: with a time limit of 420 s, seeds 2 and 5 complete the wall (398.196623
+  # and 407.686523 s) and seed 1 does not (31 of 32 cubes). Kaplan-Meier, seed 1 censored at
+  # 420 s: the fraction not complete is 2/3 after 398.2 s and 1/3 after 407.7 s, so the median
+  # (statsmodels: the first time it is below 1/2) is 407.686523. The mean is left empty, and the
+  # file's requirement (complete) is unmet by seed 1: exit 1.
+  cat >"$tmp/km.yaml" <<'EOF'
+name: km
+command: swarm
+seeds: [1, 2, 5]
+fixed: {shape: wall, robots: 3, max-time: 420}
+require: {complete: true}
+EOF
+  code=0
+  "${sweep[@]}" "$tmp/km.yaml" --out "$tmp/km" --binary "$binary" --jobs 2 >"$tmp/km.out" 2>&1 ||
+    code=$?
+  check "survival: a requirement not met exits 1" [ "$code" -eq 1 ]
+  check "survival: the unmet requirement is named" \
+    grep -q "REQUIREMENT NOT MET by .*/seed-1: complete = False (required: True)" "$tmp/km.out"
+  check "survival: Kaplan-Meier median, no mean, completion rate 2/3" [ "$("$py" -c "
+import pandas; s = pandas.read_csv('$tmp/km/summary.csv').iloc[0]
+print(s.survival, s.total_time_km_median, pandas.isna(s.total_time_mean),
+      round(s.completion_rate, 4), s.n_ok)")" = "True 407.686523 True 0.6667 3" ]
+  check "survival: the curve" [ "$("$py" -c "
+import pandas; c = pandas.read_csv('$tmp/km/survival.csv')
+print(list(c.time), [round(p, 4) for p in c.not_complete])")" = \
+    "[398.196623, 407.686523] [0.6667, 0.3333]" ]
+  check "survival: report.md says so" grep -q "## Unfinished runs: survival" "$tmp/km/report.md"
+  check "survival: report.md lists the unmet requirement" \
+    grep -q "## Requirements not met" "$tmp/km/report.md"
 }
 
 case $part in

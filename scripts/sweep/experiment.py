@@ -8,6 +8,7 @@
       robots: [10, 30, 100]
       robot-failure-rate: [0, 0.5, 2]
     results: [total_time]       # optional: the results to plot (summary.json keys)
+    require: {dead_states: 0}   # optional: what every run's summary.json must say
 
 The keys are checked against `swarmbuild flags COMMAND --json` (the flags the program generates
 from its field lists), the values by `swarmbuild COMMAND ... --validate-only`: the sweep holds
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import yaml
 
-TOP_KEYS = ("name", "command", "seeds", "fixed", "grid", "results")
+TOP_KEYS = ("name", "command", "seeds", "fixed", "grid", "results", "require")
 # Flags the sweep sets itself for every run.
 OWNED_FLAGS = {"out": "each run's directory is chosen by the sweep (--out of sweep.sh)",
                "seed": "seeds come from the `seeds` key",
@@ -167,6 +168,14 @@ def load(path, binary):
     if not isinstance(results, list) or not all(isinstance(r, str) for r in results):
         _fail(path, "results", "expected a list of summary.json keys")
 
+    require = doc.get("require") or {}
+    if not isinstance(require, dict):
+        _fail(path, "require", "expected a mapping of summary.json keys to values")
+    for key, value in require.items():
+        if not isinstance(key, str) or isinstance(value, (list, dict)) or value is None:
+            _fail(path, f"require.{key}", f"{value!r}: expected one value (a number, true, "
+                                          "false or a text)")
+
     flags = program_flags(binary, command, path)
     for key, value in fixed.items():
         _check_key(path, "fixed", key, flags, command)
@@ -193,7 +202,8 @@ def load(path, binary):
         conditions.append({"id": cid, "grid": grid_values, "flags": all_flags, "words": words})
     _validate_with_program(path, binary, command, fixed, grid, conditions, seeds[0])
     return {"name": name, "command": command, "seeds": seeds, "fixed": fixed, "grid": grid,
-            "results": results, "conditions": conditions, "file": str(path)}
+            "results": results, "require": require, "conditions": conditions,
+            "file": str(path)}
 
 
 def _validate_with_program(path, binary, command, fixed, grid, conditions, seed):

@@ -1,7 +1,8 @@
 """A sweep's results, from its plan and its runs' files.
 
   runs.csv      one row per run: the experiment's name, every fixed and grid key, the seed, the
-                status (ok, failed, missing) and its reason, and every scalar of the run's
+                status (ok, failed, missing) and its reason, what the file's `require` found
+                unmet ("" when all is met), and every scalar of the run's
                 summary.json (nested objects as `outer.inner`; a key equal to a flag column is
                 left out: it says the same).
   summary.csv   one row per condition: n (runs), n_ok, n_failed, n_missing, the completion rate
@@ -46,7 +47,7 @@ def flatten(obj, prefix=""):
 def run_rows(out, plan):
     conditions = {c["id"]: c for c in plan["conditions"]}
     param_keys = list(plan["fixed"]) + list(plan["grid"])
-    reserved = {"experiment", "condition", "seed", "status", "reason"} | set(param_keys)
+    reserved = {"experiment", "condition", "seed", "status", "reason", "unmet"} | set(param_keys)
     rows = []
     for run_id, run in plan["runs"].items():
         c = conditions[run["condition"]]
@@ -61,9 +62,15 @@ def run_rows(out, plan):
             row["status"], row["reason"] = st["status"], st["reason"]
         else:
             row["status"], row["reason"] = "missing", "not run yet, or killed before it finished"
+        row["unmet"] = ""
         summary_path = out / "runs" / run_id / "summary.json"
         if row["status"] != "missing" and summary_path.is_file():
-            for k, v in flatten(json.loads(summary_path.read_text())).items():
+            summary = flatten(json.loads(summary_path.read_text()))
+            if row["status"] == "ok":
+                row["unmet"] = "; ".join(
+                    f"{k} = {summary.get(k, 'missing')} (required: {v})"
+                    for k, v in plan.get("require", {}).items() if summary.get(k) != v)
+            for k, v in summary.items():
                 if k not in reserved:
                     row[k] = v
         rows.append(row)
@@ -239,6 +246,15 @@ def write(out, plan):
     counts = runs["status"].value_counts().to_dict()
     lines += [f"Runs: {len(runs)}: {counts.get('ok', 0)} ok, {counts.get('failed', 0)} failed, "
               f"{counts.get('missing', 0)} missing.", ""]
+    unmet = runs[runs["unmet"].fillna("") != ""]
+    if plan.get("require"):
+        lines += ["Required of every run: " + ", ".join(
+            f"{k} = {v}" for k, v in plan["require"].items()) + f"; not met by {len(unmet)} runs.",
+            ""]
+    if len(unmet):
+        lines += ["## Requirements not met", "", study_common.markdown_table(
+            [{"run": f"{r.condition}/seed-{r.seed}", "found": r.unmet}
+             for r in unmet.itertuples()], ["run", "found"]), ""]
     failed = runs[runs["status"] == "failed"]
     if len(failed):
         lines += ["## Failed runs", "", study_common.markdown_table(
@@ -280,4 +296,4 @@ def write(out, plan):
     lines += ["Every run: runs.csv; every condition: summary.csv; survival curves: survival.csv.",
               ""]
     (out / "report.md").write_text("\n".join(lines))
-    return summary
+    return [(f"{r.condition}/seed-{r.seed}", r.unmet) for r in unmet.itertuples()]

@@ -109,7 +109,8 @@ def write_plan(out, exp, binary, threads):
     plan = {"name": exp["name"], "file": exp["file"], "command": exp["command"],
             "binary": binary, "threads": threads, "mem_mb": 2000, "runtime_minutes": 60,
             "seeds": exp["seeds"], "fixed": exp["fixed"], "grid": exp["grid"],
-            "results": exp["results"], "conditions": exp["conditions"], "runs": runs}
+            "results": exp["results"], "require": exp["require"],
+            "conditions": exp["conditions"], "runs": runs}
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / "plan.json.tmp"
     tmp.write_text(json.dumps(plan, indent=1) + "\n")
@@ -189,14 +190,16 @@ def main():
             print("sweep: Snakemake exited {}; the end of {}:\n  {}".format(
                 engine.returncode, out / "snakemake.log", "\n  ".join(tail)), file=sys.stderr)
     import report  # pandas, SciPy, statsmodels: loaded only when there are results to write
-    report.write(out, plan)
+    unmet = report.write(out, plan)
     print(f"sweep: results: {out / 'runs.csv'}, {out / 'summary.csv'}, {out / 'report.md'}")
+    for run_id, what in unmet:
+        print(f"sweep: REQUIREMENT NOT MET by {run_id}: {what}", file=sys.stderr)
     done, failed = counts(out, run_ids)
     for r in run_ids:
         if status_of(out, r) == "failed":
             reason = json.loads((out / "runs" / f"{r}.status.json").read_text())["reason"]
             print(f"sweep: FAILED {r}: {reason}", file=sys.stderr)
-    return 0 if done == len(run_ids) else 1
+    return 0 if done == len(run_ids) and not unmet else 1
 
 
 if __name__ == "__main__":
