@@ -4,7 +4,9 @@
 # runs only what is missing or failed. Results in DIR/{runs.csv,summary.csv,report.md}.
 #   scripts/sweep.sh EXPERIMENT.yaml [--out DIR] [--jobs J] [--profile local|slurm|PATH]
 #                    [--dry-run] [--binary PATH] [--threads T]
-# Builds the program first if build/bin/swarmbuild is missing. See docs/experiments.md.
+# Builds the program first if build/bin/swarmbuild is missing. On a real cluster, edit the
+# `sbatch --parsable` line of scripts/sweep/profiles/slurm/config.yaml (--partition, --account, --qos, --mem, --time,
+# --cpus-per-task) or pass a copy with --profile PATH. See docs/experiments.md.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 binary=build/bin/swarmbuild

@@ -87,7 +87,7 @@ fixed: {seed: 4}' \
   expect_refused top-key 'name: t
 command: swarm
 seed: 2' \
-    "sweep: error: $tmp/top-key.yaml: seed: unknown key: expected one of name, command, seeds, fixed, grid, results"
+    "sweep: error: $tmp/top-key.yaml: seed: unknown key: expected one of name, command, seeds, fixed, grid, results, require"
   expect_refused bad-seeds 'name: t
 command: swarm
 seeds: 0' \

@@ -242,7 +242,8 @@ def write(out, plan):
     if plan["fixed"]:
         lines += ["Fixed: " + ", ".join(f"`--{k} {v}`" for k, v in plan["fixed"].items()), ""]
     if plan["grid"]:
-        lines += ["Grid: " + "; ".join(f"`--{k}` in {v}" for k, v in plan["grid"].items()), ""]
+        lines += ["Grid: " + "; ".join(f"`--{k}` in {', '.join(map(str, v))}"
+                                       for k, v in plan["grid"].items()), ""]
     counts = runs["status"].value_counts().to_dict()
     lines += [f"Runs: {len(runs)}: {counts.get('ok', 0)} ok, {counts.get('failed', 0)} failed, "
               f"{counts.get('missing', 0)} missing.", ""]
