@@ -31,6 +31,7 @@ OWNED_FLAGS = {"out": "each run's directory is chosen by the sweep (--out of swe
                "quiet": "runs are always quiet",
                "force": "the sweep clears a half-written run itself",
                "validate-only": "the sweep validates every condition before it runs",
+               "threads": "sampling threads are sweep.sh --threads (the jobs' CPUs)",
                "help": "not a run flag"}
 
 
