@@ -29,10 +29,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The run this process opened: where, its manifest so far, and the files there before it.
+// The run this process opened: where, and the files there before it. Its manifest so far is
+// runManifest().
 struct OpenRun {
   fs::path dir;
-  Json manifest;
   std::set<std::string> before;
 };
 
@@ -44,6 +44,11 @@ std::vector<std::string>& commandLine() {
 std::optional<OpenRun>& openRun() {
   static std::optional<OpenRun> run;
   return run;
+}
+
+Json& runManifest() {
+  static Json manifest;
+  return manifest;
 }
 
 // UTC, ISO 8601 with milliseconds: "2026-12-17T18:36:44.123Z".
@@ -102,8 +107,8 @@ std::vector<std::string> earlierOutputs(const fs::path& dir) {
   return {found.begin(), found.end()};
 }
 
-void writeManifest(const OpenRun& run) {
-  writeFile(run.dir / "manifest.json", run.manifest.dump(2) + "\n");
+void writeManifest(const fs::path& dir) {
+  writeFile(dir / "manifest.json", runManifest().dump(2) + "\n");
 }
 
 }  // namespace
@@ -155,7 +160,7 @@ std::string shellQuoted(const std::vector<std::string>& argv) {
 fs::path openRunDirectory(const std::string& dir, std::string_view command, int threads) {
   const RunDirectoryOptions& o = runDirectoryOptions();
   if (o.validateOnly) throw ValidatedOnly{std::string(command)};
-  const fs::path out(dir);
+  fs::path out(dir);
   std::error_code ec;
   if (fs::is_directory(out, ec)) {
     const std::vector<std::string> earlier = earlierOutputs(out);
@@ -174,10 +179,8 @@ fs::path openRunDirectory(const std::string& dir, std::string_view command, int 
   }
   createOutputDirectory(dir);
 
-  OpenRun run;
-  run.dir = out;
-  run.before = regularFiles(out);
-  Json& m = run.manifest;
+  Json& m = runManifest();
+  m = Json::object();
   m["command"] = command;
   m["command_line"] = shellQuoted(commandLine());
   m["argv"] = commandLine();
@@ -194,23 +197,24 @@ fs::path openRunDirectory(const std::string& dir, std::string_view command, int 
   m["end"] = nullptr;
   m["exit_code"] = nullptr;
   m["outputs"] = Json::array();
-  writeManifest(run);
-  openRun() = std::move(run);
+  writeManifest(out);
+  openRun().emplace(OpenRun{out, regularFiles(out)});
   return out;
 }
 
 void closeRunManifest(int exitCode) {
   std::optional<OpenRun>& run = openRun();
   if (!run) return;
-  run->manifest["end"] = utcNow();
-  run->manifest["exit_code"] = exitCode;
+  Json& m = runManifest();
+  m["end"] = utcNow();
+  m["exit_code"] = exitCode;
   Json outputs = Json::array();
   for (const std::string& name : regularFiles(run->dir)) {
     if (run->before.count(name) == 0 || name == "manifest.json") outputs.push_back(name);
   }
-  run->manifest["outputs"] = outputs;
+  m["outputs"] = outputs;
   try {
-    writeManifest(*run);
+    writeManifest(run->dir);
   } catch (const Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
   }

@@ -57,7 +57,7 @@ seeds: 2
 fixed: {shape: wall, robotz: 3}' \
     "sweep: error: $tmp/unknown-key.yaml: fixed.robotz: unknown flag of \`swarmbuild swarm\` (did you mean robots?): expected one of $("$binary" flags swarm --json | "$py" -c '
 import json, sys
-owned = {"out", "seed", "quiet", "force", "validate-only", "help"}
+owned = {"out", "seed", "quiet", "force", "validate-only", "threads", "help"}
 print(", ".join(sorted(f["name"] for f in json.load(sys.stdin)["flags"] if f["name"] not in owned)))')"
   expect_refused bad-value 'name: t
 command: swarm

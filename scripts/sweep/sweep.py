@@ -107,7 +107,7 @@ def write_plan(out, exp, binary, threads):
                 "condition": c["id"], "seed": seed,
                 "argv": [exp["command"]] + c["words"] + ["--seed", str(seed)]}
     plan = {"name": exp["name"], "file": exp["file"], "command": exp["command"],
-            "binary": binary, "threads": threads, "mem_mb": 2000, "runtime_minutes": 60,
+            "binary": binary, "threads": threads,
             "seeds": exp["seeds"], "fixed": exp["fixed"], "grid": exp["grid"],
             "results": exp["results"], "require": exp["require"],
             "conditions": exp["conditions"], "runs": runs}
