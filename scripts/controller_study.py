@@ -49,8 +49,8 @@ def main():
             for seed in seeds:
                 run_dir = out / "runs" / f"{a.shape}-{controller}-r{n}-s{seed}"
                 cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(n),
-                       "--controller", controller, "--seed", str(seed), "--out", str(run_dir), "--force",
-                       "--quiet"] + a.extra.split()
+                       "--controller", controller, "--seed", str(seed), "--out", str(run_dir),
+                       "--force", "--quiet"] + a.extra.split()
                 proc = subprocess.run(cmd, capture_output=True, text=True)
                 if proc.returncode not in (0, 3):
                     sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")

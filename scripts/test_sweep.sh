@@ -150,7 +150,9 @@ EOF
     for m in "$out"/runs/*/seed-*/manifest.json; do
       [ -f "$m" ] || continue
       local run=${m%/manifest.json}
-      if [ ! -f "$run.status.json" ] && ls "$out"/runs/*/seed-*.status.json >/dev/null 2>&1; then
+      # Half way: swarmbuild still running (no end in its manifest), another run finished.
+      if [ ! -f "$run.status.json" ] && grep -q '"end": null' "$m" &&
+        ls "$out"/runs/*/seed-*.status.json >/dev/null 2>&1; then
         killed=$run
         break
       fi
@@ -167,8 +169,13 @@ EOF
   local first
   first=$(ls "$out"/runs/*/seed-*.status.json)
   check "kill: the killed run has no status" [ ! -f "$killed.status.json" ]
-  check "kill: its manifest has no end (it did not finish)" \
-    [ "$(status_field "$killed/manifest.json" end)" = None ]
+  # (The program may, rarely, have finished in the milliseconds between the look and the kill;
+  # the run is still unfinished for the sweep, as it has no status.)
+  if [ "$(status_field "$killed/manifest.json" end)" = None ]; then
+    ok "kill: its manifest has no end (swarmbuild was killed while running)"
+  else
+    echo "note: swarmbuild had just finished when the sweep was killed; its checks had not"
+  fi
   local first_mtime
   first_mtime=$(stat -c %Y.%y "$first")
   sleep 1

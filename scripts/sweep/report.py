@@ -147,8 +147,8 @@ def summarise(runs, plan):
             if unfinished:
                 censored.append(c)
         rows.append(row)
-    return pd.DataFrame(rows), pd.DataFrame(curves, columns=["condition", "time", "not_complete"]), \
-        censored
+    curves = pd.DataFrame(curves, columns=["condition", "time", "not_complete"])
+    return pd.DataFrame(rows), curves, censored
 
 
 def _label(c, keys):
