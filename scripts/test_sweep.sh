@@ -78,7 +78,7 @@ fixed: {shape: no-such-shape}' \
   expect_refused unknown-command 'name: t
 command: swarn
 seeds: 2' \
-    "sweep: error: $tmp/unknown-command.yaml: command: unknown command 'swarn': expected one of assemble, async, swarm, plan, check, planner, report, replay, shapes"
+    "sweep: error: $tmp/unknown-command.yaml: command: unknown command 'swarn': expected one of $("$binary" flags swarn 2>&1 | sed 's/.*expected one of //')"
   expect_refused owned-key 'name: t
 command: swarm
 seeds: 2

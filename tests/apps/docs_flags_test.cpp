@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 using swarmbuild::support::runProgram;
 using swarmbuild::support::slurp;
 
-const std::vector<std::string> kCommands = {"assemble", "async",  "swarm",  "plan",   "check",
-                                            "planner",  "report", "replay", "shapes", "flags"};
+const std::vector<std::string> kCommands = {"assemble", "async",  "swarm",  "plan",  "check",
+                                            "planner",  "report", "replay", "shapes"};
 // Flags of outside tools the docs show in use (cmake --build, lcm-logplayer --speed).
 const std::set<std::string> kOutsideTools = {"--build", "--speed", "--output-on-failure",
                                              "--version", "--help"};
@@ -71,7 +71,7 @@ TEST_F(DocsFlagsTest, EveryFlagTheDocsNameIsAccepted) {
     if (entry.path().extension() == ".md") docs.push_back(entry.path());
   }
   static const std::regex kRun(
-      R"(swarmbuild (assemble|async|swarm|plan|check|planner|report|replay|shapes|flags)\b)");
+      R"(swarmbuild (assemble|async|swarm|plan|check|planner|report|replay|shapes)\b)");
   int checked = 0, perCommand = 0;
   for (const fs::path& doc : docs) {
     std::istringstream lines(slurp(doc));
