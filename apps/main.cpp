@@ -3,6 +3,7 @@
 #include "apps/config_flags.hpp"
 #include "apps/flags_command.hpp"
 #include "apps/run_directory.hpp"
+#include "apps/view_command.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -123,6 +124,20 @@ int runProgram(int argc, char** argv) {
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
+  swarmbuild::RenderOptions render;
+  CLI::App* renderCmd = app.add_subcommand(
+      "render",
+      "A picture of one moment of a run, from its event log: cubes coloured by placement time, "
+      "the missing cells as ghosts, the promoted sites, robots; rendered offscreen with MRPT");
+  renderCmd->add_option("run", render.run, "The run's directory or its events.lcm")->required();
+  renderCmd->add_option_function<double>(
+      "--at", [&render](double t) { render.at = t; },
+      "Simulated time of the picture, seconds (default: the end of the run)");
+  renderCmd->add_option("--out", render.out, "The PNG to write (default: RUN/render.png)");
+  renderCmd->add_option("--scene", render.scene,
+                        "Also write MRPT's .3Dscene of the moment (opens in SceneViewer3D)");
+  swarmbuild::addFlags(*renderCmd, render.view);
+
   std::string flagsCommand;
   bool flagsJson = false;
   CLI::App* flagsCmd = app.add_subcommand(
@@ -169,6 +184,7 @@ int runProgram(int argc, char** argv) {
     if (*plannerCmd) return swarmbuild::runPlanner(planner);
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
+    if (*renderCmd) return swarmbuild::runRender(render);
     if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
   } catch (const swarmbuild::ValidatedOnly& v) {
     fmt::print("swarmbuild {}: valid (--validate-only: nothing was run)\n", v.command);

@@ -54,6 +54,8 @@ swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scen
 swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers
                 SLOW OnlineAssemblyTest.HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive)
+swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swarmbuild::world)
+add_dependencies(view_test swarmbuild)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
 # Run directories: manifest, refusal and --force, --validate-only, `flags --json`, --threads 0.
@@ -66,7 +68,7 @@ find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
 # Every flag the README and docs/ name is accepted by its command.
-swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents)
+swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents swarmbuild::view)
 add_dependencies(docs_flags_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)
