@@ -171,6 +171,7 @@ def plot(out, plan, summary, result):
     numeric_x = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xs_all)
     position = {v: (v if numeric_x else i) for i, v in enumerate(xs_all)}
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    plotted = []
     lines = {}
     for c in plan["conditions"]:
         lines.setdefault(_label(c, line_keys), []).append(c)
@@ -192,6 +193,7 @@ def plot(out, plan, summary, result):
             km.append(from_km)
         if not xs:
             continue
+        plotted += ys
         bars = ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=label)
         kx = [x for x, k in zip(xs, km) if k]
         ky = [y for y, k in zip(ys, km) if k]
@@ -203,6 +205,10 @@ def plot(out, plan, summary, result):
             ax.set_xscale("log")
     else:
         ax.set_xticks(range(len(xs_all)), [str(v) for v in xs_all])
+    # A result spanning a factor of 20 or more (completion time against robots) reads on a log
+    # axis, as the x axis does.
+    if plotted and min(plotted) > 0 and max(plotted) / min(plotted) >= 20:
+        ax.set_yscale("log")
     ax.set_xlabel(x_key)
     ax.set_ylabel(result + (" (hollow: Kaplan-Meier median)" if result == "total_time" else ""))
     ax.set_title(f"{plan['name']}: {result}, 95 % intervals, {len(plan['seeds'])} seeds")
@@ -219,7 +225,9 @@ def plot(out, plan, summary, result):
 def fmt(v):
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return ""
-    return f"{v:.4g}" if isinstance(v, float) else str(v)
+    if isinstance(v, float):
+        return f"{v:.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
+    return str(v)
 
 
 def write(out, plan):
