@@ -1,6 +1,8 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
+#include "apps/flags_command.hpp"
+#include "apps/run_directory.hpp"
 #include "apps/view_command.hpp"
 #include "maps/error.hpp"
 
@@ -28,6 +30,7 @@ CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description
   swarmbuild::addFlags(*cmd, o.config);
   cmd->add_option("--out", o.out, "Output directory")->capture_default_str();
   cmd->add_flag("--quiet,-q", o.quiet, "No progress bar");
+  swarmbuild::addRunDirectoryFlags(*cmd);
   return cmd;
 }
 
@@ -49,6 +52,7 @@ int runProgram(int argc, char** argv) {
   assembleCmd->add_option("--rates-at", assemble.rateChanges,
                           "Change the rates after STEP placements: STEP:RATES (repeatable)");
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
+  swarmbuild::addRunDirectoryFlags(*assembleCmd);
 
   swarmbuild::AsyncOptions async;
   CLI::App* asyncCmd = addRunCommand(
@@ -140,6 +144,13 @@ int runProgram(int argc, char** argv) {
                         "Also write MRPT's .3Dscene of the moment (opens in SceneViewer3D)");
   swarmbuild::addFlags(*renderCmd, render.view);
 
+  std::string flagsCommand;
+  bool flagsJson = false;
+  CLI::App* flagsCmd = app.add_subcommand(
+      "flags", "List the flags a command takes, with type, default and allowed range");
+  flagsCmd->add_option("command", flagsCommand, "The command, e.g. swarm")->required();
+  flagsCmd->add_flag("--json", flagsJson, "Print the list as JSON");
+
   // An unknown first word is a misspelt command, not a missing one.
   std::vector<std::string> names;
   if (argc > 1 && argv[1][0] != '-') {
@@ -180,6 +191,10 @@ int runProgram(int argc, char** argv) {
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
     if (*renderCmd) return swarmbuild::runRender(render);
+    if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
+  } catch (const swarmbuild::ValidatedOnly& v) {
+    fmt::print("swarmbuild {}: valid (--validate-only: nothing was run)\n", v.command);
+    return 0;
   } catch (const swarmbuild::Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
     return 2;
@@ -194,7 +209,10 @@ int runProgram(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return runProgram(argc, argv);
+    swarmbuild::recordCommandLine(argc, argv);
+    const int code = runProgram(argc, argv);
+    swarmbuild::closeRunManifest(code);
+    return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmbuild: internal error: %s\n", e.what());
   } catch (...) {
