@@ -5,6 +5,7 @@
 # is the only file that includes it; the rest of the code sees cells, routes and seconds.
 add_library(swarmbuild_agents
   climbable_space.cpp
+  depot_patch.cpp
   motion_planner.cpp
   site_memory_controllers.cpp
   structure_caches.cpp

@@ -26,6 +26,21 @@ struct RobotSenses {
   SimTime tripStart = 0;  ///< When it left its depot with the cube it carries.
 };
 
+/// What a robot in a depot, holding a cube and about to leave, reads from the depot's patch of
+/// substrate (agents/depot_patch.hpp): the caches and marks it touches there, nothing else.
+struct DepotReading {
+  SimTime now = 0;
+  /// Sites promoted by the newest site set the patch's cache holds (the whole set, as the message
+  /// carried it); 0 when it holds none whose lease still runs.
+  int sitesPromoted = 0;
+  int robotsOut = 0;     ///< Marks of robots that left this depot for a site and are not back.
+  int explorersOut = 0;  ///< Marks of robots that left it to look for a site and are not back.
+  int depots = 1;        ///< Depots laid out: this depot's share of the work is 1 / depots.
+  /// Sites that robots back from their trips wrote into the patch, with their lease ends (only
+  /// those whose lease still runs).
+  std::vector<SiteSighting> notes;
+};
+
 /// What a carrying robot decides to do next.
 struct RobotDecision {
   enum class Intent {
@@ -49,6 +64,15 @@ class RobotController {
   virtual ~RobotController() = default;
   /// The name makeController() knows it by.
   virtual std::string_view name() const = 0;
+  /// A robot in a depot with a cube, about to leave, reads the depot's patch: how long to wait
+  /// there first (0: leave now). The world asks again when the wait is over.
+  virtual SimTime inDepot(const DepotReading& depot) = 0;
+  /// The sites the robot remembers at `now` (lease running, not seen built): what it writes into
+  /// its depot's patch when it comes back.
+  virtual std::vector<SiteSighting> remembered(SimTime now) const = 0;
+  /// Whether the robot goes home to the depot it left from (when it can reach it) rather than
+  /// to the nearest one.
+  virtual bool returnsToItsDepot() const = 0;
   /// The robot leaves a depot with a cube.
   virtual void beginTrip(const RobotSenses& senses) = 0;
   /// The caches the robot touches now hold `sightings`; `built(c)` tells whether the robot
@@ -74,10 +98,15 @@ struct ControllerConfig {
   double tripPatienceSeconds = 300;
   double avoidSeconds = 20;  ///< How long a site given up on is passed over.
   int sitesPerDecision = 3;  ///< Sites tried (routes planned) per decision, at most.
+  /// "waiting": robots out per promoted site, over all depots (each depot lets out its share).
+  double robotsPerSite = 8;
+  double depotWaitSeconds = 10;  ///< "waiting": a robot held in a depot looks again after this.
 };
 
-/// The controllers there are: "nearest" (the nearest site it knows of, by lattice distance)
-/// and "oldest" (the site it has known longest and still believes open).
+/// The controllers there are: "waiting" (as "nearest", and it waits in the depot while the
+/// depot's marks say that its share of robots is out), "nearest" (the nearest site it knows of,
+/// by lattice distance; it never waits in a depot) and "oldest" (the site it has known longest
+/// and still believes open; never waits in a depot).
 std::vector<std::string_view> controllerNames();
 /// `name` if it is one of controllerNames(); throws Error naming the value and the names
 /// accepted otherwise.

@@ -1,5 +1,6 @@
-// The two robot controllers: both remember the sites they have read and pass over sites they
-// gave up on for a while; they differ in which known site they head for.
+// The robot controllers: all remember the sites they have read and pass over sites they gave up
+// on for a while; they differ in which known site they head for, and in whether they wait in a
+// depot before they leave.
 #include "agents/robot_controller.hpp"
 #include "maps/error.hpp"
 
@@ -7,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 
@@ -21,14 +23,22 @@ class SiteMemoryController : public RobotController {
  public:
   explicit SiteMemoryController(const ControllerConfig& config) : config_(config) {}
 
+  // Leaves as soon as it has a cube, and reads nothing in the depot (the "waiting" controller
+  // overrides this).
+  SimTime inDepot(const DepotReading&) override { return 0; }
+  std::vector<SiteSighting> remembered(SimTime now) const override {
+    std::vector<SiteSighting> out;
+    for (const auto& [cell, known] : known_) {
+      if (known.leaseEnd > now) out.push_back({cell, known.leaseEnd});
+    }
+    return out;
+  }
+  bool returnsToItsDepot() const override { return false; }
   void beginTrip(const RobotSenses&) override { avoid_.clear(); }
 
   void sense(const RobotSenses& senses, std::span<const SiteSighting> sightings,
              const std::function<bool(Cell)>& built) override {
-    for (const SiteSighting& s : sightings) {
-      auto [it, added] = known_.try_emplace(s.site, Known{s.leaseEnd, senses.now});
-      if (!added) it->second.leaseEnd = std::max(it->second.leaseEnd, s.leaseEnd);
-    }
+    learn(sightings, senses.now);
     std::erase_if(known_, [&](const auto& entry) {
       return entry.second.leaseEnd <= senses.now || built(entry.first);
     });
@@ -69,14 +79,24 @@ class SiteMemoryController : public RobotController {
   // Puts the candidate sites (known, not avoided; in cell order) best first.
   virtual void rank(std::vector<Cell>& sites, const RobotSenses& senses) const = 0;
   const Known& known(Cell site) const { return known_.at(site); }
-
- private:
+  const ControllerConfig& config() const { return config_; }
   // Too long on one trip while knowing sites it cannot get to: a crowd. (A robot that knows no
   // site keeps exploring: going back would only restart its walk.)
-  bool tripTooLong(const RobotSenses& senses) const {
-    return !known_.empty() &&
-           senses.now - senses.tripStart > fromSeconds(config_.tripPatienceSeconds);
+  virtual bool tripTooLong(const RobotSenses& senses) const {
+    return !known_.empty() && tripLonger(senses);
   }
+  bool tripLonger(const RobotSenses& senses) const {
+    return senses.now - senses.tripStart > fromSeconds(config_.tripPatienceSeconds);
+  }
+  // Remembers `sightings` read at `now` (a later lease end renews a site known already).
+  void learn(std::span<const SiteSighting> sightings, SimTime now) {
+    for (const SiteSighting& s : sightings) {
+      auto [it, added] = known_.try_emplace(s.site, Known{s.leaseEnd, now});
+      if (!added) it->second.leaseEnd = std::max(it->second.leaseEnd, s.leaseEnd);
+    }
+  }
+
+ private:
   bool avoiding(Cell site, SimTime now) const {
     const auto it = avoid_.find(site);
     return it != avoid_.end() && it->second > now;
@@ -88,12 +108,12 @@ class SiteMemoryController : public RobotController {
 };
 
 // The nearest known site first (lattice distance from where the robot stands).
-class NearestSiteController final : public SiteMemoryController {
+class NearestSiteController : public SiteMemoryController {
  public:
   using SiteMemoryController::SiteMemoryController;
   std::string_view name() const override { return "nearest"; }
 
- private:
+ protected:
   void rank(std::vector<Cell>& sites, const RobotSenses& senses) const override {
     std::stable_sort(sites.begin(), sites.end(), [&](Cell a, Cell b) {
       return manhattan(a, senses.cell) < manhattan(b, senses.cell);
@@ -118,21 +138,51 @@ class OldestSiteController final : public SiteMemoryController {
   }
 };
 
+// As "nearest" on the lattice; in a depot it waits while the depot's share of robots is out.
+// Sites promoted, times robotsPerSite, is how many robots the swarm can keep busy; each of the
+// depots lets out its share of them (at least one, so that a robot always goes out to learn
+// when the patch's cache holds no site). The robots out are the marks in the depot's patch. All
+// three figures are read from the patch the robot stands on: no robot learns anything from
+// another, or from a dispatcher.
+class WaitingController final : public NearestSiteController {
+ public:
+  using NearestSiteController::NearestSiteController;
+  std::string_view name() const override { return "waiting"; }
+
+  SimTime inDepot(const DepotReading& depot) override {
+    // The notes tell it where to go: it need not search the work area for a site.
+    learn(depot.notes, depot.now);
+    const SimTime wait = fromSeconds(config().depotWaitSeconds);
+    // Knowing no site, it would search the work area: one searcher per depot at a time.
+    if (remembered(depot.now).empty()) return depot.explorersOut >= 1 ? wait : 0;
+    const double share =
+        config().robotsPerSite * depot.sitesPromoted / static_cast<double>(depot.depots);
+    const int allowed = std::max(1, static_cast<int>(std::ceil(share)));
+    return depot.robotsOut >= allowed ? wait : 0;
+  }
+  // Back where it left from, it rubs out its own mark: the marks count the robots out.
+  bool returnsToItsDepot() const override { return true; }
+};
+
 }  // namespace
 
-std::vector<std::string_view> controllerNames() { return {"nearest", "oldest"}; }
+std::vector<std::string_view> controllerNames() { return {"waiting", "nearest", "oldest"}; }
 
 std::string parseControllerName(std::string_view name) {
   const std::vector<std::string_view> names = controllerNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
-    throw Error(fmt::format("--controller {}: expected {}", name, fmt::join(names, " or ")));
+    const std::vector<std::string_view> first(names.begin(), names.end() - 1);
+    throw Error(fmt::format("--controller {}: expected {} or {}", name, fmt::join(first, ", "),
+                            names.back()));
   }
   return std::string(name);
 }
 
 std::unique_ptr<RobotController> makeController(std::string_view name,
                                                 const ControllerConfig& config) {
-  if (parseControllerName(name) == "oldest") return std::make_unique<OldestSiteController>(config);
+  const std::string known = parseControllerName(name);
+  if (known == "waiting") return std::make_unique<WaitingController>(config);
+  if (known == "oldest") return std::make_unique<OldestSiteController>(config);
   return std::make_unique<NearestSiteController>(config);
 }
 

@@ -1,6 +1,7 @@
 #include "agents/swarm.hpp"
 
 #include "agents/climbable_space.hpp"
+#include "agents/depot_patch.hpp"
 #include "agents/robot_controller.hpp"
 #include "agents/structure_caches.hpp"
 #include "maps/error.hpp"
@@ -27,7 +28,10 @@ namespace swarmbuild {
 
 int SwarmConfig::marginInForce() const {
   if (margin >= 0) return margin;
-  return std::max(3, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots)) / 2)));
+  // The margin gives the robots on the lattice room. The waiting controller keeps at most its
+  // share of them out (docs/swarm.md), so more robots need no more room than kWaitingCrowd.
+  const int crowd = controller == "waiting" ? std::min(robots, kWaitingCrowd) : robots;
+  return std::max(3, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(crowd)) / 2)));
 }
 
 int SwarmConfig::depotsInForce(std::size_t rimCells) const {
@@ -38,6 +42,10 @@ int SwarmConfig::depotsInForce(std::size_t rimCells) const {
 namespace {
 
 enum class Mode { kInDepot, kToSite, kExploring, kReturning, kFailed };
+
+// A robot going home to its own depot looks this many times at a busy door before any depot will
+// do.
+constexpr int kHomeTries = 20;
 
 struct Robot {
   int id = 0;
@@ -52,9 +60,12 @@ struct Robot {
   std::size_t routePos = 0;
   double waited = 0;
   SimTime enteredAt = 0;
-  std::unique_ptr<RobotController> controller;  // its behaviour
-  uint64_t actions = 0;                         // invalidates scheduled steps after a failure
-  int fruitless = 0;                            // trips in a row abandoned with the cube
+  std::unique_ptr<RobotController> controller;        // its behaviour
+  uint64_t actions = 0;                               // invalidates scheduled steps after a failure
+  int fruitless = 0;                                  // trips in a row abandoned with the cube
+  int leftFrom = -1;                                  // the depot of its last departure
+  DepotPatch::Mark mark = DepotPatch::Mark::kToSite;  // the kind of mark it left
+  int homeTries = 0;                                  // looks at its own busy door on this way home
   Rng rng{0};
   SwarmRobotRecord record;
 };
@@ -100,6 +111,7 @@ class Swarm final : public TransportModel {
     for (int d = 0; d < depots; ++d) {
       depots_.push_back(
           rim[rim.size() * static_cast<std::size_t>(d) / static_cast<std::size_t>(depots)]);
+      patches_.emplace_back(depots_.back(), depots, fromSeconds(config_.markLifeSeconds));
     }
     // The smart substrate: every ground cell under the work area holds a cache.
     for (int x = area_.min().x; x <= area_.max().x; ++x) {
@@ -254,9 +266,17 @@ class Swarm final : public TransportModel {
     }
   }
 
-  // Leaves the depot with a cube when its exit cell is free.
+  // Leaves the depot with a cube when its controller, reading the depot's patch, lets it go
+  // and the exit cell is free.
   void enter(int id) {
     Robot& r = robot(id);
+    DepotPatch& patch = patches_[static_cast<std::size_t>(r.depot)];
+    if (const SimTime wait = r.controller->inDepot(patch.read(caches_, world_.now())); wait > 0) {
+      ++r.record.depotWaits;
+      ++run_.depotWaits;
+      later(id, wait, [this, id] { enter(id); });
+      return;
+    }
     const Cell exit = depots_[static_cast<std::size_t>(r.depot)];
     if (!space_.isFree(exit)) {
       later(id, fromSeconds(config_.waitStepSeconds + r.rng.uniform01()),
@@ -264,6 +284,12 @@ class Swarm final : public TransportModel {
       return;
     }
     space_.setRobot(exit, true);
+    // Its mark says whether it leaves knowing a site or to look for one.
+    r.mark = r.controller->remembered(world_.now()).empty() ? DepotPatch::Mark::kExploring
+                                                            : DepotPatch::Mark::kToSite;
+    patch.markLeaving(world_.now(), r.mark);
+    r.leftFrom = r.depot;
+    r.homeTries = 0;
     r.onLattice = true;
     r.enteredAt = world_.now();
     r.cell = exit;
@@ -297,6 +323,8 @@ class Swarm final : public TransportModel {
     c.tripPatienceSeconds = config_.tripPatienceSeconds;
     c.avoidSeconds = config_.avoidSeconds;
     c.sitesPerDecision = config_.sitesPerDecision;
+    c.robotsPerSite = config_.robotsPerSite;
+    c.depotWaitSeconds = config_.depotWaitSeconds;
     return c;
   }
 
@@ -454,6 +482,10 @@ class Swarm final : public TransportModel {
       r.onLattice = false;
       r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
       r.mode = Mode::kInDepot;
+      DepotPatch& patch = patches_[static_cast<std::size_t>(r.depot)];
+      // Its mark is in the patch of the depot it left from; elsewhere it rubs out none.
+      if (r.leftFrom == r.depot) patch.markReturn(world_.now(), r.mark);
+      patch.writeNotes(r.controller->remembered(world_.now()), world_.now());
       // Back with its cube after a fruitless trip: wait before the next one.
       // Back off exponentially after fruitless trips in a row (at most 32 x the mean).
       const SimTime wait =
@@ -513,13 +545,24 @@ class Swarm final : public TransportModel {
   void goHome(int id) {
     Robot& r = robot(id);
     r.mode = Mode::kReturning;
-    // The nearest depot whose cell it can reach now.
+    // The nearest depot whose cell it can reach now (its own first if its controller says so).
     std::vector<int> order(depots_.size());
     for (std::size_t d = 0; d < order.size(); ++d) order[d] = static_cast<int>(d);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       return manhattan(depots_[static_cast<std::size_t>(a)], r.cell) <
              manhattan(depots_[static_cast<std::size_t>(b)], r.cell);
     });
+    if (r.controller->returnsToItsDepot()) {
+      // The depot it left from first, where it rubs out its own mark; while its door is busy,
+      // it steps aside and looks again (kHomeTries times, then any depot will do).
+      std::stable_partition(order.begin(), order.end(), [&](int d) { return d == r.depot; });
+      const Cell own = depots_[static_cast<std::size_t>(r.depot)];
+      if (own != r.cell && !space_.isFree(own) && r.homeTries < kHomeTries) {
+        ++r.homeTries;
+        wander(id, [this, id] { goHome(id); });
+        return;
+      }
+    }
     for (int d : order) {
       const Cell home = depots_[static_cast<std::size_t>(d)];
       if (home != r.cell && !space_.isFree(home)) continue;
@@ -572,6 +615,7 @@ class Swarm final : public TransportModel {
   PlannerService service_;
   EventLogWriter* log_;  // the planner's log, which also records robot failures
   std::vector<Cell> depots_;
+  std::vector<DepotPatch> patches_;  // one per depot, in the same order
   std::vector<Robot> robots_;
   std::unordered_map<std::string, ReportSender::Handle> pending_;
   SimTime lastDeposit_ = 0;

@@ -22,6 +22,9 @@ namespace swarmbuild {
 
 class EventLogWriter;
 
+/// The automatic margin with the "waiting" controller is that of at most this many robots.
+inline constexpr int kWaitingCrowd = 100;
+
 /// The swarm of DESIGN.md section 4. Seconds and cells unless stated.
 struct SwarmConfig {
   int robots = 10;  ///< Robots at the start, 1 to 100,000.
@@ -29,7 +32,7 @@ struct SwarmConfig {
   /// third of the rim.
   int depots = 0;
   /// Cells around the target's footprint; -1: automatic, max(3, ceil(sqrt(robots) / 2)), so that
-  /// a crowd has room.
+  /// a crowd has room (with the "waiting" controller, robots counted up to kWaitingCrowd).
   int margin = -1;
   int cacheRadius = 3;           ///< Sites a cache holds: within this Chebyshev distance; -1: all.
   double leaseSeconds = 300;     ///< A published site's lease.
@@ -56,9 +59,13 @@ struct SwarmConfig {
   double noProgressSeconds = 20000;    ///< Stop when no cube is placed for this long.
   double maxSeconds = 1e7;             ///< Simulated time limit.
   int headroom = 2;                    ///< Cells above the target's top in the work area.
-  std::string controller = "nearest";  ///< Robot behaviour: a name of controllerNames().
+  std::string controller = "waiting";  ///< Robot behaviour: a name of controllerNames().
   double avoidSeconds = 20;            ///< How long a robot passes over a site it gave up on.
   int sitesPerDecision = 3;            ///< Sites a robot tries (routes) per decision, at most.
+  /// "waiting": robots out per promoted site, over all depots (agents/depot_patch.hpp).
+  double robotsPerSite = 8;
+  double depotWaitSeconds = 10;  ///< "waiting": a robot held in a depot looks again after this.
+  double markLifeSeconds = 900;  ///< A robot's mark in its depot's patch fades after this.
   MotionPlannerConfig motion;
 
   /// The margin and depot count in force for `robots` (resolving the automatic values).
@@ -76,7 +83,8 @@ struct SwarmConfig {
     v.field("depots", self.depots, "Cube depots on the work area's rim; 0: max(4, robots / 25)",
             checks::atLeast(0, "at least 1, or 0 for automatic"));
     v.field("margin", self.margin,
-            "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2))",
+            "Work area: cells around the footprint; -1: max(3, ceil(sqrt(robots) / 2)), robots "
+            "counted up to 100 with the waiting controller",
             checks::between(-1, 1024, "cells 0 to 1024, or -1 for automatic"));
     v.field("headroom", self.headroom, "Work area: cells above the target's top",
             checks::between(1, 1024, "1 to 1024 cells"));
@@ -131,8 +139,9 @@ struct SwarmConfig {
             "Stop when no cube has been placed for this many seconds", checks::kPositiveSeconds);
     v.field("max-time", self.maxSeconds, "Simulated time limit, seconds", checks::kPositiveSeconds);
     v.choice("controller", self.controller,
-             "Robot behaviour: nearest (the nearest site it knows of) or oldest (the site it has "
-             "known longest and still believes open)",
+             "Robot behaviour: waiting (as nearest, and it waits in the depot while the depot's "
+             "marks show its share of robots out), nearest (the nearest site it knows of) or "
+             "oldest (the site it has known longest and still believes open)",
              FieldChoice<std::string>{parseControllerName,
                                       [](const std::string& name) { return name; }});
     v.field("avoid-time", self.avoidSeconds, "Seconds a robot passes over a site it gave up on",
@@ -140,6 +149,14 @@ struct SwarmConfig {
     v.field("sites-per-decision", self.sitesPerDecision,
             "Sites a robot tries to route to per decision, at most",
             checks::between(1, 1000, "1 to 1000"));
+    v.field("robots-per-site", self.robotsPerSite,
+            "waiting controller: robots out per promoted site, shared among the depots",
+            FieldCheck{0, 10000, true, false, {}, "more than 0 and at most 10000 robots"});
+    v.field("depot-wait", self.depotWaitSeconds,
+            "waiting controller: seconds before a robot held in a depot looks again",
+            checks::kPositiveSeconds);
+    v.field("mark-life", self.markLifeSeconds,
+            "Seconds until a robot's mark in its depot's patch fades", checks::kPositiveSeconds);
     MotionPlannerConfig::visitFields(self.motion, v);
   }
 };
@@ -150,6 +167,7 @@ struct SwarmRobotRecord {
   int deposits = 0;
   int giveUps = 0;         ///< Sites abandoned (no longer promoted, filled, or no route).
   int retreats = 0;        ///< Trips abandoned after tripPatienceSeconds (cube kept).
+  int depotWaits = 0;      ///< Times it waited in a depot before leaving (its controller's rule).
   int replans = 0;         ///< Routes planned again (blocked, structure changed).
   double distance = 0;     ///< Cells travelled.
   double busySeconds = 0;  ///< Time on the lattice.
@@ -168,6 +186,7 @@ struct SwarmRun : TransportRun {
   int64_t motionNotFound = 0;  ///< Of those, where a route exists but OMPL found none in time.
   std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
   int maxRobotsOnLattice = 0;
+  int64_t depotWaits = 0;  ///< Waits in depots, all robots (SwarmRobotRecord::depotWaits).
 };
 
 /// Runs the swarm on `state`'s target with `planner` (joint site safety unless told otherwise)

@@ -41,12 +41,14 @@ int runSwarmCommand(const SwarmOptions& options) {
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));
   std::string robots =
-      "robot,trips,deposits,give_ups,retreats,replans,distance,busy_time,failure_time\n";
+      "robot,trips,deposits,give_ups,retreats,replans,distance,busy_time,failure_time,"
+      "depot_waits\n";
   for (std::size_t r = 0; r < run.robots.size(); ++r) {
     const SwarmRobotRecord& rec = run.robots[r];
-    robots += fmt::format("{},{},{},{},{},{},{:g},{:.3f},{}\n", r, rec.trips, rec.deposits,
-                          rec.giveUps, rec.retreats, rec.replans, rec.distance, rec.busySeconds,
-                          rec.failedAt < 0 ? std::string() : formatTime(rec.failedAt));
+    robots +=
+        fmt::format("{},{},{},{},{},{},{:g},{:.3f},{},{}\n", r, rec.trips, rec.deposits,
+                    rec.giveUps, rec.retreats, rec.replans, rec.distance, rec.busySeconds,
+                    rec.failedAt < 0 ? std::string() : formatTime(rec.failedAt), rec.depotWaits);
   }
   writeFile(out / "robots.csv", robots);
   // The target itself, so that a run can be checked without the program (scripts/verify_run.py).
@@ -62,6 +64,7 @@ int runSwarmCommand(const SwarmOptions& options) {
       std::count_if(run.robots.begin(), run.robots.end(),
                     [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
   summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
+  summary["depot_waits"] = run.depotWaits;
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;

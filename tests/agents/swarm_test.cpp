@@ -199,6 +199,7 @@ TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
     SwarmConfig c;
     c.robots = 30;
     c.cacheRadius = -1;
+    c.controller = "nearest";  // every robot out at once: the most deposits in parallel
     const SwarmRun run = runSwarm(AssemblyState(shape), planner(SiteSafety::kNone), c, seed);
     dead += run.deadStates;
   }
@@ -216,6 +217,10 @@ TEST(SwarmTest, RejectsBadConfig) {
             "--depots -1: expected at least 1, or 0 for automatic");
   EXPECT_EQ(support::refusal<SwarmConfig>("margin", -2),
             "--margin -2: expected cells 0 to 1024, or -1 for automatic");
+  EXPECT_EQ(support::refusal<SwarmConfig>("robots-per-site", 0),
+            "--robots-per-site 0: expected more than 0 and at most 10000 robots");
+  EXPECT_EQ(support::refusal<SwarmConfig>("mark-life", 0),
+            "--mark-life 0: expected a positive number of seconds");
   EXPECT_EQ(parseFailureMode("vanish"), FailureMode::kVanish);
   EXPECT_THROW(parseFailureMode("explode"), Error);
 }
@@ -255,7 +260,7 @@ TEST_P(ControllerTest, BuildsLegallyLiveAndRepeatably) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, ControllerTest,
-                         ::testing::Combine(::testing::Values("nearest", "oldest"),
+                         ::testing::Combine(::testing::Values("waiting", "nearest", "oldest"),
                                             ::testing::Values("wall", "hand")),
                          [](const auto& run) {
                            return std::string(std::get<0>(run.param)) + "_" +
@@ -267,6 +272,7 @@ TEST(ControllerTest, TheTwoControllersBuildDifferently) {
   const ShapeMap shape = builtin("wall");
   SwarmConfig c;
   c.robots = 30;
+  c.controller = "nearest";
   const SwarmRun nearest = runSwarm(AssemblyState(shape), planner(), c, 4);
   c.controller = "oldest";
   const SwarmRun oldest = runSwarm(AssemblyState(shape), planner(), c, 4);
@@ -279,6 +285,66 @@ TEST(ControllerTest, TheTwoControllersBuildDifferently) {
   EXPECT_TRUE(differs);
 }
 
+// Many more robots than sites: with the default controller ("waiting") robots wait in their
+// depots, fewer are on the lattice at once than with "nearest", and the run completes, legal and
+// live; the same seed gives the same placements and log bytes, and the log replays exactly.
+TEST(WaitingTest, ManyMoreRobotsThanSitesWaitInTheirDepotsAndTheRunCompletes) {
+  const ShapeMap shape = builtin("wall");  // 32 cubes, a few sites at a time
+  SwarmConfig c;
+  c.robots = 200;
+  ASSERT_EQ(c.controller, "waiting");  // the default
+  const support::ScratchDir scratch("waiting_wall");
+  const fs::path& dir = scratch.path();
+  auto once = [&](const std::string& name) {
+    EventLogWriter log((dir / name).string());
+    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 11, &log);
+    log.flush();
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::pair{run, std::string(std::istreambuf_iterator<char>(in), {})};
+  };
+  const auto [a, logA] = once("a.lcm");
+  EXPECT_TRUE(a.complete) << toString(a.stopReason);
+  EXPECT_TRUE(a.finalLive);
+  expectSafe(shape, a);
+  EXPECT_EQ(a.placements.size(), shape.size());
+  EXPECT_GT(a.depotWaits, 0);
+  int64_t waits = 0;
+  for (const SwarmRobotRecord& r : a.robots) waits += r.depotWaits;
+  EXPECT_EQ(waits, a.depotWaits);
+
+  SwarmConfig n = c;
+  n.controller = "nearest";
+  n.margin = c.marginInForce();  // the same work area
+  const SwarmRun nearest = runSwarm(AssemblyState(shape), planner(), n, 11);
+  EXPECT_EQ(nearest.depotWaits, 0);
+  EXPECT_LT(a.maxRobotsOnLattice, nearest.maxRobotsOnLattice);
+
+  const auto [b, logB] = once("b.lcm");
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  for (std::size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
+    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
+    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
+  }
+  EXPECT_EQ(a.depotWaits, b.depotWaits);
+  EXPECT_EQ(logA, logB);
+  ReplayOptions options;
+  options.check = true;
+  const LogReplay replay = replayLogFile((dir / "a.lcm").string(), options);
+  EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
+  EXPECT_GT(replay.checkedSiteSets, 0u);
+}
+
+TEST(WaitingTest, TheAutomaticMarginStopsGrowingWithTheWaitingController) {
+  SwarmConfig c;
+  c.robots = 1000;
+  EXPECT_EQ(c.marginInForce(), 5);  // as for 100 robots: at most a share of them is out
+  c.controller = "nearest";
+  EXPECT_EQ(c.marginInForce(), 16);  // ceil(sqrt(1000) / 2): every robot may be out
+  c.margin = 7;
+  EXPECT_EQ(c.marginInForce(), 7);
+}
+
 TEST(ControllerTest, AnUnknownControllerIsRefusedByName) {
   SwarmConfig c;
   c.controller = "greedy";
@@ -286,7 +352,7 @@ TEST(ControllerTest, AnUnknownControllerIsRefusedByName) {
     c.validate();
     FAIL() << "accepted";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "--controller greedy: expected nearest or oldest");
+    EXPECT_STREQ(e.what(), "--controller greedy: expected waiting, nearest or oldest");
   }
 }
 

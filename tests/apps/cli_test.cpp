@@ -280,7 +280,7 @@ TEST_F(CliTest, BadFlagsGiveOneClearErrorAndExitCode2) {
       {"swarm --robots 0", "--robots 0: expected 1 to 100000"},
       {"swarm --seed -1", "--seed -1: expected a whole number from 0 to 18446744073709551615"},
       {"assemble --seed 1.5", "--seed 1.5: expected a whole number"},
-      {"swarm --controller greedy", "--controller greedy: expected nearest or oldest"},
+      {"swarm --controller greedy", "--controller greedy: expected waiting, nearest or oldest"},
       {"swarm --pickup-time -1", "--pickup-time -1: expected seconds >= 0"},
       {"swarm --motion-iterations 0", "--motion-iterations 0: expected at least 1"},
       {"swarm --headroom 0", "--headroom 0: expected 1 to 1024 cells"},

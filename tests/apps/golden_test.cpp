@@ -81,9 +81,13 @@ INSTANTIATE_TEST_SUITE_P(
 
                              "3e7e5b9161094c46573b4347ade5ed60c668c26330894e7b722e8b6cac495e02",
                              "10b639db0167d26198be71fc2b28ce9a10255bc14b693d9a818be8bb98943235"},
-                      Golden{"swarm_hand", "swarm --shape hand --robots 100 --seed 1",
+                      Golden{"swarm_hand",
+                             "swarm --shape hand --robots 100 --controller nearest --seed 1",
                              "2d6fedd1a1268fda876c5367e450ce36faccc3699a8b583e8e7107a117f0026f",
-                             "7eed9ad420bfc74ff5ccf075d1eaf7f3577db847c1eb0ccf712c3822097ca87d"}),
+                             "7eed9ad420bfc74ff5ccf075d1eaf7f3577db847c1eb0ccf712c3822097ca87d"},
+                      Golden{"swarm_hand_waiting", "swarm --shape hand --robots 100 --seed 1",
+                             "cbd94877fec49f1842f74471b31b760fda0360d3e2e44a34067d4e4ff6c713ce",
+                             "958265a7cebe405f61cd398babf75c7d64409f562cbb7eef6185d8ec6dd18a32"}),
     [](const ::testing::TestParamInfo<Golden>& run) { return std::string(run.param.name); });
 
 }  // namespace
