@@ -138,12 +138,12 @@ class OldestSiteController final : public SiteMemoryController {
   }
 };
 
-// As "nearest" on the lattice; in a depot it waits while the depot's share of robots is out.
-// Sites promoted, times robotsPerSite, is how many robots the swarm can keep busy; each of the
-// depots lets out its share of them (at least one, so that a robot always goes out to learn
-// when the patch's cache holds no site). The robots out are the marks in the depot's patch. All
-// three figures are read from the patch the robot stands on: no robot learns anything from
-// another, or from a dispatcher.
+// As "nearest" on the lattice; in a depot it reads the depot's patch (agents/depot_patch.hpp).
+// Knowing a site (from its memory or the patch's notes), it leaves while fewer than its depot's
+// share of robots are out to sites: sites promoted times robotsPerSite is how many robots the
+// swarm can keep busy, and each depot sends its share (at least one). Knowing none, it leaves
+// only when no searcher from its depot is out. Everything it uses is read from the patch it
+// stands on: no robot learns anything from another, or from a dispatcher.
 class WaitingController final : public NearestSiteController {
  public:
   using NearestSiteController::NearestSiteController;
