@@ -7,6 +7,7 @@ seeds: 3
 fixed:
   shape: hand
   failure-mode: vanish
+  controller: nearest                 # the behaviour these figures were measured with
 grid:
   robots: [1, 3, 10, 30, 100, 300]
   robot-failure-rate: [0, 0.5, 2]     # failures per robot-hour
