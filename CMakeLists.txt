@@ -26,6 +26,7 @@ find_package(ompl REQUIRED)
 # MRPT: poses, 3-D scenes and rendered pictures. Per module, not the meta-package.
 find_package(mrpt-poses REQUIRED)
 find_package(mrpt-opengl REQUIRED)
+find_package(mrpt-img REQUIRED)  # CImage: the PNG figures of `tank`
 # LCM: the message bus and event logs. No CMake package in 1.3.1: pkg-config, plus lcm-gen.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)

@@ -2,6 +2,7 @@
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
 #include "apps/view_command.hpp"
+#include "apps/tank_command.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -122,6 +123,13 @@ int runProgram(int argc, char** argv) {
       ->add_option("--threads", replay.threads, "Sampling threads for --check (0: one per core)")
       ->capture_default_str();
 
+  swarmbuild::TankOptions tank;
+  CLI::App* tankCmd = app.add_subcommand(
+      "tank",
+      "The paper's Fig. 8 in a simulated tank (Box2D): the time a sink takes to attract an "
+      "agitated module, per outlet configuration; writes the rates for --rates");
+  swarmbuild::addFlags(*tankCmd, tank);
+
   bool shapesJson = false;
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
@@ -180,6 +188,7 @@ int runProgram(int argc, char** argv) {
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
     if (*renderCmd) return swarmbuild::runRender(render);
+    if (*tankCmd) return swarmbuild::runTank(tank);
   } catch (const swarmbuild::Error& e) {
     std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
     return 2;

@@ -15,5 +15,5 @@ add_library(swarmbuild_planner
   worker_pool.cpp)
 add_library(swarmbuild::planner ALIAS swarmbuild_planner)
 target_link_libraries(swarmbuild_planner PUBLIC swarmbuild::maps Threads::Threads
-                                         PRIVATE fmt::fmt Boost::headers)
+                                         PRIVATE fmt::fmt Boost::headers nlohmann_json::nlohmann_json)
 swarmbuild_warnings(swarmbuild_planner)

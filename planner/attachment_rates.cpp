@@ -3,9 +3,12 @@
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,15 +24,51 @@ AttachmentRates AttachmentRates::testCase(int n) {
   return r;
 }
 
+AttachmentRates AttachmentRates::readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("--rates {}: cannot open the rates file", path));
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(bytes.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's text starts "[json.exception.parse_error.101] parse error at line L, ...".
+    const std::string what = e.what();
+    const std::size_t cut = what.find("] ");
+    throw Error(fmt::format("--rates {}: not a rates file: {}", path,
+                            cut == std::string::npos ? what : what.substr(cut + 2)));
+  }
+  if (!j.is_object()) {
+    throw Error(fmt::format("--rates {}: expected a JSON object with keys E1, E2, E3", path));
+  }
+  AttachmentRates r{path, {}};
+  for (int k = 1; k <= 3; ++k) {
+    const std::string key = fmt::format("E{}", k);
+    const auto it = j.find(key);
+    if (it == j.end() || !it->is_number() || !(it->get<double>() > 0) ||
+        !std::isfinite(it->get<double>())) {
+      throw Error(
+          fmt::format("--rates {}: key \"{}\" {}; expected a positive finite number of seconds",
+                      path, key, it == j.end() ? "is missing" : "is " + it->dump()));
+    }
+    r.expected[static_cast<std::size_t>(k - 1)] = it->get<double>();
+  }
+  return r;
+}
+
 AttachmentRates AttachmentRates::parse(std::string_view text) {
+  if (text.size() > 5 && text.substr(text.size() - 5) == ".json") {
+    return readFile(std::string(text));
+  }
   if (text == "experimental") return experimental();
   if (text == "case1") return testCase(1);
   if (text == "case2") return testCase(2);
   if (text == "case3") return testCase(3);
   const auto bad = [&](const std::string& why) {
     return Error(
-        fmt::format("--rates \"{}\": {}; expected experimental, case1, case2, case3 or "
-                    "three positive seconds E1,E2,E3 (e.g. 4.5,4,3.5)",
+        fmt::format("--rates \"{}\": {}; expected experimental, case1, case2, case3, "
+                    "three positive seconds E1,E2,E3 (e.g. 4.5,4,3.5) or a FILE.json",
                     text, why));
   };
   AttachmentRates r{"custom", {}};

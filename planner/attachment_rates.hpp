@@ -22,9 +22,14 @@ struct AttachmentRates {
   /// 1 / E[k] in 1/s.
   double rate(int k) const { return 1.0 / expectedTime(k); }
 
-  /// Parses a --rates value: "experimental", "case1", "case2", "case3" or "E1,E2,E3" (three
-  /// positive numbers of seconds). Throws Error naming the value and what is accepted.
+  /// Parses a --rates value: "experimental", "case1", "case2", "case3", "E1,E2,E3" (three
+  /// positive numbers of seconds) or the path of a rates file ending in ".json" (an object
+  /// with positive numbers "E1", "E2", "E3", as `swarmbuild tank` writes it; other keys are
+  /// ignored; the rates are named after the path). Throws Error naming the value, or the file
+  /// and the key, and what is accepted.
   static AttachmentRates parse(std::string_view text);
+  /// Reads a rates file (see parse()). Throws Error naming the path and what is wrong.
+  static AttachmentRates readFile(const std::string& path);
 
   /// The paper's Fig. 8(d) experiment: three similar times of a few seconds. PLACEHOLDERS: the
   /// paper's measured numbers are not in our copy; these only keep their character (similar,

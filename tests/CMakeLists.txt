@@ -102,3 +102,9 @@ swarmbuild_test(climbable_space_test agents/climbable_space_test.cpp unit swarmb
 swarmbuild_test(cell_traversal_test agents/cell_traversal_test.cpp unit swarmbuild::agents)
 swarmbuild_test(motion_planner_test agents/motion_planner_test.cpp unit swarmbuild::agents)
 swarmbuild_test(swarm_test agents/swarm_test.cpp scenario swarmbuild::agents)
+# The physical tank (Box2D): the sinks' flow, captures, the Fig. 8 fit and the `tank` command.
+swarmbuild_test(flow_field_test world/tank/flow_field_test.cpp unit swarmbuild::tank)
+swarmbuild_test(tank_test world/tank/tank_test.cpp unit swarmbuild::tank)
+swarmbuild_test(exponential_fit_test world/tank/exponential_fit_test.cpp unit swarmbuild::tank)
+swarmbuild_test(tank_cli_test apps/tank_cli_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(tank_cli_test swarmbuild)

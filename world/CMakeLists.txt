@@ -4,6 +4,8 @@
 # its messages are the library below, world/bus (swarmbuild::bus), which knows no simulator.
 add_subdirectory(bus)
 add_subdirectory(view)
+# The physical tank (Box2D): its own library, which needs only the planner's cells and seeds.
+add_subdirectory(tank)
 
 add_library(swarmbuild_world
   arrival_model.cpp
