@@ -67,7 +67,8 @@ find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
 # Every flag the README and docs/ name is accepted by its command.
-swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents swarmbuild::view)
+swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents swarmbuild::view
+                swarmbuild::tank)
 add_dependencies(docs_flags_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)

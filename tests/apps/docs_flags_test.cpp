@@ -6,6 +6,7 @@
 #include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
 #include "world/view/scene_builder.hpp"
+#include "world/tank/attraction_trials.hpp"
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,7 @@ TEST_F(DocsFlagsTest, EveryFieldOfEveryConfigIsAFlagOfItsCommand) {
   expectFlags("swarm", fieldNames<swarmbuild::SwarmConfig>());
   expectFlags("async", fieldNames<swarmbuild::AsyncConfig>());
   expectFlags("render", fieldNames<swarmbuild::ViewConfig>());
+  expectFlags("tank", fieldNames<swarmbuild::tank::AttractionConfig>());
   for (const char* cmd : {"assemble", "async", "swarm", "plan", "planner"}) {
     expectFlags(cmd, fieldNames<swarmbuild::PlannerConfig>());
   }
