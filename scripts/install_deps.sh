@@ -7,7 +7,7 @@ packages=(
   # toolchain
   g++ cmake make pkg-config clang-format clang-tidy
   # the five packages swarmbuild stands on
-  libeigen3-dev libbox2d-dev libompl-dev libmrpt-poses-dev libmrpt-opengl-dev
+  libeigen3-dev libbox2d-dev libompl-dev libmrpt-poses-dev libmrpt-opengl-dev libmrpt-img-dev
   liblcm-dev liblcm-bin libglib2.0-dev
   # offscreen rendering for `render`: Mesa's EGL and its software rasteriser (no display)
   libegl-mesa0 libgl1-mesa-dri

@@ -109,6 +109,8 @@ TEST_F(TankCliTest, BadInputsGiveOneClearLine) {
                  "--warmup-max 1: expected at least --warmup-min (5)");
   expectBadInput("tank --modules 150 --margin 1 --trials 1",
                  "--modules 150: no room for that many modules");
+  expectBadInput("tank --margin 100 --flow-resolution 16",
+                 "--flow-resolution 16 in a 202 x 202 cm tank: 1.04458e+07 flow grid points");
   const std::string missing = (dir_ / "none.json").string();
   expectBadInput("assemble --shape wall --rates " + missing,
                  "--rates " + missing + ": cannot open the rates file");

@@ -26,10 +26,24 @@ constexpr double kInletInset = 0.75;
 constexpr double kSwirlCoreFraction = 0.35;
 // Tries of a random free place before scatterModules() gives up.
 constexpr int kPlacementTries = 100000;
+// The most flow grid points a tank may have (the sparse factorisation's memory and time).
+constexpr double kMaxFlowPoints = 1e6;
 
-TankBounds boundsOf(const WorkArea& area, int margin) {
-  return {static_cast<double>(area.lo.x - margin), static_cast<double>(area.lo.y - margin),
-          static_cast<double>(area.hi.x + 1 + margin), static_cast<double>(area.hi.y + 1 + margin)};
+// Checks the config first: everything after it depends on its ranges.
+TankBounds boundsOf(const WorkArea& area, const TankConfig& config) {
+  config.validate();
+  const int margin = config.margin;
+  const TankBounds b{
+      static_cast<double>(area.lo.x - margin), static_cast<double>(area.lo.y - margin),
+      static_cast<double>(area.hi.x + 1 + margin), static_cast<double>(area.hi.y + 1 + margin)};
+  const double points = b.width() * b.height() * config.flowResolution * config.flowResolution;
+  if (points > kMaxFlowPoints) {
+    throw Error(fmt::format(
+        "--flow-resolution {} in a {:g} x {:g} cm tank: {:g} flow grid points (expected at most "
+        "{:g}: a smaller --margin or --flow-resolution)",
+        config.flowResolution, b.width(), b.height(), points, kMaxFlowPoints));
+  }
+  return b;
 }
 
 Vec2 centreOf(const Cell& c) { return {c.x + kHalfSide, c.y + kHalfSide}; }
@@ -51,14 +65,13 @@ struct Tank::Physics {
 
 Tank::Tank(const TankConfig& config, const WorkArea& area, uint64_t seed)
     : config_(config),
-      bounds_(boundsOf(area, config.margin)),
+      bounds_(boundsOf(area, config)),
       inlet_(bounds_.xMin + kInletInset, bounds_.centre().y()),
       swirlCore_(kSwirlCoreFraction * std::min(bounds_.width(), bounds_.height())),
       flow_(bounds_, config.flowResolution),
       physics_(std::make_unique<Physics>()),
       agitationRng_(deriveSeed(seed, "tank-agitation")),
       placementRng_(deriveSeed(seed, "tank-placement")) {
-  config_.validate();
   // The walls: four static boxes 1 cm thick just outside the floor.
   b2BodyDef def;
   physics_->walls = physics_->world.CreateBody(&def);

@@ -44,7 +44,8 @@ struct WorkArea {
 /// bit for bit. Not thread safe; one tank per thread.
 class Tank {
  public:
-  /// An empty tank (no modules yet, no cubes, no sinks) round `area`. `config` must be valid.
+  /// An empty tank (no modules yet, no cubes, no sinks) round `area`. Throws Error, naming the
+  /// flag, for a config out of range or a tank with more than a million flow grid points.
   Tank(const TankConfig& config, const WorkArea& area, uint64_t seed);
   ~Tank();
   Tank(const Tank&) = delete;

@@ -69,8 +69,11 @@ TEST(TankTest, OnlyTheOpenSinkCapturesAndTheFeedKeepsMFree) {
     Tank dut(config, kArea, seed);
     dut.addCube(Cell{1, 1, 0});
     dut.scatterModules();
-    // (0, 1) beside the cube is open, (2, 1) on the other side stays closed.
+    // (0, 1) beside the cube is open; (2, 1) on the other side was open and is closed again.
+    dut.openSink(Cell{2, 1, 0});
     dut.openSink(Cell{0, 1, 0});
+    dut.closeSink(Cell{2, 1, 0});
+    ASSERT_EQ(dut.openSinks(), (std::vector<Cell>{Cell{0, 1, 0}}));
     const std::vector<CaptureEvent> captures = dut.advanceUntil(fromSeconds(300), true);
     ASSERT_EQ(captures.size(), 1u) << "seed " << seed;
     EXPECT_EQ(captures[0].cell, (Cell{0, 1, 0}));
