@@ -65,6 +65,20 @@ TEST_P(GoldenTest, OutputsKeepTheirHashes) {
   EXPECT_EQ(sha256(events), g.events) << g.args;
 }
 
+TEST(TankGoldenTest, TrialsKeepTheirHash) {
+  // The Box2D tank: trials.csv of a short Fig. 8 run (every trial's time to the microsecond).
+  const fs::path dir = fs::temp_directory_path() / "swarmbuild_golden_tank";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto r =
+      runProgram("tank --trials 3 --seed 1 --quiet --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string trials = slurp(dir / "run" / "trials.csv");
+  fs::remove_all(dir);
+  ASSERT_GT(trials.size(), 100u);
+  EXPECT_EQ(sha256(trials), "405318b0673a14e8d7a9bed9d930ae63c1d2b7e9ca01f97c45ad94b6f0db85d0");
+}
+
 TEST(Sha256, MatchesThePublishedTestVector) {
   // FIPS 180-2, appendix B.1: the test cannot pass with a broken digest.
   EXPECT_EQ(sha256("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
