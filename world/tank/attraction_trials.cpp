@@ -34,16 +34,16 @@ std::vector<AttractionTrial> runAttractionTrials(const AttractionConfig& config,
   for (int t = 0; t < config.trials; ++t) {
     const uint64_t trialSeed = deriveSeed(family, static_cast<uint64_t>(t));
     Rng warmupRng(deriveSeed(trialSeed, "warmup"));
-    Tank dut(config.tank, area, trialSeed);
-    for (const Cell& c : fixedStructure(k)) dut.addCube(c);
-    dut.scatterModules();
+    Tank world(config.tank, area, trialSeed);
+    for (const Cell& c : fixedStructure(k)) world.addCube(c);
+    world.scatterModules();
     const double warmup =
         config.warmupMin + warmupRng.uniform01() * (config.warmupMax - config.warmupMin);
-    dut.advanceUntil(fromSeconds(warmup), false);
-    const SimTime opened = dut.now();
-    dut.openSink(sink);
+    world.advanceUntil(fromSeconds(warmup), false);
+    const SimTime opened = world.now();
+    world.openSink(sink);
     const std::vector<CaptureEvent> captures =
-        dut.advanceUntil(opened + fromSeconds(config.cap), true);
+        world.advanceUntil(opened + fromSeconds(config.cap), true);
     AttractionTrial r;
     r.configuration = k;
     r.trial = t;
@@ -56,8 +56,8 @@ std::vector<AttractionTrial> runAttractionTrials(const AttractionConfig& config,
     }
     trials.push_back(r);
     if (cost != nullptr) {
-      cost->simulatedSeconds += dut.nowSeconds();
-      cost->substeps += dut.substepsTaken();
+      cost->simulatedSeconds += world.nowSeconds();
+      cost->substeps += world.substepsTaken();
     }
     if (progress) progress();
   }

@@ -58,10 +58,10 @@ TEST(ExponentialFitTest, TheIntervalCoversAtItsLevel) {
     if (f.rateLow <= 0.2 && 0.2 <= f.rateHigh) ++covered;
     if (f.ksPValue < 0.05) ++rejected;
   }
-  EXPECT_GE(covered, 930);
-  EXPECT_LE(covered, 985);
+  EXPECT_GE(covered, 930) << covered;  // 951 with this seed
+  EXPECT_LE(covered, 985) << covered;
   // KS against a fitted rate is conservative (Lilliefors): it rejects true data rarely.
-  EXPECT_LE(rejected, 50);
+  EXPECT_LE(rejected, 50) << rejected;  // 5 with this seed
 }
 
 TEST(ExponentialFitTest, KsRejectsClearlyNonExponentialData) {
