@@ -74,6 +74,8 @@ TEST(TankTest, OnlyTheOpenSinkCapturesAndTheFeedKeepsMFree) {
     dut.openSink(Cell{0, 1, 0});
     dut.closeSink(Cell{2, 1, 0});
     ASSERT_EQ(dut.openSinks(), (std::vector<Cell>{Cell{0, 1, 0}}));
+    const Vec2 nearSink(-0.6, 1.5);
+    EXPECT_GT(dut.flow().velocity(nearSink).x(), 1.0);  // drawn towards the sink
     const std::vector<CaptureEvent> captures = dut.advanceUntil(fromSeconds(300), true);
     ASSERT_EQ(captures.size(), 1u) << "seed " << seed;
     EXPECT_EQ(captures[0].cell, (Cell{0, 1, 0}));
@@ -82,6 +84,7 @@ TEST(TankTest, OnlyTheOpenSinkCapturesAndTheFeedKeepsMFree) {
     // The captured module is a cube now, its sink closed, and a new module entered.
     EXPECT_FALSE(dut.sinkOpen(Cell{0, 1, 0}));
     EXPECT_EQ(dut.cubes().size(), 2u);
+    EXPECT_EQ(dut.flow().velocity(nearSink), Vec2::Zero());  // solved again: no sink left
     const std::vector<ModuleState> free = dut.modules();
     ASSERT_EQ(free.size(), 4u);
     EXPECT_EQ(free.back().id, 4);
