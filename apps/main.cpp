@@ -1,8 +1,8 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
-#include "apps/view_command.hpp"
 #include "apps/tank_command.hpp"
+#include "apps/view_command.hpp"
 #include "maps/error.hpp"
 
 #include <fmt/format.h>

@@ -5,8 +5,8 @@
 #include "tests/support/program.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
-#include "world/view/scene_builder.hpp"
 #include "world/tank/attraction_trials.hpp"
+#include "world/view/scene_builder.hpp"
 
 #include <gtest/gtest.h>
 
