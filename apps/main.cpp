@@ -3,6 +3,7 @@
 #include "apps/config_flags.hpp"
 #include "apps/flags_command.hpp"
 #include "apps/run_directory.hpp"
+#include "apps/tank_command.hpp"
 #include "apps/view_command.hpp"
 #include "maps/error.hpp"
 
@@ -126,6 +127,13 @@ int runProgram(int argc, char** argv) {
       ->add_option("--threads", replay.threads, "Sampling threads for --check (0: one per core)")
       ->capture_default_str();
 
+  swarmbuild::TankOptions tank;
+  CLI::App* tankCmd = app.add_subcommand(
+      "tank",
+      "The paper's Fig. 8 in a simulated tank (Box2D): the time a sink takes to attract an "
+      "agitated module, per outlet configuration; writes the rates for --rates");
+  swarmbuild::addFlags(*tankCmd, tank);
+
   bool shapesJson = false;
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
@@ -191,6 +199,7 @@ int runProgram(int argc, char** argv) {
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
     if (*renderCmd) return swarmbuild::runRender(render);
+    if (*tankCmd) return swarmbuild::runTank(tank);
     if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
   } catch (const swarmbuild::ValidatedOnly& v) {
     fmt::print("swarmbuild {}: valid (--validate-only: nothing was run)\n", v.command);

@@ -72,7 +72,8 @@ find_package(OpenSSL REQUIRED)
 swarmbuild_test(golden_test apps/golden_test.cpp scenario OpenSSL::Crypto)
 add_dependencies(golden_test swarmbuild)
 # Every flag the README and docs/ name is accepted by its command.
-swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents swarmbuild::view)
+swarmbuild_test(docs_flags_test apps/docs_flags_test.cpp scenario swarmbuild::agents swarmbuild::view
+                swarmbuild::tank)
 add_dependencies(docs_flags_test swarmbuild)
 # The message bus, event logs and the planner as a service (LCM, memq:// in-process).
 swarmbuild_test(message_codec_test world/bus/message_codec_test.cpp unit swarmbuild::bus)
@@ -117,3 +118,9 @@ foreach(part files tiny workflow)
   set_tests_properties(sweep_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS scenario)
 endforeach()
 set_tests_properties(sweep_workflow PROPERTIES LABELS "scenario;slow")
+# The physical tank (Box2D): the sinks' flow, captures, the Fig. 8 fit and the `tank` command.
+swarmbuild_test(flow_field_test world/tank/flow_field_test.cpp unit swarmbuild::tank)
+swarmbuild_test(tank_test world/tank/tank_test.cpp unit swarmbuild::tank)
+swarmbuild_test(exponential_fit_test world/tank/exponential_fit_test.cpp unit swarmbuild::tank)
+swarmbuild_test(tank_cli_test apps/tank_cli_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(tank_cli_test swarmbuild)
