@@ -262,8 +262,8 @@ import pandas; s = pandas.read_csv('$tmp/fail/summary.csv'); print(s.n[0], s.n_o
     grep -q "2 runs of \`swarmbuild swarm\`; 1 to run (1 failed before)" "$tmp/refail.out"
   check "failed check: now ok" [ "$(status_field "$failed_status" status)" = ok ]
 
-  # 5. Unfinished runs: with a time limit of 420 s, seeds 2 and 5 complete the wall (398.196623
-  # and 407.686523 s) and seed 1 does not (31 of 32 cubes). Kaplan-Meier, seed 1 censored at
+  # 5. Unfinished runs (the `nearest` controller): with a time limit of 420 s, seeds 2 and 5
+  # complete the wall (398.196623 and 407.686523 s) and seed 1 does not (31 of 32 cubes). Kaplan-Meier, seed 1 censored at
   # 420 s: the fraction not complete is 2/3 after 398.2 s and 1/3 after 407.7 s, so the median
   # (statsmodels: the first time it is below 1/2) is 407.686523. The mean is left empty, and the
   # file's requirement (complete) is unmet by seed 1: exit 1.
@@ -271,7 +271,7 @@ import pandas; s = pandas.read_csv('$tmp/fail/summary.csv'); print(s.n[0], s.n_o
 name: km
 command: swarm
 seeds: [1, 2, 5]
-fixed: {shape: wall, robots: 3, max-time: 420}
+fixed: {shape: wall, robots: 3, max-time: 420, controller: nearest}
 require: {complete: true}
 EOF
   code=0
