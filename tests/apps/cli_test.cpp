@@ -1,7 +1,6 @@
 // The swarmbuild program as a user meets it: real processes, real files, exit codes and the
 // exact error texts.
-#include "tests/support/program.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "tests/support/program_test.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,18 +19,9 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class CliTest : public ::testing::Test {
+class CliTest : public swarmbuild::support::ProgramTest {
  protected:
-  swarmbuild::support::ScratchDir scratch_{"cli"};
-  fs::path dir_ = scratch_.path();
-
-  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
+  CliTest() : ProgramTest("cli") {}
 };
 
 TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {

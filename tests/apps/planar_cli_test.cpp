@@ -1,8 +1,7 @@
 // `--world planar` as a user meets it: assemble, plan, check and async on the planar
 // built-ins, placements in the plane with k in 1..3 meaning the substrate and the in-plane
 // neighbours, replay --check of a planar run, and maps or commands the planar world refuses.
-#include "tests/support/program.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "tests/support/program_test.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -22,12 +21,9 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class PlanarCliTest : public ::testing::Test {
+class PlanarCliTest : public swarmbuild::support::ProgramTest {
  protected:
-  swarmbuild::support::ScratchDir scratch_{"planar_cli"};
-  fs::path dir_ = scratch_.path();
-
-  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
+  PlanarCliTest() : ProgramTest("planar_cli") {}
 };
 
 struct Placement {

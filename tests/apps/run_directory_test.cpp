@@ -1,8 +1,7 @@
 // A run's directory as the program keeps it: the manifest, the refusal of another run's outputs
 // and --force, --validate-only, `swarmbuild flags COMMAND --json`, and --threads 0 taking the
 // CPUs the process may use. Real processes, real files.
-#include "tests/support/program.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "tests/support/program_test.hpp"
 
 #include <gtest/gtest.h>
 #include <sched.h>
@@ -22,12 +21,9 @@ using nlohmann::json;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class RunDirectoryTest : public ::testing::Test {
+class RunDirectoryTest : public swarmbuild::support::ProgramTest {
  protected:
-  swarmbuild::support::ScratchDir scratch_{"run-directory"};
-  fs::path dir_ = scratch_.path();
-
-  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
+  RunDirectoryTest() : ProgramTest("run-directory") {}
   json manifest(const fs::path& out) { return json::parse(slurp(out / "manifest.json")); }
 };
 

@@ -1,7 +1,6 @@
 // `swarmbuild tank` as a user meets it: its files, their repeatability for a seed, the rates it
 // writes read back by `assemble --rates FILE`, and one clear error line for each bad input.
-#include "tests/support/program.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "tests/support/program_test.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,17 +16,9 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class TankCliTest : public ::testing::Test {
+class TankCliTest : public swarmbuild::support::ProgramTest {
  protected:
-  swarmbuild::support::ScratchDir scratch_{"tank_cli"};
-  fs::path dir_ = scratch_.path();
-
-  Result run(const std::string& args) { return swarmbuild::support::runProgram(args, dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
+  TankCliTest() : ProgramTest("tank_cli") {}
   // The one line of stderr, which must name `what`, and exit code 2.
   void expectBadInput(const std::string& args, const std::string& what) {
     const Result r = run(args);
