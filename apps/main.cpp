@@ -152,6 +152,18 @@ int runProgram(int argc, char** argv) {
                         "Also write MRPT's .3Dscene of the moment (opens in SceneViewer3D)");
   swarmbuild::addFlags(*renderCmd, render.view);
 
+  swarmbuild::AnimateOptions animate;
+  CLI::App* animateCmd = app.add_subcommand(
+      "animate",
+      "A video of a run from its event log: frames of `render`, evenly spaced in simulated time, "
+      "encoded by ffmpeg");
+  animateCmd->add_option("run", animate.run, "The run's directory or its events.lcm")->required();
+  animateCmd->add_option("--out", animate.out, "The video to write: FILE.mp4 or FILE.gif")
+      ->required();
+  swarmbuild::addFlags(*animateCmd, animate.config);
+  swarmbuild::addFlags(*animateCmd, animate.view);
+  animateCmd->add_flag("--quiet,-q", animate.quiet, "No progress bar");
+
   std::string flagsCommand;
   bool flagsJson = false;
   CLI::App* flagsCmd = app.add_subcommand(
@@ -199,6 +211,7 @@ int runProgram(int argc, char** argv) {
     if (*reportCmd) return swarmbuild::runReport(report);
     if (*replayCmd) return swarmbuild::runReplay(replay);
     if (*renderCmd) return swarmbuild::runRender(render);
+    if (*animateCmd) return swarmbuild::runAnimate(animate);
     if (*tankCmd) return swarmbuild::runTank(tank);
     if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
   } catch (const swarmbuild::ValidatedOnly& v) {

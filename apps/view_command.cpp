@@ -1,12 +1,18 @@
 #include "apps/view_command.hpp"
 
+#include "apps/progress_bar.hpp"
 #include "maps/error.hpp"
 #include "world/view/run_snapshot.hpp"
+#include "world/view/video_writer.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 namespace swarmbuild {
 
@@ -52,6 +58,44 @@ int runRender(const RenderOptions& options) {
   fmt::print("wrote {} ({}x{}, {:.2f} s to build and render){}\n", out.string(), image.getWidth(),
              image.getHeight(), seconds,
              options.scene.empty() ? "" : fmt::format(" and {}", options.scene));
+  return 0;
+}
+
+int runAnimate(const AnimateOptions& options) {
+  options.config.validate();
+  options.view.validate();
+  if (options.out.empty()) throw Error("--out: the video to write is required (.mp4 or .gif)");
+  const std::array<int, 2> size = options.view.pixels();
+  const RunLog log(options.run);
+  const int frames =
+      std::max(2, static_cast<int>(std::lround(options.config.fps * options.config.duration)));
+  std::vector<SimTime> times;
+  for (int i = 0; i < frames; ++i) times.push_back(log.end() * i / (frames - 1));
+
+  VideoWriter video(options.out, size[0], size[1], options.config.fps);
+  const auto start = std::chrono::steady_clock::now();  // a figure only
+  const std::vector<RunSnapshot> moments = log.at(times);
+  PictureRenderer renderer(options.view);
+  ProgressBar bar("animating " + moments.front().shape, moments.size(), !options.quiet);
+  for (std::size_t i = 0; i < moments.size(); ++i) {
+    const mrpt::opengl::COpenGLScene::Ptr scene = buildScene(moments[i], options.view);
+    if (options.config.orbit) {
+      mrpt::opengl::CCamera& camera = scene->getViewport("main")->getCamera();
+      camera.setAzimuthDegrees(camera.getAzimuthDegrees() +
+                               360.0f * static_cast<float>(i) / static_cast<float>(frames));
+    }
+    video.add(renderer.render(*scene, moments[i]));
+    bar.update(i + 1);
+  }
+  bar.finish();
+  video.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("swarmbuild animate: {}: {} frames of {}x{} at {:g} fps, 0 to {:.1f} s simulated\n",
+             log.path(), video.frames(), size[0], size[1], options.config.fps,
+             toSeconds(log.end()));
+  fmt::print("wrote {} ({:.1f} s of video, {:.2f} s to make, {:.3f} s per frame)\n", options.out,
+             video.frames() / options.config.fps, seconds, seconds / video.frames());
   return 0;
 }
 

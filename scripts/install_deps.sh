@@ -11,6 +11,8 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   # offscreen rendering for `render`: Mesa's EGL and its software rasteriser (no display)
   libegl-mesa0 libgl1-mesa-dri
+  # videos for `animate` (ffmpeg encodes them; the tests read them back with ffprobe)
+  ffmpeg
   # well-kept helpers: flags, JSON, formatting, Boost.Math distributions
   libcli11-dev nlohmann-json3-dev libfmt-dev libboost-dev
   # tests and benchmarks

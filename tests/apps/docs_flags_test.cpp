@@ -2,6 +2,7 @@
 // accepted by CMD (as its --help lists it); any other flag is accepted by some command, or
 // belongs to one of the project's scripts or to a named outside tool.
 #include "agents/swarm.hpp"
+#include "apps/view_command.hpp"
 #include "tests/support/program.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
@@ -131,6 +132,8 @@ TEST_F(DocsFlagsTest, EveryFieldOfEveryConfigIsAFlagOfItsCommand) {
   expectFlags("swarm", fieldNames<swarmbuild::SwarmConfig>());
   expectFlags("async", fieldNames<swarmbuild::AsyncConfig>());
   expectFlags("render", fieldNames<swarmbuild::ViewConfig>());
+  expectFlags("animate", fieldNames<swarmbuild::ViewConfig>());
+  expectFlags("animate", fieldNames<swarmbuild::AnimateConfig>());
   expectFlags("tank", fieldNames<swarmbuild::tank::AttractionConfig>());
   for (const char* cmd : {"assemble", "async", "swarm", "plan", "planner"}) {
     expectFlags(cmd, fieldNames<swarmbuild::PlannerConfig>());

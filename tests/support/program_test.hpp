@@ -21,7 +21,7 @@ class ProgramTest : public ::testing::Test {
   ProgramResult run(const std::string& args) { return runProgram(args, dir_); }
   /// Writes `text` to the scratch directory's file `name`; returns its path.
   std::filesystem::path write(const std::string& name, const std::string& text) {
-    const std::filesystem::path p = dir_ / name;
+    std::filesystem::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }

@@ -346,21 +346,35 @@ std::string caption(const RunSnapshot& snap) {
                      snap.activeRobots());
 }
 
+PictureRenderer::PictureRenderer(const ViewConfig& view)
+    : size_(view.pixels()),
+      fbo_(std::make_unique<mrpt::opengl::CFBORender>(static_cast<unsigned>(size_[0]),
+                                                      static_cast<unsigned>(size_[1]))) {}
+
+PictureRenderer::~PictureRenderer() = default;
+
 mrpt::img::CImage renderPicture(const mrpt::opengl::COpenGLScene& scene, const RunSnapshot& snap,
                                 const ViewConfig& view) {
-  const std::array<int, 2> size = view.pixels();
-  mrpt::opengl::CFBORender render(static_cast<unsigned>(size[0]), static_cast<unsigned>(size[1]));
-  render.getCamera(scene) = scene.getViewport("main")->getCamera();
+  PictureRenderer renderer(view);
+  return renderer.render(scene, snap);
+}
+
+mrpt::img::CImage PictureRenderer::render(const mrpt::opengl::COpenGLScene& scene,
+                                          const RunSnapshot& snap) {
+  fbo_->getCamera(scene) = scene.getViewport("main")->getCamera();
   mrpt::img::CImage image;
-  render.render_RGB(scene, image);
+  fbo_->render_RGB(scene, image);
 
   // The caption along the bottom, and the colour bar of placement times on the right.
-  const int w = size[0], h = size[1];
+  const int w = size_[0], h = size_[1];
   const TColor ink(25, 25, 25);
   const bool large = w >= 1000 && h >= 600;
   image.selectTextFont(large ? "10x20" : "6x13");
   const int line = large ? 24 : 15;
   image.textOut(10, h - line - 6, caption(snap), ink);
+  image.textOut(10, 8,
+                fmt::format("t = {:.1f} s of {:.1f} s", toSeconds(snap.at), toSeconds(snap.end)),
+                ink);  // the clock
   const int barW = std::max(8, w / 60), barH = h / 2;
   const int bx = w - barW - std::max(60, w / 14), by = (h - barH) / 2;
   for (int i = 0; i < barH; ++i) {

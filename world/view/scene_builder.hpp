@@ -6,7 +6,12 @@
 #include <mrpt/img/CImage.h>
 #include <mrpt/opengl/COpenGLScene.h>
 
+namespace mrpt::opengl {
+class CFBORender;
+}
+
 #include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -55,9 +60,25 @@ struct ViewConfig {
 /// cube [x, x+1] x [y, y+1] x [z, z+1]; the ground is z = 0.
 mrpt::opengl::COpenGLScene::Ptr buildScene(const RunSnapshot& snapshot, const ViewConfig& view);
 
-/// The picture of `snap` from `scene` (buildScene's): rendered offscreen at `view`'s size
-/// (MRPT's CFBORender over EGL: no display needed), with the caption and the colour bar of
-/// placement times drawn over it.
+/// Renders pictures offscreen at `view`'s size (MRPT's CFBORender over EGL: no display is
+/// needed), with the caption and the colour bar of placement times drawn over them. One EGL
+/// context for all the pictures it renders (the frames of a video).
+class PictureRenderer {
+ public:
+  explicit PictureRenderer(const ViewConfig& view);
+  ~PictureRenderer();
+  PictureRenderer(const PictureRenderer&) = delete;
+  PictureRenderer& operator=(const PictureRenderer&) = delete;
+
+  /// The picture of `snap` from `scene` (buildScene's), from its "main" viewport's camera.
+  mrpt::img::CImage render(const mrpt::opengl::COpenGLScene& scene, const RunSnapshot& snap);
+
+ private:
+  std::array<int, 2> size_;
+  std::unique_ptr<mrpt::opengl::CFBORender> fbo_;
+};
+
+/// PictureRenderer(view).render(scene, snap): one picture.
 mrpt::img::CImage renderPicture(const mrpt::opengl::COpenGLScene& scene, const RunSnapshot& snap,
                                 const ViewConfig& view);
 /// The caption of a picture of `snap`: shape, command, t, cubes built of total, robots active.

@@ -15,6 +15,7 @@
 #include <mrpt/opengl/CSetOfTriangles.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -276,6 +277,58 @@ TEST(RenderCommandTest, WritesThePictureAndTheSceneAndRefusesBadInput) {
       support::runProgram("render " + (dir.path() / "nowhere").string(), dir.path());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
+}
+
+// Frames of the video's first stream, as ffprobe counts them by decoding (-1 if unreadable).
+int framesIn(const fs::path& video, const fs::path& scratch) {
+  const fs::path out = scratch / "ffprobe.txt";
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      video.string() + "' >'" + out.string() + "' 2>&1";
+  if (std::system(command.c_str()) != 0) return -1;  // NOLINT(cert-env33-c)
+  try {
+    return std::stoi(support::slurp(out));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+TEST(AnimateCommandTest, WritesVideosThatFfprobeReadsWithTheFramesAsked) {
+  ScratchDir dir("view");
+  const fs::path run = dir.path() / "run";
+  ASSERT_EQ(
+      support::runProgram("assemble --shape wall --seed 2 -q --out " + run.string(), dir.path())
+          .code,
+      0);
+  const fs::path mp4 = dir.path() / "wall.mp4", gif = dir.path() / "wall.gif";
+  const support::ProgramResult a =
+      support::runProgram("animate " + run.string() + " --out " + mp4.string() +
+                              " --fps 4 --duration 2 --size 160x120 --orbit -q",
+                          dir.path());
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(framesIn(mp4, dir.path()), 8);
+  EXPECT_NE(a.out.find("8 frames of 160x120"), std::string::npos) << a.out;
+  const support::ProgramResult b =
+      support::runProgram("animate " + run.string() + " --out " + gif.string() +
+                              " --fps 3 --duration 1 --size 96x64 -q",
+                          dir.path());
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(framesIn(gif, dir.path()), 3);
+
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"--out v.mp4 --fps 0", "--fps 0: expected 1 to 120"},
+      {"--out v.mp4 --duration 0", "--duration 0: expected seconds of video"},
+      {"--out v.avi", "--out v.avi: expected an .mp4 or a .gif file"},
+      {"--out v.mp4 --size 161x120", "needs an even width and height"},
+      {"--out v.gif --view under", "--view under"},
+  };
+  for (const auto& [flags, message] : bad) {
+    const support::ProgramResult e =
+        support::runProgram("animate " + run.string() + " -q " + flags, dir.path());
+    EXPECT_EQ(e.code, 2) << flags;
+    EXPECT_NE(e.err.find(message), std::string::npos) << flags << ": " << e.err;
+  }
 }
 
 }  // namespace
