@@ -237,6 +237,72 @@ TEST(PictureTest, RendersOffscreenAtTheSizeAskedWithTheSitesShown) {
   EXPECT_EQ(pixelsNear(picture, late, 40), 0);
 }
 
+// A tiny known scene, drawn from above: cube A built at the end of the run, cell B a ghost.
+RunSnapshot tinyScene(bool built) {
+  RunSnapshot snap;
+  snap.command = "test";
+  snap.shape = "tiny";
+  snap.at = snap.end = fromSeconds(10);
+  snap.target = {{0, 0, 0}, {6, 0, 0}};
+  if (built) snap.built.push_back({{0, 0, 0}, fromSeconds(10), false});
+  return snap;
+}
+
+// The pixels where two pictures differ, away from the caption, the clock and the colour bar.
+std::vector<std::pair<int, int>> differing(const mrpt::img::CImage& a, const mrpt::img::CImage& b) {
+  std::vector<std::pair<int, int>> out;
+  const int w = static_cast<int>(a.getWidth()), h = static_cast<int>(a.getHeight());
+  for (int y = h / 8; y < h * 7 / 8; ++y) {
+    for (int x = 0; x < w * 3 / 4; ++x) {
+      const uint8_t* p = a.ptr<uint8_t>(x, y);
+      const uint8_t* q = b.ptr<uint8_t>(x, y);
+      if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 12) {
+        out.emplace_back(x, y);
+      }
+    }
+  }
+  return out;
+}
+
+double meanLuminance(const mrpt::img::CImage& image, const std::vector<std::pair<int, int>>& at) {
+  double sum = 0;
+  for (const auto& [x, y] : at) {
+    const uint8_t* p = image.ptr<uint8_t>(x, y);  // BGR
+    sum += 0.0722 * p[0] + 0.7152 * p[1] + 0.2126 * p[2];
+  }
+  return at.empty() ? 0 : sum / static_cast<double>(at.size());
+}
+
+TEST(PictureTest, ATinyKnownSceneShowsTheCubeAndALighterGhostWhereTheyAre) {
+  ViewConfig view;
+  view.size = "320x240";
+  view.view = ViewPreset::kTop;
+  const auto draw = [&view](const RunSnapshot& snap, bool ghost) {
+    ViewConfig v = view;
+    v.ghost = ghost;
+    return renderPicture(*buildScene(snap, v), snap, v);
+  };
+  const mrpt::img::CImage withGhost = draw(tinyScene(true), true);
+  const mrpt::img::CImage cubeOnly = draw(tinyScene(true), false);
+  const mrpt::img::CImage ground = draw(tinyScene(false), false);
+  const std::vector<std::pair<int, int>> cube = differing(cubeOnly, ground);
+  const std::vector<std::pair<int, int>> ghost = differing(withGhost, cubeOnly);
+  ASSERT_GT(cube.size(), 100u);
+  ASSERT_GT(ghost.size(), 100u);
+  // Two separate blobs, six cells apart along x: every ghost pixel is on one side of every
+  // cube pixel.
+  const auto [cubeLo, cubeHi] = std::minmax_element(
+      cube.begin(), cube.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto [ghostLo, ghostHi] = std::minmax_element(
+      ghost.begin(), ghost.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  EXPECT_TRUE(ghostLo->first > cubeHi->first || ghostHi->first < cubeLo->first);
+  // The ghost is lighter than the built cube (dark red, the end of the colour map).
+  EXPECT_GT(meanLuminance(withGhost, ghost), meanLuminance(cubeOnly, cube) + 40);
+  // The same input gives the same picture.
+  const mrpt::img::CImage again = draw(tinyScene(true), true);
+  EXPECT_TRUE(differing(withGhost, again).empty());
+}
+
 TEST(RenderCommandTest, WritesThePictureAndTheSceneAndRefusesBadInput) {
   ScratchDir dir("view");
   const fs::path run = dir.path() / "run";
