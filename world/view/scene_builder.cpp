@@ -4,12 +4,10 @@
 
 #include <fmt/format.h>
 #include <mrpt/img/color_maps.h>
-#include <mrpt/opengl/CBox.h>
 #include <mrpt/opengl/CFBORender.h>
 #include <mrpt/opengl/CGridPlaneXY.h>
 #include <mrpt/opengl/COpenGLViewport.h>
 #include <mrpt/opengl/CSetOfTriangles.h>
-#include <mrpt/opengl/CSphere.h>
 
 #include <algorithm>
 #include <charconv>
@@ -67,6 +65,25 @@ void addFaces(mrpt::opengl::CSetOfTriangles& mesh, const Cell& c, TColor colour,
     const std::array<TPoint3Df, 4> p = faceCorners(c, d);
     for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
       mrpt::opengl::TTriangle t(p[tri[0]], p[tri[1]], p[tri[2]]);
+      t.setColor(colour);
+      mesh.insertTriangle(t);
+    }
+  }
+}
+
+// Adds the twelve triangles of the box [lo, hi] (MRPT's CBox and CSphere hold Eigen members
+// that their own Create() does not align, which UBSan reports; a mesh has none).
+void addBox(mrpt::opengl::CSetOfTriangles& mesh, const TPoint3Df& lo, const TPoint3Df& hi,
+            TColor colour) {
+  const std::array<TPoint3Df, 8> v{
+      TPoint3Df{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+      {lo.x, lo.y, hi.z},          {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  static constexpr std::array<std::array<int, 4>, 6> kQuads{
+      {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}}};
+  for (const auto& q : kQuads) {
+    for (const auto& tri :
+         {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
+      mrpt::opengl::TTriangle t(v[tri[0]], v[tri[1]], v[tri[2]]);
       t.setColor(colour);
       mesh.insertTriangle(t);
     }
@@ -281,36 +298,30 @@ mrpt::opengl::COpenGLScene::Ptr buildScene(const RunSnapshot& snap, const ViewCo
     scene->insert(ghosts);
   }
 
-  // Promoted sites: a bright frame round each cell.
+  // Promoted sites: a bright box in each cell, one mesh.
+  auto sites = mrpt::opengl::CSetOfTriangles::Create();
   for (const Cell& c : snap.sites) {
-    const auto x = static_cast<double>(c.x), y = static_cast<double>(c.y),
-               z = static_cast<double>(c.z);
-    auto site =
-        mrpt::opengl::CBox::Create(mrpt::math::TPoint3D(x + 0.05, y + 0.05, z + 0.05),
-                                   mrpt::math::TPoint3D(x + 0.95, y + 0.95, z + 0.95), false);
-    site->setColor_u8(TColor(255, 0, 200, 170));
-    site->setName("site");
-    scene->insert(site);
+    const auto x = static_cast<float>(c.x), y = static_cast<float>(c.y),
+               z = static_cast<float>(c.z);
+    addBox(*sites, {x + 0.05f, y + 0.05f, z + 0.05f}, {x + 0.95f, y + 0.95f, z + 0.95f},
+           TColor(255, 0, 200, 170));
   }
+  sites->setName("sites");
+  scene->insert(sites);
 
   // Robots: a body in the cell they stand in, coloured by mode; a cube on top when carrying.
+  auto robots = mrpt::opengl::CSetOfTriangles::Create();
   for (const RobotState& r : snap.robots) {
-    const auto x = static_cast<double>(r.position.x) + 0.5,
-               y = static_cast<double>(r.position.y) + 0.5,
-               z = static_cast<double>(r.position.z) + 0.3;
-    auto body = mrpt::opengl::CSphere::Create(0.3f);
-    body->setLocation(x, y, z);
-    body->setColor_u8(robotColour(r.mode));
-    body->setName("robot");
-    scene->insert(body);
+    const float x = static_cast<float>(r.position.x) + 0.5f,
+                y = static_cast<float>(r.position.y) + 0.5f, z = static_cast<float>(r.position.z);
+    addBox(*robots, {x - 0.3f, y - 0.3f, z}, {x + 0.3f, y + 0.3f, z + 0.5f}, robotColour(r.mode));
     if (r.carrying) {
-      auto cube = mrpt::opengl::CBox::Create(mrpt::math::TPoint3D(x - 0.2, y - 0.2, z + 0.3),
-                                             mrpt::math::TPoint3D(x + 0.2, y + 0.2, z + 0.7));
-      cube->setColor_u8(TColor(230, 230, 230));
-      cube->setName("carried");
-      scene->insert(cube);
+      addBox(*robots, {x - 0.2f, y - 0.2f, z + 0.5f}, {x + 0.2f, y + 0.2f, z + 0.9f},
+             TColor(230, 230, 230));
     }
   }
+  robots->setName("robots");
+  scene->insert(robots);
 
   // The camera, on the main viewport (what SceneViewer3D opens with, and what renders).
   mrpt::opengl::COpenGLViewport::Ptr main = scene->getViewport("main");

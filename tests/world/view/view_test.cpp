@@ -190,7 +190,10 @@ TEST(SceneTest, OneMeshOfTheVisibleFacesGhostsAndSites) {
   for (const auto& b : snap.built) built.push_back(b.cell);
   EXPECT_EQ(std::dynamic_pointer_cast<mrpt::opengl::CSetOfTriangles>(cubes)->getTrianglesCount(),
             2 * visibleFaces(built));
-  EXPECT_EQ(countNamed(*scene, "site"), snap.sites.size());
+  const auto sites =
+      std::dynamic_pointer_cast<mrpt::opengl::CSetOfTriangles>(scene->getByName("sites"));
+  ASSERT_TRUE(sites);
+  EXPECT_EQ(sites->getTrianglesCount(), 12 * snap.sites.size());
   EXPECT_GT(snap.sites.size(), 0u);
   EXPECT_EQ(countNamed(*scene, "ghosts"), 1u);
   view.ghost = false;
