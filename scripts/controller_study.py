@@ -10,25 +10,15 @@ output with the defaults.
 """
 import csv
 import json
-import statistics
 import subprocess
 import sys
 from pathlib import Path
 
-from scipy import stats
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402  (the study scripts' common flags)
 import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
-
-def interval(values):
-    """Mean and half-width of the 95 % t interval (0 for a single value)."""
-    mean = statistics.mean(values)
-    if len(values) < 2:
-        return mean, 0.0
-    half = stats.t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / len(values) ** 0.5
-    return mean, half
 
 
 def main():
@@ -83,7 +73,7 @@ def main():
             t = times(controller, n)
             cell = "n/a"
             if t:
-                mean, half = interval(t)
+                mean, half = study_common.interval(t)
                 cell = f"{mean:,.0f} ± {half:,.0f}"
             lines.append(f"| {n} | {controller} | {len(t)} of {len(sel)} | {cell} | "
                          f"{sum(r['dead_states'] for r in sel)} | "
@@ -99,7 +89,7 @@ def main():
                     by_seed.setdefault(r["seed"], {})[r["controller"]] = r["total_time"]
             diffs = [v[second] - v[first] for v in by_seed.values() if len(v) == 2]
             if diffs:
-                mean, half = interval(diffs)
+                mean, half = study_common.interval(diffs)
                 lines.append(f"| {n} | {mean:+,.0f} ± {half:,.0f} |")
     table = "\n".join(lines)
     (out / "controllers.md").write_text(table + "\n")

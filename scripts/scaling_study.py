@@ -23,7 +23,6 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from scipy import stats
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402  (the study scripts' common flags)
@@ -31,14 +30,6 @@ import verify_run  # noqa: E402  (the independent rule check, next to this scrip
 
 ALLOWED_SLOWDOWN = 1.25  # beyond the best count, more robots may cost at most 25 % more time
 
-
-def interval(values):
-    """Mean and half-width of the 95 % t interval (0 for a single value)."""
-    mean = statistics.mean(values)
-    if len(values) < 2:
-        return mean, 0.0
-    half = stats.t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / len(values) ** 0.5
-    return mean, half
 
 
 def run_one(a, controller, n, seed, out):
@@ -101,7 +92,7 @@ def main():
             t = [r["total_time"] for r in sel if r["complete"]]
             cell = "n/a"
             if t:
-                mean, half = interval(t)
+                mean, half = study_common.interval(t)
                 means[(controller, n)] = (mean, half, len(t) == len(sel))
                 cell = f"{mean:,.0f} ± {half:,.0f}"
             lines.append(

@@ -1,5 +1,9 @@
-"""What the study scripts and the sweep share: the common flags, and Markdown tables."""
+"""What the study scripts and the sweep share: the common flags, t intervals, and Markdown
+tables."""
 import argparse
+import statistics
+
+from scipy import stats
 
 
 def parser(doc, shape="hand", seeds=3, out="out/study"):
@@ -19,3 +23,12 @@ def markdown_table(rows, columns):
     for r in rows:
         lines.append("| " + " | ".join(str(r.get(c, "")) for c in columns) + " |")
     return "\n".join(lines)
+
+
+def interval(values):
+    """Mean and half-width of the 95 % t interval (0 for a single value)."""
+    mean = statistics.mean(values)
+    if len(values) < 2:
+        return mean, 0.0
+    half = stats.t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / len(values) ** 0.5
+    return mean, half
