@@ -15,6 +15,7 @@
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 #include "tests/support/reference_sampler.hpp"
+#include "tests/support/sampler_homogeneity.hpp"
 
 #include <gtest/gtest.h>
 
@@ -305,25 +306,8 @@ TEST(PlanarWorldTest, MatchesTheReferenceSamplerOnMediumPlanarShapes) {
     SCOPED_TRACE(trial);
     const auto& [target, built] = cases[trial];
     const AssemblyState state(target, built, kPlanar);
-    const StageSnapshot snapshot(state);
-    SequenceGenerator dut(snapshot);
-    const reference::CellSet fixed(built.begin(), built.end());
-    std::map<Cell, std::pair<int, int>> counts;  // cell -> (fast, reference)
-    Rng fastRng(deriveSeed(7, trial));
-    Rng referenceRng(deriveSeed(8, trial));
-    for (int i = 0; i < kSamples; ++i) {
-      const SequenceSample s = dut.sample(fastRng, kUnit);
-      ASSERT_EQ(s.status, PlanStatus::kOk);
-      ++counts[s.first].first;
-      const auto r = reference::sampleFirstPlacement(target, fixed, referenceRng, kPlanar);
-      ASSERT_TRUE(r.has_value());
-      ++counts[*r].second;
-    }
-    ASSERT_GE(counts.size(), 3u) << "the state must offer a choice";
-    int bins = 0;
-    const double p = support::homogeneityPValue(counts, &bins);
-    ASSERT_GE(bins, 2);
-    EXPECT_GT(p, 1e-3) << "fast and reference first placements differ (" << bins << " bins)";
+    support::expectFastSamplerMatchesReference(state, kSamples, deriveSeed(7, trial),
+                                               deriveSeed(8, trial));
   }
 }
 

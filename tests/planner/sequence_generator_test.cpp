@@ -9,6 +9,7 @@
 #include "tests/support/random_shapes.hpp"
 #include "tests/support/reference_rules.hpp"
 #include "tests/support/reference_sampler.hpp"
+#include "tests/support/sampler_homogeneity.hpp"
 
 #include <gtest/gtest.h>
 
@@ -299,26 +300,10 @@ TEST(SequenceGeneratorTest, MatchesTheReferenceSamplerOnMediumShapes) {
     ASSERT_EQ(seq.status, PlanStatus::kOk);
     const std::vector<Cell> built(seq.order.begin(),
                                   seq.order.begin() + static_cast<long>(target.size() / 3));
-    AssemblyState state(target, built);
-    StageSnapshot snapshot(state);
-    SequenceGenerator dut(snapshot);
-    const reference::CellSet fixed(built.begin(), built.end());
-    std::map<Cell, std::pair<int, int>> counts;  // cell -> (fast, reference)
-    Rng fastRng(deriveSeed(5, static_cast<uint64_t>(trial)));
-    Rng referenceRng(deriveSeed(6, static_cast<uint64_t>(trial)));
-    for (int i = 0; i < kSamples; ++i) {
-      const SequenceSample s = dut.sample(fastRng, kUnit);
-      ASSERT_EQ(s.status, PlanStatus::kOk);
-      ++counts[s.first].first;
-      const auto r = reference::sampleFirstPlacement(target, fixed, referenceRng);
-      ASSERT_TRUE(r.has_value());
-      ++counts[*r].second;
-    }
-    ASSERT_GE(counts.size(), 3u) << "the state must offer a choice";
-    int bins = 0;
-    const double p = support::homogeneityPValue(counts, &bins);
-    ASSERT_GE(bins, 2);
-    EXPECT_GT(p, 1e-3) << "fast and reference first placements differ (" << bins << " bins)";
+    const AssemblyState state(target, built);
+    support::expectFastSamplerMatchesReference(state, kSamples,
+                                               deriveSeed(5, static_cast<uint64_t>(trial)),
+                                               deriveSeed(6, static_cast<uint64_t>(trial)));
   }
 }
 
