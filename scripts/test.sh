@@ -25,7 +25,11 @@ if [ $quick -eq 0 ]; then
   cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSWARMBUILD_SANITIZE=ON -DSWARMBUILD_WERROR=ON >/dev/null
   cmake --build "$root/build-asan" -j"$(nproc)"
+  # LeakSanitizer leaves thread-local storage unscanned (use_tls=0): scanning the TLS of Mesa's
+  # drivers crashes its tracer at exit; tests/sanitizers/lsan.supp says why and what that
+  # then reports that is not ours.
   (cd "$root/build-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    LSAN_OPTIONS="use_tls=0:print_suppressions=0:suppressions=$root/tests/sanitizers/lsan.supp" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" \
     -LE slow)
 fi
