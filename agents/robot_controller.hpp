@@ -70,6 +70,8 @@ class RobotController {
   /// The sites the robot remembers at `now` (lease running, not seen built): what it writes into
   /// its depot's patch when it comes back.
   virtual std::vector<SiteSighting> remembered(SimTime now) const = 0;
+  /// Whether remembered(now) would hold a site (without listing them).
+  virtual bool remembersAny(SimTime now) const = 0;
   /// Whether the robot goes home to the depot it left from (when it can reach it) rather than
   /// to the nearest one.
   virtual bool returnsToItsDepot() const = 0;

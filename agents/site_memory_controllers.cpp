@@ -33,6 +33,10 @@ class SiteMemoryController : public RobotController {
     }
     return out;
   }
+  bool remembersAny(SimTime now) const override {
+    return std::any_of(known_.begin(), known_.end(),
+                       [now](const auto& entry) { return entry.second.leaseEnd > now; });
+  }
   bool returnsToItsDepot() const override { return false; }
   void beginTrip(const RobotSenses&) override { avoid_.clear(); }
 
@@ -154,7 +158,7 @@ class WaitingController final : public NearestSiteController {
     learn(depot.notes, depot.now);
     const SimTime wait = fromSeconds(config().depotWaitSeconds);
     // Knowing no site, it would search the work area: one searcher per depot at a time.
-    if (remembered(depot.now).empty()) return depot.explorersOut >= 1 ? wait : 0;
+    if (!remembersAny(depot.now)) return depot.explorersOut >= 1 ? wait : 0;
     const double share =
         config().robotsPerSite * depot.sitesPromoted / static_cast<double>(depot.depots);
     const int allowed = std::max(1, static_cast<int>(std::ceil(share)));

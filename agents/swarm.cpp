@@ -285,8 +285,8 @@ class Swarm final : public TransportModel {
     }
     space_.setRobot(exit, true);
     // Its mark says whether it leaves knowing a site or to look for one.
-    r.mark = r.controller->remembered(world_.now()).empty() ? DepotPatch::Mark::kExploring
-                                                            : DepotPatch::Mark::kToSite;
+    r.mark = r.controller->remembersAny(world_.now()) ? DepotPatch::Mark::kToSite
+                                                        : DepotPatch::Mark::kExploring;
     patch.markLeaving(world_.now(), r.mark);
     r.leftFrom = r.depot;
     r.homeTries = 0;

@@ -65,6 +65,19 @@ int runSwarmCommand(const SwarmOptions& options) {
                     [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
   summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
   summary["depot_waits"] = run.depotWaits;
+  // Utilisation: the share of the robots' time spent out on the work area (not in a depot).
+  double busy = 0;
+  int64_t trips = 0, giveUps = 0;
+  for (const SwarmRobotRecord& r : run.robots) {
+    busy += r.busySeconds;
+    trips += r.trips;
+    giveUps += r.giveUps;
+  }
+  summary["robot_utilisation"] =
+      total > 0 && !run.robots.empty() ? busy / (total * static_cast<double>(run.robots.size()))
+                                       : 0.0;
+  summary["trips"] = trips;
+  summary["give_ups"] = giveUps;
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;
