@@ -7,7 +7,6 @@ seeds: 10
 fixed:
   shape: hand
   robots: 100
-  threads: 1
 grid:
   message-delay: [0.5, 5, 20]
   report-delay: [0.5, 5, 20]

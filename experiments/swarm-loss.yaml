@@ -7,7 +7,6 @@ seeds: 10
 fixed:
   shape: hand
   robots: 100
-  threads: 1
 grid:
   message-loss: [0, 0.2, 0.5]
   report-loss: [0, 0.2, 0.5]

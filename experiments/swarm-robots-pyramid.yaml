@@ -5,7 +5,6 @@ command: swarm
 seeds: 10
 fixed:
   shape: pyramid
-  threads: 1
 grid:
   robots: [1, 10, 100, 1000]
 results: [total_time, time_per_cube, robot_utilisation, completion_rate]

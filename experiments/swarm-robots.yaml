@@ -6,7 +6,6 @@ command: swarm
 seeds: 10
 fixed:
   shape: hand
-  threads: 1
 grid:
   robots: [1, 3, 10, 30, 100, 300, 1000]
 results: [total_time, time_per_cube, robot_utilisation, completion_rate]
