@@ -38,6 +38,8 @@ DepotReading DepotPatch::read(const StructureCaches& caches, SimTime now) const 
   reading.robotsOut = marks(now, Mark::kToSite);
   reading.explorersOut = marks(now, Mark::kExploring);
   reading.depots = depots_;
+  reading.door = door_;
+  reading.noteWrites = noteWrites_;
   for (const auto& [site, leaseEnd] : notes_) {
     if (leaseEnd > now) reading.notes.push_back({site, leaseEnd});
   }
@@ -45,6 +47,7 @@ DepotReading DepotPatch::read(const StructureCaches& caches, SimTime now) const 
 }
 
 void DepotPatch::writeNotes(std::span<const SiteSighting> sites, SimTime now) {
+  ++noteWrites_;
   for (const SiteSighting& s : sites) {
     auto [it, added] = notes_.try_emplace(s.site, s.leaseEnd);
     if (!added) it->second = std::max(it->second, s.leaseEnd);

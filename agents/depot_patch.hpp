@@ -42,7 +42,8 @@ class DepotPatch {
   void writeNotes(std::span<const SiteSighting> sites, SimTime now);
 
   /// What a robot in this depot reads at `now`: the newest site set the substrate's cache holds
-  /// (its site count), the marks, and the number of depots.
+  /// (its site count), the marks, the number of depots, the notes and how often they were
+  /// written.
   DepotReading read(const StructureCaches& caches, SimTime now) const;
 
  private:
@@ -58,6 +59,7 @@ class DepotPatch {
   std::deque<SimTime> toSite_;     // when each mark was made, oldest first
   std::deque<SimTime> exploring_;  // the same for robots that went to look for a site
   std::map<Cell, SimTime> notes_;  // site -> lease end
+  uint64_t noteWrites_ = 0;        // calls of writeNotes
 };
 
 }  // namespace swarmbuild

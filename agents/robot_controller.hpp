@@ -36,6 +36,10 @@ struct DepotReading {
   int robotsOut = 0;     ///< Marks of robots that left this depot for a site and are not back.
   int explorersOut = 0;  ///< Marks of robots that left it to look for a site and are not back.
   int depots = 1;        ///< Depots laid out: this depot's share of the work is 1 / depots.
+  Cell door;             ///< The depot's door, which tells the patches apart.
+  /// How many times robots have written notes into the patch: the notes are the same as at an
+  /// earlier reading with the same count, less those whose lease has ended since.
+  uint64_t noteWrites = 0;
   /// Sites that robots back from their trips wrote into the patch, with their lease ends (only
   /// those whose lease still runs).
   std::vector<SiteSighting> notes;

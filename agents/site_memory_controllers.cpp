@@ -11,6 +11,8 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
+#include <utility>
 
 namespace swarmbuild {
 
@@ -92,6 +94,11 @@ class SiteMemoryController : public RobotController {
   bool tripLonger(const RobotSenses& senses) const {
     return senses.now - senses.tripStart > fromSeconds(config_.tripPatienceSeconds);
   }
+  // Forgets the sites whose lease has ended by `now`: no reading brings them back (a later
+  // lease is a new sighting), and every choice passes over them.
+  void forgetEnded(SimTime now) {
+    std::erase_if(known_, [now](const auto& entry) { return entry.second.leaseEnd <= now; });
+  }
   // Remembers `sightings` read at `now` (a later lease end renews a site known already).
   void learn(std::span<const SiteSighting> sightings, SimTime now) {
     for (const SiteSighting& s : sightings) {
@@ -154,8 +161,16 @@ class WaitingController final : public NearestSiteController {
   std::string_view name() const override { return "waiting"; }
 
   SimTime inDepot(const DepotReading& depot) override {
-    // The notes tell it where to go: it need not search the work area for a site.
-    learn(depot.notes, depot.now);
+    // The notes tell it where to go: it need not search the work area for a site. Notes it
+    // learned in this stay, unwritten since, teach it nothing new: its memory changes only out
+    // on the work area.
+    if (!learnedNotes_ || learnedNotes_->first != depot.door ||
+        learnedNotes_->second != depot.noteWrites) {
+      learn(depot.notes, depot.now);
+      learnedNotes_ = {depot.door, depot.noteWrites};
+    }
+    // A long wait leaves many leases ended: looking through them at every reading costs.
+    forgetEnded(depot.now);
     const SimTime wait = fromSeconds(config().depotWaitSeconds);
     // Knowing no site, it would search the work area: one searcher per depot at a time.
     if (!remembersAny(depot.now)) return depot.explorersOut >= 1 ? wait : 0;
@@ -166,6 +181,13 @@ class WaitingController final : public NearestSiteController {
   }
   // Back where it left from, it rubs out its own mark: the marks count the robots out.
   bool returnsToItsDepot() const override { return true; }
+  void beginTrip(const RobotSenses& senses) override {
+    NearestSiteController::beginTrip(senses);
+    learnedNotes_.reset();
+  }
+
+ private:
+  std::optional<std::pair<Cell, uint64_t>> learnedNotes_;  // the patch and its note count
 };
 
 }  // namespace

@@ -149,5 +149,34 @@ TEST(DepotPatchTest, KnowingNoSiteOneRobotPerDepotGoesOutToLook) {
   EXPECT_EQ(makeController("waiting", cc)->inDepot(noted.read(caches, 0)), 0);
 }
 
+// A robot waiting in a depot learns the notes each time robots write them, and again in every
+// stay, though nobody wrote since: out on the work area it may have forgotten them.
+TEST(DepotPatchTest, AWaitingRobotLearnsEachWritingOfTheNotesAndAgainAfterATrip) {
+  DepotPatch patch({0, 0, 0}, 10, fromSeconds(900));
+  patch.markLeaving(0, kExploring);  // a searcher is out: knowing no site, a robot waits
+  const StructureCaches caches(1, {});
+  auto waiting = makeController("waiting", ControllerConfig{});
+  EXPECT_GT(waiting->inDepot(patch.read(caches, 0)), 0);
+  EXPECT_FALSE(waiting->remembersAny(0));
+  EXPECT_EQ(patch.read(caches, 0).noteWrites, 0U);
+  EXPECT_EQ(patch.read(caches, 0).door, (Cell{0, 0, 0}));
+
+  const std::vector<SiteSighting> note{{{3, 3, 0}, fromSeconds(300)}};
+  patch.writeNotes(note, fromSeconds(10));
+  EXPECT_EQ(patch.read(caches, fromSeconds(10)).noteWrites, 1U);
+  EXPECT_EQ(waiting->inDepot(patch.read(caches, fromSeconds(10))), 0);  // it leaves for the site
+  EXPECT_TRUE(waiting->remembersAny(fromSeconds(10)));
+
+  // Out on the work area it sees the site built and forgets it; back in the same patch, unwritten
+  // since, it reads the note again.
+  const RobotSenses out{fromSeconds(20), {1, 0, 0}, fromSeconds(20)};
+  waiting->beginTrip(out);
+  waiting->sense(out, {}, [](Cell) { return true; });
+  EXPECT_FALSE(waiting->remembersAny(fromSeconds(20)));
+  EXPECT_EQ(patch.read(caches, fromSeconds(30)).noteWrites, 1U);
+  waiting->inDepot(patch.read(caches, fromSeconds(30)));
+  EXPECT_TRUE(waiting->remembersAny(fromSeconds(30)));
+}
+
 }  // namespace
 }  // namespace swarmbuild
