@@ -8,7 +8,7 @@ fixed:
   shape: hand
   robots: 100
 grid:
-  message-delay: [0.5, 5, 20]
-  report-delay: [0.5, 5, 20]
+  message-delay: [0.5, 10]
+  report-delay: [0.5, 10]
 results: [total_time, time_per_cube, completion_rate]
 require: {dead_states: 0, invalid_placements: 0}

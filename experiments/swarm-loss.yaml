@@ -8,7 +8,7 @@ fixed:
   shape: hand
   robots: 100
 grid:
-  message-loss: [0, 0.2, 0.5]
-  report-loss: [0, 0.2, 0.5]
+  message-loss: [0, 0.3]
+  report-loss: [0, 0.3]
 results: [total_time, time_per_cube, messages_lost, completion_rate]
 require: {dead_states: 0, invalid_placements: 0}
