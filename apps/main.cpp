@@ -1,6 +1,7 @@
 // swarmbuild: the command-line program. The only place that knows every library.
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
+#include "apps/export_command.hpp"
 #include "apps/flags_command.hpp"
 #include "apps/run_directory.hpp"
 #include "apps/tank_command.hpp"
@@ -164,6 +165,18 @@ int runProgram(int argc, char** argv) {
   swarmbuild::addFlags(*animateCmd, animate.view);
   animateCmd->add_flag("--quiet,-q", animate.quiet, "No progress bar");
 
+  swarmbuild::ExportOptions exportOptions;
+  CLI::App* exportCmd = app.add_subcommand(
+      "export",
+      "A run's event log as tables for pandas: one per channel (a row per message, a column per "
+      "field) and the time series (cubes built, sites outstanding, robots by mode)");
+  exportCmd->add_option("run", exportOptions.run, "The run's directory or its events.lcm")
+      ->required();
+  exportCmd->add_option("--format", exportOptions.format, "csv or jsonl")->capture_default_str();
+  exportCmd->add_option("--out", exportOptions.out,
+                        "The directory to write (default: export/ in the run's directory)");
+  swarmbuild::addRunDirectoryFlags(*exportCmd);
+
   std::string flagsCommand;
   bool flagsJson = false;
   CLI::App* flagsCmd = app.add_subcommand(
@@ -212,6 +225,7 @@ int runProgram(int argc, char** argv) {
     if (*replayCmd) return swarmbuild::runReplay(replay);
     if (*renderCmd) return swarmbuild::runRender(render);
     if (*animateCmd) return swarmbuild::runAnimate(animate);
+    if (*exportCmd) return swarmbuild::runExport(exportOptions);
     if (*tankCmd) return swarmbuild::runTank(tank);
     if (*flagsCmd) return swarmbuild::runFlags(app, flagsCommand, flagsJson);
   } catch (const swarmbuild::ValidatedOnly& v) {

@@ -58,6 +58,13 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 SLOW OnlineAssemblyTest.HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive)
 swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swarmbuild::world)
 add_dependencies(view_test swarmbuild)
+# `swarmbuild export` (world/view/log_export) and scripts/plot_run.py on real runs.
+swarmbuild_test(export_test apps/export_test.cpp scenario swarmbuild::view swarmbuild::world
+                nlohmann_json::nlohmann_json)
+add_dependencies(export_test swarmbuild)
+add_test(NAME plot_run COMMAND ${PROJECT_SOURCE_DIR}/scripts/test_plot_run.sh
+                               $<TARGET_FILE:swarmbuild>)
+set_tests_properties(plot_run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS scenario)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(cli_test swarmbuild)
 swarmbuild_test(planar_cli_test apps/planar_cli_test.cpp scenario nlohmann_json::nlohmann_json)

@@ -526,6 +526,12 @@ std::string_view lcmTypeOf(std::string_view channel) {
 
 bool isSwarmbuildChannel(std::string_view channel) { return findChannel(channel) != nullptr; }
 
+std::vector<std::string_view> swarmbuildChannels() {
+  std::vector<std::string_view> out;
+  for (const ChannelType& c : kChannelTypes) out.push_back(c.channel);
+  return out;
+}
+
 std::vector<uint8_t> encodeMessage(const Message& message) {
   return std::visit([](const auto& m) { return encode(m); }, message);
 }

@@ -22,6 +22,9 @@ Message decodeMessage(std::string_view channel, std::span<const uint8_t> bytes);
 /// True for the channels of channels:: (those decodeMessage knows).
 bool isSwarmbuildChannel(std::string_view channel);
 
+/// Every channel decodeMessage knows, in the order of its table.
+std::vector<std::string_view> swarmbuildChannels();
+
 /// The full LCM type name carried on a channel ("swarmbuild_v1.placement_report_t"), or "" for
 /// a channel that is not ours.
 std::string_view lcmTypeOf(std::string_view channel);

@@ -26,6 +26,22 @@ SimTime utimeOf(const Message& message) {
   return std::visit([](const auto& m) { return m.utime; }, message);
 }
 
+const char* robotModeName(RobotMode mode) {
+  switch (mode) {
+    case RobotMode::kIdle:
+      return "idle";
+    case RobotMode::kToDepot:
+      return "to depot";
+    case RobotMode::kCarrying:
+      return "carrying";
+    case RobotMode::kDepositing:
+      return "depositing";
+    case RobotMode::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
 std::string_view toString(NodeState state) {
   switch (state) {
     case NodeState::kStarting:

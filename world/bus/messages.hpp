@@ -187,6 +187,10 @@ struct Census {
 /// What a robot is doing (for the robot issue).
 enum class RobotMode : int8_t { kIdle, kToDepot, kCarrying, kDepositing, kFailed };
 
+/// "idle", "to depot", "carrying", "depositing", "failed"; "unknown" for a value that names no
+/// mode (the modes are 0, 1, 2, ... up to the first "unknown").
+const char* robotModeName(RobotMode mode);
+
 /// A robot's state, as it reports it.
 struct RobotState {
   SimTime utime = 0;

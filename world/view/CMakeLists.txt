@@ -4,7 +4,8 @@
 add_library(swarmbuild_view
   run_snapshot.cpp
   scene_builder.cpp
-  video_writer.cpp)
+  video_writer.cpp
+  log_export.cpp)
 add_library(swarmbuild::view ALIAS swarmbuild_view)
 target_link_libraries(swarmbuild_view PUBLIC swarmbuild::bus mrpt::opengl
                       PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
