@@ -1,7 +1,7 @@
 # The swarmbuild command-line program: wires maps, planner and world together.
 add_executable(swarmbuild main.cpp async_command.cpp commands.cpp swarm_command.cpp bus_commands.cpp progress_bar.cpp run_outputs.cpp
                           view_command.cpp run_directory.cpp flags_command.cpp tank_command.cpp
-                          tank_figure.cpp)
+                          tank_figure.cpp fluidic_command.cpp)
 target_link_libraries(swarmbuild PRIVATE swarmbuild::agents swarmbuild::view swarmbuild::world swarmbuild::bus swarmbuild::planner swarmbuild::maps
                                          swarmbuild::tank mrpt::img
                                          CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -2,6 +2,7 @@
 #include "apps/commands.hpp"
 #include "apps/config_flags.hpp"
 #include "apps/flags_command.hpp"
+#include "apps/fluidic_command.hpp"
 #include "apps/run_directory.hpp"
 #include "apps/tank_command.hpp"
 #include "apps/view_command.hpp"
@@ -69,6 +70,15 @@ int runProgram(int argc, char** argv) {
       swarm);
   // The climbing robots need the 3-D world.
   swarmCmd->remove_option(swarmCmd->get_option("--world"));
+
+  swarmbuild::FluidicOptions fluidic;
+  CLI::App* fluidicCmd = addRunCommand(
+      app, "fluidic",
+      "A planar assembly by physics: the planner's sites open as sinks in the simulated tank "
+      "(Box2D), each captured module is a placement, then the planner re-plans",
+      fluidic);
+  // The tank has one layer: the planar world, always.
+  fluidicCmd->remove_option(fluidicCmd->get_option("--world"));
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
@@ -205,6 +215,7 @@ int runProgram(int argc, char** argv) {
     if (*planCmd) return swarmbuild::runPlan(plan);
     if (*asyncCmd) return swarmbuild::runAsync(async);
     if (*swarmCmd) return swarmbuild::runSwarmCommand(swarm);
+    if (*fluidicCmd) return swarmbuild::runFluidicCommand(fluidic);
     if (*checkCmd) return swarmbuild::runCheck(checkShape, checkJson, checkSeed, checkWorld.world);
     if (*shapesCmd) return swarmbuild::runShapes(shapesJson);
     if (*plannerCmd) return swarmbuild::runPlanner(planner);

@@ -124,3 +124,8 @@ swarmbuild_test(tank_test world/tank/tank_test.cpp unit swarmbuild::tank)
 swarmbuild_test(exponential_fit_test world/tank/exponential_fit_test.cpp unit swarmbuild::tank)
 swarmbuild_test(tank_cli_test apps/tank_cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(tank_cli_test swarmbuild)
+# The fluidic transport model (the planner's sites as the tank's sinks) and its command.
+swarmbuild_test(fluidic_assembly_test world/tank/fluidic_assembly_test.cpp scenario
+                swarmbuild::tank swarmbuild::bus)
+swarmbuild_test(fluidic_cli_test apps/fluidic_cli_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(fluidic_cli_test swarmbuild)

@@ -4,7 +4,7 @@
 # its messages are the library below, world/bus (swarmbuild::bus), which knows no simulator.
 add_subdirectory(bus)
 add_subdirectory(view)
-# The physical tank (Box2D): its own library, which needs only the planner's cells and seeds.
+# The physical tank (Box2D) and the fluidic transport model: their own library, above this one.
 add_subdirectory(tank)
 
 add_library(swarmbuild_world

@@ -22,6 +22,18 @@ FlowField::FlowField(const TankBounds& bounds, int resolution)
   SWARMBUILD_DEMAND(resolution >= 1 && nx_ >= 1 && ny_ >= 1, "a flow grid needs a positive size");
 }
 
+// What the cubes alone decide: the pockets of fluid, the unknowns and the factorised matrix.
+struct FlowField::Factor {
+  std::vector<std::vector<std::size_t>> pockets;  ///< Each pocket's cells, in search order.
+  std::vector<int32_t> unknown;                   ///< Row of each grid cell, or -1.
+  int32_t count = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+};
+
+FlowField::~FlowField() = default;
+FlowField::FlowField(FlowField&&) noexcept = default;
+FlowField& FlowField::operator=(FlowField&&) noexcept = default;
+
 void FlowField::solve(const std::vector<Cell>& cubes, const std::vector<Sink>& sinks) {
   const auto cellRange = [&](const Cell& c, int& i0, int& i1, int& j0, int& j1) {
     // Grid cells whose centres lie inside the lattice cell's square.
@@ -56,79 +68,25 @@ void FlowField::solve(const std::vector<Cell>& cubes, const std::vector<Sink>& s
     }
     for (const std::size_t k : open) source[k] -= s.strength / static_cast<double>(open.size());
   }
-
-  // Connected pockets of fluid (4-connected), each balanced on its own by the uniform return
-  // flow, and each with one cell held at phi = 0 (the Neumann problem fixes phi up to a
-  // constant; with the balance, the held cell's own equation then holds by itself).
-  constexpr int32_t kNone = -1;
-  std::vector<int32_t> component(solid_.size(), kNone);
-  std::vector<std::size_t> pinned;
-  std::vector<std::size_t> stack;
-  for (std::size_t start = 0; start < solid_.size(); ++start) {
-    if (solid_[start] != 0 || component[start] != kNone) continue;
-    const auto id = static_cast<int32_t>(pinned.size());
-    pinned.push_back(start);
-    std::vector<std::size_t> members;
-    double drawn = 0;
-    stack.assign(1, start);
-    component[start] = id;
-    while (!stack.empty()) {
-      const std::size_t k = stack.back();
-      stack.pop_back();
-      members.push_back(k);
-      drawn += source[k];
-      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int d = 0; d < 4; ++d) {
-        if (!fluid(i + di[d], j + dj[d])) continue;
-        const std::size_t n = index(i + di[d], j + dj[d]);
-        if (component[n] == kNone) {
-          component[n] = id;
-          stack.push_back(n);
-        }
-      }
-    }
-    for (const std::size_t k : members) source[k] -= drawn / static_cast<double>(members.size());
-  }
-
-  // Unknowns: every fluid cell but the held ones.
-  std::vector<int32_t> unknown(solid_.size(), kNone);
-  int32_t count = 0;
-  for (std::size_t k = 0; k < solid_.size(); ++k) {
-    if (solid_[k] == 0 && std::find(pinned.begin(), pinned.end(), k) == pinned.end()) {
-      unknown[k] = count++;
-    }
-  }
   std::fill(phi_.begin(), phi_.end(), 0.0);
-  if (count > 0 && !sinks.empty()) {
-    // Finite volumes: the flux out of a cell through a face is (phi_j - phi_i) (the face's
-    // velocity (phi_j - phi_i) / h times its length h), and the fluxes out sum to its source.
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(static_cast<std::size_t>(count) * 5);
-    Eigen::VectorXd rhs(count);
-    for (int j = 0; j < ny_; ++j) {
-      for (int i = 0; i < nx_; ++i) {
-        const int32_t row = unknown[index(i, j)];
-        if (row == kNone) continue;
-        double diagonal = 0;
-        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-        for (int d = 0; d < 4; ++d) {
-          if (!fluid(i + di[d], j + dj[d])) continue;
-          diagonal += 1;
-          const int32_t col = unknown[index(i + di[d], j + dj[d])];
-          if (col != kNone) triplets.emplace_back(row, col, -1.0);
-        }
-        triplets.emplace_back(row, row, diagonal);
-        rhs[row] = -source[index(i, j)];
-      }
+  if (!sinks.empty()) {
+    if (!factor_ || cubes != factoredCubes_) factorise(cubes);
+    const Factor& f = *factor_;
+    // Each pocket is balanced on its own by the uniform return flow.
+    for (const std::vector<std::size_t>& members : f.pockets) {
+      double drawn = 0;
+      for (const std::size_t k : members) drawn += source[k];
+      for (const std::size_t k : members) source[k] -= drawn / static_cast<double>(members.size());
     }
-    Eigen::SparseMatrix<double> a(count, count);
-    a.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(a);
-    SWARMBUILD_DEMAND(ldlt.info() == Eigen::Success, "the flow matrix must factorise");
-    const Eigen::VectorXd x = ldlt.solve(rhs);
-    for (std::size_t k = 0; k < solid_.size(); ++k) {
-      if (unknown[k] != kNone) phi_[k] = x[unknown[k]];
+    if (f.count > 0) {
+      Eigen::VectorXd rhs(f.count);
+      for (std::size_t k = 0; k < solid_.size(); ++k) {
+        if (f.unknown[k] != -1) rhs[f.unknown[k]] = -source[k];
+      }
+      const Eigen::VectorXd x = f.ldlt.solve(rhs);
+      for (std::size_t k = 0; k < solid_.size(); ++k) {
+        if (f.unknown[k] != -1) phi_[k] = x[f.unknown[k]];
+      }
     }
   }
 
@@ -143,6 +101,74 @@ void FlowField::solve(const std::vector<Cell>& cubes, const std::vector<Sink>& s
       u.y() = (faceVelocity(i, j - 1, 1) + faceVelocity(i, j, 1)) / 2;
     }
   }
+}
+
+void FlowField::factorise(const std::vector<Cell>& cubes) {
+  auto f = std::make_unique<Factor>();
+  // Connected pockets of fluid (4-connected), each with one cell held at phi = 0 (the Neumann
+  // problem fixes phi up to a constant; with the balance, the held cell's own equation then
+  // holds by itself).
+  constexpr int32_t kNone = -1;
+  std::vector<int32_t> component(solid_.size(), kNone);
+  std::vector<char> pinned(solid_.size(), 0);
+  std::vector<std::size_t> stack;
+  for (std::size_t start = 0; start < solid_.size(); ++start) {
+    if (solid_[start] != 0 || component[start] != kNone) continue;
+    const auto id = static_cast<int32_t>(f->pockets.size());
+    pinned[start] = 1;
+    std::vector<std::size_t>& members = f->pockets.emplace_back();
+    stack.assign(1, start);
+    component[start] = id;
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      members.push_back(k);
+      const int i = static_cast<int>(k % nx_), j = static_cast<int>(k / nx_);
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int d = 0; d < 4; ++d) {
+        if (!fluid(i + di[d], j + dj[d])) continue;
+        const std::size_t n = index(i + di[d], j + dj[d]);
+        if (component[n] == kNone) {
+          component[n] = id;
+          stack.push_back(n);
+        }
+      }
+    }
+  }
+
+  // Unknowns: every fluid cell but the held ones.
+  f->unknown.assign(solid_.size(), kNone);
+  for (std::size_t k = 0; k < solid_.size(); ++k) {
+    if (solid_[k] == 0 && pinned[k] == 0) f->unknown[k] = f->count++;
+  }
+  if (f->count > 0) {
+    // Finite volumes: the flux out of a cell through a face is (phi_j - phi_i) (the face's
+    // velocity (phi_j - phi_i) / h times its length h), and the fluxes out sum to its source.
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(static_cast<std::size_t>(f->count) * 5);
+    for (int j = 0; j < ny_; ++j) {
+      for (int i = 0; i < nx_; ++i) {
+        const int32_t row = f->unknown[index(i, j)];
+        if (row == kNone) continue;
+        double diagonal = 0;
+        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+        for (int d = 0; d < 4; ++d) {
+          if (!fluid(i + di[d], j + dj[d])) continue;
+          diagonal += 1;
+          const int32_t col = f->unknown[index(i + di[d], j + dj[d])];
+          if (col != kNone) triplets.emplace_back(row, col, -1.0);
+        }
+        triplets.emplace_back(row, row, diagonal);
+      }
+    }
+    Eigen::SparseMatrix<double> a(f->count, f->count);
+    a.setFromTriplets(triplets.begin(), triplets.end());
+    f->ldlt.compute(a);
+    SWARMBUILD_DEMAND(f->ldlt.info() == Eigen::Success, "the flow matrix must factorise");
+  }
+  factor_ = std::move(f);
+  factoredCubes_ = cubes;
+  ++factorisations_;
 }
 
 double FlowField::faceVelocity(int i, int j, int axis) const {

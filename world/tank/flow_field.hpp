@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace swarmbuild::tank {
@@ -41,10 +42,18 @@ class FlowField {
  public:
   /// A field of zero velocity over `bounds` (whose sides must be whole cm).
   FlowField(const TankBounds& bounds, int resolution);
+  ~FlowField();
+  FlowField(FlowField&&) noexcept;
+  FlowField& operator=(FlowField&&) noexcept;
 
   /// Solves again for these cubes (impermeable) and open sinks. A sink on a cube draws nothing.
-  /// A pocket of fluid that the walls and cubes close off gets no flow.
+  /// A pocket of fluid that the walls and cubes close off gets no flow. The matrix depends on
+  /// the cubes only: while they stay the same, its factorisation is kept and only the sinks'
+  /// right-hand side is solved again (the same numbers as a fresh factorisation).
   void solve(const std::vector<Cell>& cubes, const std::vector<Sink>& sinks);
+
+  /// Factorisations of the flow matrix made so far (a figure for the benchmarks).
+  int factorisations() const { return factorisations_; }
 
   /// Fluid velocity at point p, cm/s: bilinear between grid-cell centres; zero outside the
   /// tank and inside cubes.
@@ -64,8 +73,12 @@ class FlowField {
   bool fluid(int i, int j) const {
     return i >= 0 && j >= 0 && i < nx_ && j < ny_ && solid_[index(i, j)] == 0;
   }
+  /// The pockets, unknowns and factorised matrix of the current solid cells, into factor_.
+  void factorise(const std::vector<Cell>& cubes);
   /// Velocity through the face between (i, j) and its +x (axis 0) or +y (axis 1) neighbour.
   double faceVelocity(int i, int j, int axis) const;
+
+  struct Factor;
 
   TankBounds bounds_;
   double h_;
@@ -74,6 +87,9 @@ class FlowField {
   std::vector<char> solid_;
   std::vector<double> phi_;
   std::vector<Vec2> centreVelocity_;
+  std::vector<Cell> factoredCubes_;  ///< The cubes `factor_` was made for.
+  std::unique_ptr<Factor> factor_;   ///< Null until the first solve with a sink.
+  int factorisations_ = 0;
 };
 
 }  // namespace swarmbuild::tank

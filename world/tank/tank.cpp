@@ -72,6 +72,7 @@ Tank::Tank(const TankConfig& config, const WorkArea& area, uint64_t seed)
       physics_(std::make_unique<Physics>()),
       agitationRng_(deriveSeed(seed, "tank-agitation")),
       placementRng_(deriveSeed(seed, "tank-placement")) {
+  physics_->world.SetContinuousPhysics(config_.continuous);
   // The walls: four static boxes 1 cm thick just outside the floor.
   b2BodyDef def;
   physics_->walls = physics_->world.CreateBody(&def);
@@ -136,6 +137,26 @@ void Tank::openSink(const Cell& cell) {
 void Tank::closeSink(const Cell& cell) {
   if (!sinkOpen(cell)) return;
   std::erase(sinks_, cell);
+  solveFlow();
+}
+
+void Tank::setSinks(const std::vector<Cell>& cells) {
+  for (const Cell& cell : cells) {
+    if (!cellInside(cell)) {
+      throw Error(
+          fmt::format("sink at ({}, {}, {}): outside the tank's floor", cell.x, cell.y, cell.z));
+    }
+    if (std::find(cubes_.begin(), cubes_.end(), cell) != cubes_.end()) {
+      throw Error(
+          fmt::format("sink at ({}, {}, {}): the cell holds a cube", cell.x, cell.y, cell.z));
+    }
+  }
+  std::vector<Cell> sinks;
+  for (const Cell& cell : cells) {
+    if (std::find(sinks.begin(), sinks.end(), cell) == sinks.end()) sinks.push_back(cell);
+  }
+  if (sinks == sinks_) return;
+  sinks_ = std::move(sinks);
   solveFlow();
 }
 
@@ -236,52 +257,55 @@ double Tank::nowSeconds() const {
 
 std::vector<CaptureEvent> Tank::step() {
   std::vector<CaptureEvent> captures;
+  for (int s = 0; s < config_.substeps; ++s) substep(captures, false);
+  return captures;
+}
+
+void Tank::substep(std::vector<CaptureEvent>& captures, bool firstOnly) {
   const double dt = 1 / (config_.stepRate * config_.substeps);
   // Exact update of an Ornstein-Uhlenbeck process over dt: keeps its variance at any step.
   const double rho = std::exp(-dt / config_.agitationTime);
   const double kick = std::sqrt(1 - rho * rho);
   const double tolerance = config_.snapTolerance * std::numbers::pi / 180;
-  for (int s = 0; s < config_.substeps; ++s) {
-    for (Module& m : modules_) {
-      m.accel = rho * m.accel + kick * config_.agitation * Vec2(gaussian(), gaussian());
-      m.spinAccel = rho * m.spinAccel + kick * config_.spinAgitation * gaussian();
-      const b2Vec2 q = m.body->GetPosition();
-      const Vec2 u = fluidVelocity(Vec2(q.x, q.y));
-      // Linear drag towards the fluid's velocity: Box2D's damping gives -m v / dragTime, this
-      // force the + m u / dragTime; the agitation is an acceleration.
-      const double mass = m.body->GetMass();
-      const Vec2 force = mass * (u / config_.dragTime + m.accel);
-      m.body->ApplyForceToCenter(
-          b2Vec2(static_cast<float>(force.x()), static_cast<float>(force.y())), true);
-      m.body->ApplyTorque(static_cast<float>(m.body->GetInertia() * m.spinAccel), true);
-    }
-    physics_->world.Step(static_cast<float>(dt), kVelocityIterations, kPositionIterations);
-    ++substeps_;
-    if (sinks_.empty()) continue;
-    for (std::size_t i = 0; i < modules_.size();) {
-      const b2Vec2 q = modules_[i].body->GetPosition();
-      const Vec2 p(q.x, q.y);
-      // Misalignment: the angle to the nearest quarter turn.
-      const double a = modules_[i].body->GetAngle();
-      const double quarter = std::numbers::pi / 2;
-      const double off = std::abs(a - quarter * std::round(a / quarter));
-      const auto sink = std::find_if(sinks_.begin(), sinks_.end(), [&](const Cell& c) {
-        return (p - centreOf(c)).norm() <= config_.captureDistance;
-      });
-      if (sink == sinks_.end() || off > tolerance) {
-        ++i;
-        continue;
-      }
-      const Cell cell = *sink;
-      captures.push_back({now(), cell, modules_[i].id});
-      physics_->world.DestroyBody(modules_[i].body);
-      modules_.erase(modules_.begin() + static_cast<std::ptrdiff_t>(i));
-      addCube(cell);  // closes the sink and re-solves the flow
-      // The paper's feed: a new module enters at the inlet, so that M stay free.
-      addModule(inlet_, 0);
-    }
+  for (Module& m : modules_) {
+    m.accel = rho * m.accel + kick * config_.agitation * Vec2(gaussian(), gaussian());
+    m.spinAccel = rho * m.spinAccel + kick * config_.spinAgitation * gaussian();
+    const b2Vec2 q = m.body->GetPosition();
+    const Vec2 u = fluidVelocity(Vec2(q.x, q.y));
+    // Linear drag towards the fluid's velocity: Box2D's damping gives -m v / dragTime, this
+    // force the + m u / dragTime; the agitation is an acceleration.
+    const double mass = m.body->GetMass();
+    const Vec2 force = mass * (u / config_.dragTime + m.accel);
+    m.body->ApplyForceToCenter(b2Vec2(static_cast<float>(force.x()), static_cast<float>(force.y())),
+                               true);
+    m.body->ApplyTorque(static_cast<float>(m.body->GetInertia() * m.spinAccel), true);
   }
-  return captures;
+  physics_->world.Step(static_cast<float>(dt), kVelocityIterations, kPositionIterations);
+  ++substeps_;
+  if (sinks_.empty()) return;
+  for (std::size_t i = 0; i < modules_.size();) {
+    const b2Vec2 q = modules_[i].body->GetPosition();
+    const Vec2 p(q.x, q.y);
+    // Misalignment: the angle to the nearest quarter turn.
+    const double a = modules_[i].body->GetAngle();
+    const double quarter = std::numbers::pi / 2;
+    const double off = std::abs(a - quarter * std::round(a / quarter));
+    const auto sink = std::find_if(sinks_.begin(), sinks_.end(), [&](const Cell& c) {
+      return (p - centreOf(c)).norm() <= config_.captureDistance;
+    });
+    if (sink == sinks_.end() || off > tolerance) {
+      ++i;
+      continue;
+    }
+    const Cell cell = *sink;
+    captures.push_back({now(), cell, modules_[i].id});
+    physics_->world.DestroyBody(modules_[i].body);
+    modules_.erase(modules_.begin() + static_cast<std::ptrdiff_t>(i));
+    addCube(cell);  // closes the sink and re-solves the flow
+    // The paper's feed: a new module enters at the inlet, so that M stay free.
+    addModule(inlet_, 0);
+    if (firstOnly) return;
+  }
 }
 
 std::vector<CaptureEvent> Tank::advanceUntil(SimTime until, bool stopAtCapture) {
@@ -292,6 +316,15 @@ std::vector<CaptureEvent> Tank::advanceUntil(SimTime until, bool stopAtCapture) 
     if (stopAtCapture && !captures.empty()) break;
   }
   return captures;
+}
+
+std::optional<CaptureEvent> Tank::advanceToCapture(SimTime until) {
+  std::vector<CaptureEvent> captures;
+  while (now() < until) {
+    substep(captures, true);
+    if (!captures.empty()) return captures.front();
+  }
+  return std::nullopt;
 }
 
 std::vector<ModuleState> Tank::modules() const {

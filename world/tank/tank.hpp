@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace swarmbuild::tank {
@@ -58,6 +59,9 @@ class Tank {
   void openSink(const Cell& cell);
   /// Closes the sink at `cell` if one is open; re-solves the flow.
   void closeSink(const Cell& cell);
+  /// Makes `cells` (empty cells of the floor) the open sinks, in that order, with one solve of
+  /// the flow: the sinks not among them close. Throws Error as openSink for a bad cell.
+  void setSinks(const std::vector<Cell>& cells);
   bool sinkOpen(const Cell& cell) const;
   const std::vector<Cell>& cubes() const { return cubes_; }
   const std::vector<Cell>& openSinks() const { return sinks_; }
@@ -71,6 +75,11 @@ class Tank {
   /// Advances whole control steps until `until` (simulated time) is reached or passed, or
   /// a capture happens when `stopAtCapture`. Returns the captures.
   std::vector<CaptureEvent> advanceUntil(SimTime until, bool stopAtCapture);
+  /// Advances Box2D step by Box2D step (each with the forcing a control step gives it) until
+  /// the first capture, which ends the step it happens in: the other sinks capture nothing
+  /// after it, so that a planner can change them at once. Returns nullopt if `until`
+  /// (simulated time) is reached or passed first.
+  std::optional<CaptureEvent> advanceToCapture(SimTime until);
 
   /// Simulated time since the tank was made (the sum of the sub-steps taken).
   SimTime now() const;
@@ -91,6 +100,9 @@ class Tank {
   struct Physics;
 
   void solveFlow();
+  /// One Box2D step with its forcing and captures, appended to `captures`; with `firstOnly`
+  /// it stops at the first capture.
+  void substep(std::vector<CaptureEvent>& captures, bool firstOnly);
   void addModule(const Vec2& position, double angle);
   bool cellInside(const Cell& cell) const;
   double gaussian();

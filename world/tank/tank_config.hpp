@@ -31,6 +31,7 @@ struct TankConfig {
   int flowResolution = 4;        ///< Flow grid points per cm.
   double friction = 0.3;         ///< Coulomb friction of module contacts.
   double restitution = 0.1;      ///< Bounce of module contacts.
+  bool continuous = true;        ///< Box2D's continuous collision (time of impact) for modules.
 
   /// The field list (planner/config_fields.hpp): flags, checks and summary keys.
   template <class Self, class Visitor>
@@ -74,6 +75,9 @@ struct TankConfig {
             FieldCheck{0, 10, false, false, {}, "0 to 10"});
     v.field("restitution", self.restitution, "Restitution (bounce) of contacts",
             FieldCheck{0, 1, false, false, {}, "0 to 1"});
+    v.field("continuous", self.continuous,
+            "Box2D's continuous collision: time-of-impact sub-steps keep fast modules from "
+            "tunnelling through cubes and walls");
   }
 
   /// Throws Error naming the flag for the first value out of range.
