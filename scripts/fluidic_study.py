@@ -1,0 +1,169 @@
+"""The fluidic study (docs/fluidic.md): is the paper's arrival model right for a tank?
+
+1. Fig. 8 in simulation: `swarmbuild tank --trials T` (the paper's trials), and the same trials
+   with the physics settings of `fluidic` (2 flow points per cm, 2 sub-steps, no continuous
+   collision), so that a difference in (2) is not the settings'.
+2. The assumption tested: (a) in-situ attraction times by k, pooled over whole assemblies
+   (`fluidic`, seeds 1..SEEDS), against the tank's; (b) whole-assembly time by physics against
+   `assemble` (Gillespie) on the same planar shape with the tank's rates (the same N, S, seeds),
+   and against `assemble` with the in-situ rates; means with 95 % t intervals.
+3. The heuristics quickest, random and most under physics on the same shape.
+
+Writes OUT/study.md and the same tables into docs/fluidic.md between the study's markers.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+from study_common import interval, markdown_table, parser
+
+FLUIDIC_PHYSICS = ["--flow-resolution", "2", "--substeps", "2", "--continuous=false"]
+BEGIN = "<!-- fluidic-study:begin -->"
+END = "<!-- fluidic-study:end -->"
+
+
+def run(args, out):
+    """Runs the binary with `args` into `out` (cleared) and returns its summary.json."""
+    if args[0] == "tank":  # it has no --force: its directory is cleared here
+        shutil.rmtree(out, ignore_errors=True)
+        cmd = [ARGS.binary] + args + ["-q", "--out", out]
+    else:
+        cmd = [ARGS.binary] + args + ["-q", "--force", "--out", out]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"fluidic_study: {' '.join(cmd)} exited {done.returncode}: {done.stderr.strip()}")
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def tank(name, extra):
+    out = os.path.join(ARGS.out, name)
+    s = run(["tank", "--trials", str(ARGS.trials), "--seed", "1"] + extra, out)
+    return s, os.path.join(out, "rates.json")
+
+
+def ci(values, digits=1):
+    mean, half = interval(values)
+    return f"{mean:.{digits}f} ± {half:.{digits}f}"
+
+
+def main():
+    os.makedirs(ARGS.out, exist_ok=True)
+    seeds = range(1, ARGS.seeds + 1)
+    planning = ["--shape", ARGS.shape, "--samples", str(ARGS.samples), "--sites", str(ARGS.sites)]
+
+    # (1) Fig. 8 in simulation.
+    paper_tank, paper_rates = tank("tank", [])
+    fluidic_tank, fluidic_rates = tank("tank-fluidic-physics", FLUIDIC_PHYSICS)
+    rows1 = []
+    for s, label in ((paper_tank, "tank defaults"), (fluidic_tank, "fluidic's physics settings")):
+        row = {"trials": label}
+        for c in s["configurations"]:
+            row[f"k = {c['configuration']}, s"] = f"{c['mean']:.2f} ± {c['standard_error']:.2f}"
+        rows1.append(row)
+
+    # (2) and (3): fluidic under each heuristic; assemble under the tank's rates.
+    physics = {}
+    for h in ("quickest", "random", "most"):
+        physics[h] = [run(["fluidic"] + planning + ["--heuristic", h, "--seed", str(k)],
+                          os.path.join(ARGS.out, f"fluidic-{h}", str(k))) for k in seeds]
+    quick = physics["quickest"]
+    # In-situ attraction pooled over the quickest runs: events / exposure per k.
+    pooled = {}
+    for k in ("k1", "k2", "k3"):
+        events = sum(s["in_situ_attraction"][k]["events"] for s in quick)
+        exposure = sum(s["in_situ_attraction"][k]["exposure"] for s in quick)
+        pooled[k] = (events, exposure)
+    insitu_rates = os.path.join(ARGS.out, "in_situ_rates.json")
+    with open(insitu_rates, "w") as f:
+        json.dump({f"E{i + 1}": (pooled[k][1] / pooled[k][0] if pooled[k][0] else 1e9)
+                   for i, k in enumerate(("k1", "k2", "k3"))} | {"source": "fluidic in situ"}, f)
+    rows2a = []
+    for i, k in enumerate(("k1", "k2", "k3")):
+        events, exposure = pooled[k]
+        mean = exposure / events if events else float("nan")
+        se = mean / events ** 0.5 if events else float("nan")
+        row = {"k": i + 1, "in situ (fluidic), s": f"{mean:.2f} ± {se:.2f} ({events} captures)"}
+        for s, label in ((paper_tank, "tank, s"), (fluidic_tank, "tank, fluidic settings, s")):
+            c = s["configurations"][i]
+            row[label] = f"{c['mean']:.2f} ± {c['standard_error']:.2f}"
+            row[f"in situ / {label[:-3]}"] = f"{mean / c['mean']:.2f}"
+        rows2a.append(row)
+
+    gillespie = {}
+    for name, rates in (("tank", paper_rates), ("tank-fluidic-physics", fluidic_rates),
+                        ("in-situ", insitu_rates)):
+        gillespie[name] = [
+            run(["assemble", "--world", "planar", "--rates", rates, "--seed", str(k)] + planning,
+                os.path.join(ARGS.out, f"assemble-{name}", str(k))) for k in seeds]
+    phys_t = [s["total_time"] for s in quick]
+    rows2b = [{"model": "physics (fluidic, quickest)", "total time, s": ci(phys_t),
+               "complete": sum(s["complete"] for s in quick)}]
+    for name, label in (("tank", "Gillespie, tank's rates"),
+                        ("tank-fluidic-physics", "Gillespie, tank's rates with fluidic's settings"),
+                        ("in-situ", "Gillespie, in-situ rates")):
+        t = [s["total_time"] for s in gillespie[name]]
+        rows2b.append({"model": label, "total time, s": ci(t),
+                       "complete": sum(s["complete"] for s in gillespie[name]),
+                       "physics / this": f"{sum(phys_t) / sum(t):.2f}"})
+
+    rows3 = []
+    for h, runs in physics.items():
+        rows3.append({"heuristic": h, "total time, s": ci([s["total_time"] for s in runs]),
+                      "time per cube, s": ci([s["time_per_cube"] for s in runs], 2),
+                      "complete": sum(s["complete"] for s in runs),
+                      "illegal captures": sum(s["illegal_captures"] for s in runs),
+                      "speed-up (wall)": f"{sum(s['total_time'] for s in runs) / sum(s['wall_seconds'] for s in runs):.0f}"})
+
+    cmd = (f"scripts/fluidic_study.sh --shape {ARGS.shape} --seeds {ARGS.seeds} "
+           f"--trials {ARGS.trials} --samples {ARGS.samples} --sites {ARGS.sites}")
+    text = "\n".join([
+        BEGIN,
+        f"Made by `{cmd}` (seeds 1 to {ARGS.seeds}; tank trials seed 1). Means ± standard error "
+        "for attraction times; means ± 95 % t half-width over seeds for whole assemblies.",
+        "",
+        "(1) Fig. 8 in simulation, mean attraction time by configuration:",
+        "",
+        markdown_table(rows1, list(rows1[0].keys())),
+        "",
+        f"(2a) In-situ attraction times during whole assemblies of `{ARGS.shape}` (quickest, "
+        f"{ARGS.sites} sinks, 20 modules; exposure / captures pooled over seeds) against the "
+        "tank's:",
+        "",
+        markdown_table(rows2a, list(rows2a[0].keys())),
+        "",
+        f"(2b) Whole-assembly time of `{ARGS.shape}` (S = {ARGS.samples}, N = {ARGS.sites}), "
+        "physics against the paper's model:",
+        "",
+        markdown_table(rows2b, ["model", "total time, s", "complete", "physics / this"]),
+        "",
+        "(3) Heuristics under physics:",
+        "",
+        markdown_table(rows3, list(rows3[0].keys())),
+        END,
+    ])
+    with open(os.path.join(ARGS.out, "study.md"), "w") as f:
+        f.write(text + "\n")
+    doc = ARGS.doc
+    if doc:
+        with open(doc) as f:
+            old = f.read()
+        if BEGIN in old and END in old:
+            new = old[:old.index(BEGIN)] + text + old[old.index(END) + len(END):]
+        else:
+            new = old.rstrip("\n") + "\n\n" + text + "\n"
+        with open(doc, "w") as f:
+            f.write(new)
+    print(text)
+
+
+if __name__ == "__main__":
+    p = parser(__doc__, shape="disk", seeds=20, out="out/fluidic-study")
+    p.add_argument("--trials", type=int, default=50, help="tank trials per configuration")
+    p.add_argument("--samples", type=int, default=40)
+    p.add_argument("--sites", type=int, default=4)
+    p.add_argument("--doc", default="docs/fluidic.md", help="'' writes only OUT/study.md")
+    ARGS = p.parse_args()
+    main()
