@@ -52,6 +52,9 @@ int runFluidicCommand(const FluidicOptions& options) {
   PlanningOptions o = options.planning;
   o.world.world = LatticeWorld::kPlanar;
   options.config.validate();
+  o.planner.validate();
+  // Every refusal before the run directory is opened (the tank's room for the modules too).
+  tank::checkFluidicTank(loadState(o), options.config, o.seed);
   RunStart start = startRun(o, options.out, "fluidic", options.quiet);
   const AssemblyState& state = start.state;
   const std::filesystem::path& out = start.out;

@@ -67,7 +67,8 @@ def main():
     # (2) and (3): fluidic under each heuristic; assemble under the tank's rates.
     physics = {}
     for h in ("quickest", "random", "most"):
-        physics[h] = [run(["fluidic"] + planning + ["--heuristic", h, "--seed", str(k)],
+        physics[h] = [run(["fluidic"] + planning + ["--heuristic", h, "--seed", str(k),
+                                                    "--max-time", str(ARGS.max_time)],
                           os.path.join(ARGS.out, f"fluidic-{h}", str(k))) for k in seeds]
     quick = physics["quickest"]
     # In-situ attraction pooled over the quickest runs: events / exposure per k.
@@ -118,11 +119,14 @@ def main():
                       "speed-up (wall)": f"{sum(s['total_time'] for s in runs) / sum(s['wall_seconds'] for s in runs):.0f}"})
 
     cmd = (f"scripts/fluidic_study.sh --shape {ARGS.shape} --seeds {ARGS.seeds} "
-           f"--trials {ARGS.trials} --samples {ARGS.samples} --sites {ARGS.sites}")
+           f"--trials {ARGS.trials} --samples {ARGS.samples} --sites {ARGS.sites} "
+           f"--max-time {ARGS.max_time:g}")
     text = "\n".join([
         BEGIN,
         f"Made by `{cmd}` (seeds 1 to {ARGS.seeds}; tank trials seed 1). Means ± standard error "
-        "for attraction times; means ± 95 % t half-width over seeds for whole assemblies.",
+        "for attraction times; means ± 95 % t half-width over seeds for whole assemblies. A "
+        f"fluidic run still incomplete at {ARGS.max_time:g} simulated seconds stops there and "
+        "counts with that time (a lower bound), and not in `complete`.",
         "",
         "(1) Fig. 8 in simulation, mean attraction time by configuration:",
         "",
@@ -162,6 +166,8 @@ def main():
 if __name__ == "__main__":
     p = parser(__doc__, shape="disk", seeds=20, out="out/fluidic-study")
     p.add_argument("--trials", type=int, default=50, help="tank trials per configuration")
+    p.add_argument("--max-time", type=float, default=1000,
+                   help="simulated seconds after which a fluidic run stops incomplete")
     p.add_argument("--samples", type=int, default=40)
     p.add_argument("--sites", type=int, default=4)
     p.add_argument("--doc", default="docs/fluidic.md", help="'' writes only OUT/study.md")

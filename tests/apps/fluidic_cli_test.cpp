@@ -100,8 +100,9 @@ TEST_F(FluidicCliTest, BadInputsGiveOneClearLine) {
                  "--rates " + missing + ": cannot open the rates file");
   const std::string notJson = write("bad.json", "{\"E1\": 3,").string();
   expectBadInput("fluidic --shape comb --rates " + notJson, "not a rates file");
-  expectBadInput("fluidic --shape comb --modules 190 --margin 1",
+  expectBadInput("fluidic --shape comb --modules 190 --margin 1 --out " + (dir_ / "r").string(),
                  "--modules 190: no room for that many modules");
+  EXPECT_FALSE(fs::exists(dir_ / "r")) << "a refused run wrote its directory";
 }
 
 }  // namespace

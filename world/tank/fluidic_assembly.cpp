@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <memory>
 #include <optional>
 #include <utility>
 
@@ -38,7 +39,8 @@ class FluidicModel final : public TransportModel {
   std::optional<StopReason> stopReason() override {
     if (world_->physical().complete()) return StopReason::kComplete;
     if (node_->dead()) return StopReason::kPlannerDead;
-    if (timedOut_) return StopReason::kTimeLimit;
+    // At the limit's own event, so that the run's total time is the limit.
+    if (timedOut_ && world_->now() >= timeoutAt_) return StopReason::kTimeLimit;
     return std::nullopt;
   }
 
@@ -87,6 +89,7 @@ class FluidicModel final : public TransportModel {
     }
     if (!capture) {
       timedOut_ = true;
+      timeoutAt_ = to;
       world_->queue().at(to, [] {});  // the limit, where the run stops
       return;
     }
@@ -133,6 +136,7 @@ class FluidicModel final : public TransportModel {
   std::vector<std::pair<Cell, SimTime>> openedAt_;
   int64_t reports_ = 0;
   bool timedOut_ = false;
+  SimTime timeoutAt_ = 0;
 };
 
 // The work area: the target's bounding box in the plane.
@@ -141,23 +145,35 @@ WorkArea areaOf(const ShapeMap& target) {
   return {Cell{box.min().x(), box.min().y(), 0}, Cell{box.max().x(), box.max().y(), 0}};
 }
 
+// The tank of a run: round the target, the built cubes in it, the modules scattered.
+std::unique_ptr<Tank> makeTank(const AssemblyState& state, const FluidicConfig& config,
+                               uint64_t seed) {
+  config.validate();
+  if (state.world() != LatticeWorld::kPlanar) {
+    throw Error("fluidic: the tank builds in the planar world only (--world planar)");
+  }
+  auto tank =
+      std::make_unique<Tank>(config.tank, areaOf(state.target()), deriveSeed(seed, "fluidic-tank"));
+  for (const Cell& c : state.assembled()) tank->addCube(c);
+  tank->scatterModules();
+  return tank;
+}
+
 }  // namespace
+
+void checkFluidicTank(const AssemblyState& state, const FluidicConfig& config, uint64_t seed) {
+  makeTank(state, config, seed);
+}
 
 FluidicRun runFluidicAssembly(const AssemblyState& state, SamplingPlanner planner,
                               const FluidicConfig& config, uint64_t seed,
                               const std::function<void(SimTime, const Message&)>& onMessage,
                               const std::function<void(std::size_t)>& onProgress) {
-  config.validate();
-  if (state.world() != LatticeWorld::kPlanar) {
-    throw Error("fluidic: the tank builds in the planar world only (--world planar)");
-  }
+  const std::unique_ptr<Tank> tank = makeTank(state, config, seed);
   FluidicRun run;
-  Tank tank(config.tank, areaOf(state.target()), deriveSeed(seed, "fluidic-tank"));
-  for (const Cell& c : state.assembled()) tank.addCube(c);
-  tank.scatterModules();
   ConstructionWorld world(state, seed, run, onProgress);
   PlannerNode node("fluidic", state, std::move(planner), seed);
-  FluidicModel model(world, node, tank, config, onMessage);
+  FluidicModel model(world, node, *tank, config, onMessage);
   world.run(model);
   run.history = node.history();
   return run;

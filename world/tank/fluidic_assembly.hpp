@@ -90,6 +90,11 @@ struct FluidicRun : TransportRun {
 /// records, site sets, reports, final status), so `swarmbuild replay --check` reproduces it.
 /// The tank's streams derive from (seed, "fluidic-tank"). Same inputs and seed, same run.
 /// Throws Error for a config out of range or a state outside the planar world.
+/// Throws the Error that runFluidicAssembly would throw before its first event (a config out
+/// of range, a state outside the planar world, more modules than fit in the tank), so that a
+/// command can refuse bad input before it writes anything.
+void checkFluidicTank(const AssemblyState& state, const FluidicConfig& config, uint64_t seed);
+
 FluidicRun runFluidicAssembly(const AssemblyState& state, SamplingPlanner planner,
                               const FluidicConfig& config, uint64_t seed,
                               const std::function<void(SimTime, const Message&)>& onMessage = {},

@@ -119,6 +119,7 @@ TEST(FluidicAssemblyTest, StopsAtTheTimeLimitWithoutACapture) {
   EXPECT_FALSE(r.run.complete);
   EXPECT_EQ(r.run.stopReason, StopReason::kTimeLimit);
   EXPECT_TRUE(r.run.placements.empty());
+  EXPECT_GE(r.run.totalTime, fromSeconds(config.maxSeconds));  // the run lasted to the limit
   EXPECT_GT(r.run.attraction[0].exposure, 0);
 }
 
