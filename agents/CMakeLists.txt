@@ -8,6 +8,7 @@ add_library(swarmbuild_agents
   depot_patch.cpp
   motion_planner.cpp
   site_memory_controllers.cpp
+  stall_rescue.cpp
   structure_caches.cpp
   swarm.cpp
   work_area.cpp)

@@ -3,6 +3,7 @@
 #include "agents/climbable_space.hpp"
 #include "agents/depot_patch.hpp"
 #include "agents/robot_controller.hpp"
+#include "agents/stall_rescue.hpp"
 #include "agents/structure_caches.hpp"
 #include "maps/error.hpp"
 #include "planner/random.hpp"
@@ -99,6 +100,11 @@ class Swarm final : public TransportModel {
         bus_("memq://"),
         node_("planner", state, std::move(planner), deriveSeed(seed, "planner")),
         service_(node_, bus_, log),
+        stalls_(world_.queue(), bus_, config.rescueAfterSeconds,
+                [this] {
+                  processBus();
+                  followTarget();
+                }),
         log_(log) {
     node_.setLease(fromSeconds(config_.leaseSeconds));
     // Depots: evenly spaced along the rim.
@@ -159,13 +165,17 @@ class Swarm final : public TransportModel {
   void finish() override {
     service_.finish(std::string(toString(run_.stopReason)));
     for (Robot& r : robots_) {
-      if (r.onLattice) r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
+      if (r.onLattice && population_.alive(r.id)) {
+        r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
+      }
       r.record.failedAt = population_.failedAt(r.id);
       run_.robots.push_back(r.record);
     }
     run_.messagesSent = cacheMessages_ + reportLink_.sent();
     run_.messagesLost = cacheMessagesLost_ + reportLink_.lost();
     run_.counters = node_.counters();
+    run_.unbuildableCells = node_.unbuildable();
+    run_.robotsRescued = stalls_.rescued();
   }
 
  private:
@@ -198,6 +208,14 @@ class Swarm final : public TransportModel {
               .count());
     }
     bus_.drain();  // the new site set and the acknowledgements reach their subscribers
+  }
+
+  // The planner gave cells up (a robot stays in one for good): the world's target follows, so
+  // that the run completes with the rest (the caches' sites there are refused as off-target).
+  void followTarget() {
+    if (node_.targetVersion() == worldTargetVersion_) return;
+    worldTargetVersion_ = node_.targetVersion();
+    world_.retarget(node_.state().target());
   }
 
   // The planner's answer to a report still pending goes back over the report link.
@@ -248,6 +266,14 @@ class Swarm final : public TransportModel {
     Robot& r = robot(id);
     ++r.actions;
     r.mode = Mode::kFailed;
+    if (r.onLattice && config_.failureMode == FailureMode::kStall) {
+      // It stands where it died, an obstacle: its fault goes to the planner as a message.
+      r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
+      stalls_.stalled(fmt::format("robot-{}", r.id), r.cell,
+                      r.carrying ? "stall on the lattice, its cube lost" : "stall on the lattice",
+                      [this, id] { carryOff(id); });
+      return;
+    }
     if (log_) {
       // Robot faults go into the log too (a replay passes over them).
       log_->write(world_.now(),
@@ -264,6 +290,13 @@ class Swarm final : public TransportModel {
         r.onLattice = false;
       }
     }
+  }
+
+  // A rescuer takes stalled robot `id` off the lattice (to a depot, where it stays dead).
+  void carryOff(int id) {
+    Robot& r = robot(id);
+    space_.setRobot(r.cell, false);
+    r.onLattice = false;
   }
 
   // Leaves the depot with a cube when its controller, reading the depot's patch, lets it go
@@ -613,12 +646,14 @@ class Swarm final : public TransportModel {
   MessageBus bus_;
   PlannerNode node_;
   PlannerService service_;
+  StallRescue stalls_;
   EventLogWriter* log_;  // the planner's log, which also records robot failures
   std::vector<Cell> depots_;
   std::vector<DepotPatch> patches_;  // one per depot, in the same order
   std::vector<Robot> robots_;
   std::unordered_map<std::string, ReportSender::Handle> pending_;
   SimTime lastDeposit_ = 0;
+  int32_t worldTargetVersion_ = 0;  // the planner's target version the world holds
   SimTime lastPublication_ = 0;
   int64_t cacheMessages_ = 0;  // site-set deliveries to caches
   int64_t cacheMessagesLost_ = 0;

@@ -55,7 +55,10 @@ struct SwarmConfig {
   double backoffSeconds = 60;
   double robotFailureRate = 0;  ///< Failures per robot-hour (exponential lifetimes).
   FailureMode failureMode = FailureMode::kStall;
-  double replaceAfterSeconds = -1;     ///< A failed robot is replaced from a depot; < 0: never.
+  double replaceAfterSeconds = -1;  ///< A failed robot is replaced from a depot; < 0: never.
+  /// A robot stalled on the lattice is carried off to a depot after this; < 0: never, and a
+  /// target cell it stands in is given up (SwarmRun::unbuildableCells).
+  double rescueAfterSeconds = -1;
   double noProgressSeconds = 20000;    ///< Stop when no cube is placed for this long.
   double maxSeconds = 1e7;             ///< Simulated time limit.
   int headroom = 2;                    ///< Cells above the target's top in the work area.
@@ -135,6 +138,10 @@ struct SwarmConfig {
     v.field("replace-after", self.replaceAfterSeconds,
             "Seconds until a failed robot is replaced from a depot; negative: never",
             checks::kAnySeconds);
+    v.field("rescue-after", self.rescueAfterSeconds,
+            "Seconds until a robot stalled on the lattice is carried off to a depot; negative: "
+            "never (a target cell it stands in is reported unbuildable, the rest is built)",
+            checks::kAnySeconds);
     v.field("no-progress", self.noProgressSeconds,
             "Stop when no cube has been placed for this many seconds", checks::kPositiveSeconds);
     v.field("max-time", self.maxSeconds, "Simulated time limit, seconds", checks::kPositiveSeconds);
@@ -175,10 +182,10 @@ struct SwarmRobotRecord {
 };
 
 /// How a swarm run went (see runSwarm): the record every transport model keeps, and the
-/// swarm's own figures. Stop reasons: complete (once the planner knows it too), planner dead,
-/// no robot left, blocked by stalled robots (a stalled robot stands in a target cell, which
-/// can then never be filled), no progress, time limit. Messages: site-set deliveries to
-/// caches, reports and acknowledgements.
+/// swarm's own figures. Stop reasons: complete (once the planner knows it too; of the target
+/// less its unbuildable cells), planner dead, no robot left, blocked by stalled robots (no
+/// progress while a stalled robot stands in an unfilled target cell), no progress, time limit.
+/// Messages: site-set deliveries to caches, reports and acknowledgements.
 struct SwarmRun : TransportRun {
   std::vector<SwarmRobotRecord> robots;
   int64_t motionPlans = 0;     ///< OMPL queries.
@@ -187,6 +194,10 @@ struct SwarmRun : TransportRun {
   std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
   int maxRobotsOnLattice = 0;
   int64_t depotWaits = 0;  ///< Waits in depots, all robots (SwarmRobotRecord::depotWaits).
+  /// Target cells given up because a robot stalled in one for good (no rescue), with the cells
+  /// that depended on them (PlannerNode::unbuildable): the run builds the rest.
+  std::vector<Cell> unbuildableCells;
+  int robotsRescued = 0;  ///< Stalled robots carried off the lattice (rescueAfterSeconds).
 };
 
 /// Runs the swarm on `state`'s target with `planner` (joint site safety unless told otherwise)

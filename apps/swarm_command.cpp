@@ -65,6 +65,11 @@ int runSwarmCommand(const SwarmOptions& options) {
                     [](const SwarmRobotRecord& r) { return r.failedAt >= 0; });
   summary["max_robots_on_lattice"] = run.maxRobotsOnLattice;
   summary["depot_waits"] = run.depotWaits;
+  summary["robots_rescued"] = run.robotsRescued;
+  summary["unbuildable_cells"] = Json::array();
+  for (const Cell& c : run.unbuildableCells) {
+    summary["unbuildable_cells"].push_back(Json::array({c.x, c.y, c.z}));
+  }
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;
@@ -85,6 +90,11 @@ int runSwarmCommand(const SwarmOptions& options) {
       "({:.0f}x simulated time)\n",
       toString(run.stopReason), initiallyBuilt + placed, state.target().size(), total,
       placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
+  if (!run.unbuildableCells.empty()) {
+    std::string cells;
+    for (const Cell& c : run.unbuildableCells) cells += " " + toString(c);
+    fmt::print("unbuildable (robots stalled there for good):{}\n", cells);
+  }
   fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
              run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);
   fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm,target.xyz}}\n",

@@ -105,7 +105,8 @@ std::vector<Candidate> chooseJointlySafe(const AssemblyState& state,
 }  // namespace
 
 StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
-                                const std::vector<Cell>& outstanding) const {
+                                const std::vector<Cell>& outstanding,
+                                const std::vector<Cell>& blocked) const {
   const bool joint = config_.siteSafety == SiteSafety::kJoint;
   StagePlan out;
   out.samples = config_.samples;
@@ -168,6 +169,10 @@ StagePlan SamplingPlanner::plan(const AssemblyState& state, uint64_t stageSeed,
   for (auto& [cell, c] : found) out.candidates.push_back(c);
 
   std::vector<Candidate> ranked = out.candidates;
+  // Blocked cells are no sites: they leave the ranking, and the first n of the rest are chosen.
+  std::erase_if(ranked, [&](const Candidate& c) {
+    return std::find(blocked.begin(), blocked.end(), c.cell) != blocked.end();
+  });
   const std::size_t n =
       std::min<std::size_t>(static_cast<std::size_t>(config_.sites), ranked.size());
   switch (config_.heuristic) {

@@ -124,8 +124,12 @@ class SamplingPlanner {
   /// from the state with them filled, and the new sites are chosen in the heuristic's order
   /// among the candidates that keep the whole set jointly safe (JointSiteSet), then
   /// certified by a completion with all of them filled. kNone ignores `outstanding`.
+  ///
+  /// `blocked` cells (where a dead robot stands) are never chosen as sites: they stay
+  /// candidates, and sampling still counts them as cells to fill later.
   StagePlan plan(const AssemblyState& state, uint64_t stageSeed,
-                 const std::vector<Cell>& outstanding = {}) const;
+                 const std::vector<Cell>& outstanding = {},
+                 const std::vector<Cell>& blocked = {}) const;
 
   /// Threads plan() samples with.
   int threads() const;

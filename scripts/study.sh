@@ -5,7 +5,7 @@
 #   scripts/study.sh NAME [flags of scripts/NAME.py]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-name=${1:?usage: scripts/study.sh NAME [flags], NAME one of controller_study, heuristics_study, scaling_study}
+name=${1:?usage: scripts/study.sh NAME [flags], NAME one of controller_study, failure_study, heuristics_study, scaling_study}
 shift
 [ -f "$root/scripts/$name.py" ] || { echo "scripts/study.sh: no scripts/$name.py" >&2; exit 2; }
 "$root/scripts/install_deps.sh"

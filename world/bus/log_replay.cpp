@@ -15,7 +15,7 @@ namespace {
 
 bool isInputChannel(std::string_view channel) {
   return channel == channels::kPlacement || channel == channels::kTarget ||
-         channel == channels::kRates || channel == channels::kCensus;
+         channel == channels::kRates || channel == channels::kCensus || channel == channels::kFault;
 }
 
 bool isPlannerChannel(std::string_view channel) {

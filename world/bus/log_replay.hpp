@@ -37,11 +37,11 @@ struct LogReplay {
   AttachmentRates initialRates;
   std::string initialTarget;
   int64_t events = 0;       ///< Events read (up to `until`).
-  int64_t inputs = 0;       ///< Inputs handed to the planner (reports, changes, censuses).
+  int64_t inputs = 0;       ///< Inputs handed to the planner (reports, changes, censuses, stalls).
   int64_t siteSets = 0;     ///< Site sets logged.
   int64_t republished = 0;  ///< Site sets logged again unchanged (recordings of a live bus).
   int64_t statuses = 0;
-  int64_t ignored = 0;  ///< Events on other channels, robot states, faults, announcements.
+  int64_t ignored = 0;  ///< Other channels, robot states, faults it ignores, announcements.
   SimTime end = 0;      ///< The planner's clock after the last event replayed.
   bool stoppedAtUntil = false;
   /// With `check`: how many site sets and statuses were compared, and every difference found.

@@ -465,7 +465,8 @@ FaultEvent decodeFault(std::string_view channel, std::span<const uint8_t> bytes)
   const auto w = decodeLcm<wire::fault_event_t>(channel, bytes);
   FaultEvent m;
   m.utime = w.utime;
-  m.kind = checkedEnum<FaultKind>(channel, "kind", w.kind, wire::fault_event_t::KIND_MODULE_FAILED);
+  m.kind =
+      checkedEnum<FaultKind>(channel, "kind", w.kind, wire::fault_event_t::KIND_ROBOT_ABANDONED);
   m.source = w.source;
   m.cell = fromWire(w.cell);
   m.detail = w.detail;

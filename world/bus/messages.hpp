@@ -199,13 +199,17 @@ struct RobotState {
   int32_t deposits = 0;    ///< Cubes placed so far.
 };
 
-/// Something went wrong in the swarm (for the robot issue).
+/// Something went wrong in the swarm. The planner acts on three kinds (PlannerNode::onFault):
+/// kRobotStalled (a dead robot stands in `cell`, an obstacle, until a kRobotRecovered names
+/// the cell), kRobotRecovered and kRobotAbandoned (a dead robot stays in `cell` for good).
 enum class FaultKind : int8_t {
   kRobotFailed,
   kRobotRecovered,
   kDepositFailed,
   kMessageLost,
-  kModuleFailed
+  kModuleFailed,
+  kRobotStalled,
+  kRobotAbandoned
 };
 
 /// A fault, as the robot or module concerned reports it.

@@ -307,6 +307,100 @@ void PlannerNode::onUndecodable(std::string_view channel, std::string_view error
   detail_ = fmt::format("undecodable message on {}: {}; ignored", channel, error);
 }
 
+bool PlannerNode::onFault(const FaultEvent& fault) {
+  const auto unfilledTarget = [this](Cell c) {
+    return state_.target().contains(c) && !state_.isAssembled(c);
+  };
+  switch (fault.kind) {
+    case FaultKind::kRobotStalled:
+    case FaultKind::kRobotAbandoned: {
+      advanceClock(fault.utime);
+      blocked_.insert(fault.cell);
+      if (!unfilledTarget(fault.cell)) {
+        detail_ = fmt::format("{} stalled at {}, not an unfilled target cell", fault.source,
+                              toString(fault.cell));
+        return true;
+      }
+      needsPlan_ = true;
+      detail_ = fmt::format("{} stalled at {}: not promoted while it stands there", fault.source,
+                            toString(fault.cell));
+      if (fault.kind == FaultKind::kRobotAbandoned && abandonCell(fault.cell)) {
+        detail_ = fmt::format("{} stays at {} for good: {} target cells unbuildable so far",
+                              fault.source, toString(fault.cell), unbuildable_.size());
+      }
+      return true;
+    }
+    case FaultKind::kRobotRecovered:
+      advanceClock(fault.utime);
+      if (blocked_.erase(fault.cell) != 0 && unfilledTarget(fault.cell)) needsPlan_ = true;
+      detail_ = fmt::format("{} removed from {}", fault.source, toString(fault.cell));
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool PlannerNode::abandonCell(Cell cell) {
+  // What is left: the target without `cell`, and of it what still reaches the ground through
+  // target cells (a cube resting only on the cell, or on cells above it, can never be built).
+  std::set<Cell> keep(state_.target().cells().begin(), state_.target().cells().end());
+  keep.erase(cell);
+  std::set<Cell> reached;
+  std::vector<Cell> queue;
+  for (const Cell& c : keep) {
+    if (c.z == 0 && reached.insert(c).second) queue.push_back(c);
+  }
+  for (std::size_t h = 0; h < queue.size(); ++h) {
+    for (const Cell& d : kFaceOffsets) {
+      const Cell n = queue[h] + d;
+      if (keep.count(n) != 0 && reached.insert(n).second) queue.push_back(n);
+    }
+  }
+  std::vector<Cell> dropped{cell};
+  for (const Cell& c : keep) {
+    if (reached.count(c) == 0) dropped.push_back(c);
+  }
+  const std::string base = unbuildable_.empty() ? state_.target().source() : abandonBase_;
+  const std::string source =
+      fmt::format("{} less {} unbuildable", base, unbuildable_.size() + dropped.size());
+  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
+  // The dropped cells can never be filled (a robot stands in one, the rest are out of the
+  // target and unsupported): they are no longer outstanding.
+  const std::vector<Cell> outstandingBefore = outstanding_;
+  std::erase_if(outstanding_, [&](Cell c) {
+    return std::find(dropped.begin(), dropped.end(), c) != dropped.end();
+  });
+  try {
+    if (reached.empty()) throw Error("no target cell would be left");
+    const ShapeMap target(std::vector<Cell>(reached.begin(), reached.end()), source);
+    refuseIfOutstandingUnsafe(target);
+    outcome = applyTargetChange(state_, target, seed_, now_);
+  } catch (const Error& e) {
+    outcome.reason = e.what();
+  }
+  changes_.push_back(outcome);
+  if (!outcome.accepted) {
+    outstanding_ = outstandingBefore;
+    ++changesRefused_;
+    detail_ = fmt::format("giving up {} refused: {}", toString(cell), outcome.reason);
+    return false;
+  }
+  abandonBase_ = base;
+  ++changesAccepted_;
+  ++targetVersion_;
+  needsPlan_ = true;
+  unbuildable_.insert(unbuildable_.end(), dropped.begin(), dropped.end());
+  for (auto it = held_.begin(); it != held_.end();) {
+    if (state_.target().contains(it->first)) {
+      ++it;
+    } else {
+      offTarget_.insert(*it);
+      it = held_.erase(it);
+    }
+  }
+  return true;
+}
+
 bool PlannerNode::receive(const Message& message) {
   return std::visit(
       [this](const auto& m) {
@@ -322,6 +416,8 @@ bool PlannerNode::receive(const Message& message) {
         } else if constexpr (std::is_same_v<T, Census>) {
           onCensus(m);
           return true;
+        } else if constexpr (std::is_same_v<T, FaultEvent>) {
+          return onFault(m);
         } else {
           return false;
         }
@@ -402,7 +498,9 @@ SiteSet PlannerNode::plan() {
       if (!state_.isAssembled(c) && state_.target().contains(c)) outstanding.push_back(c);
     }
   }
-  const StagePlan plan = planner_.plan(state_, seed, joint ? outstanding : std::vector<Cell>{});
+  const std::vector<Cell> blocked(blocked_.begin(), blocked_.end());
+  const StagePlan plan =
+      planner_.plan(state_, seed, joint ? outstanding : std::vector<Cell>{}, blocked);
   SiteSet sites = toSiteSet(plan, epoch, seed, now_, state_, targetVersion_);
   if (joint && plan.status == PlanStatus::kOk) {
     // Renewed: still promoted (their leases run on), and still safe with the new ones. Their
@@ -410,6 +508,7 @@ SiteSet PlannerNode::plan() {
     // the state or on an earlier one).
     const std::set<Cell> filled(outstanding.begin(), outstanding.end());
     for (const Cell& c : outstanding) {
+      if (blocked_.count(c) != 0) continue;  // a robot stands there: its lease runs out
       Candidate renewed;
       renewed.cell = c;
       renewed.configuration = state_.configuration(c);

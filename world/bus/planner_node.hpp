@@ -93,11 +93,18 @@ class PlannerNode {
   void onCensus(const Census& census);
   /// Bytes on an input channel that did not decode.
   void onUndecodable(std::string_view channel, std::string_view error);
+  /// A robot fault. kRobotStalled: a dead robot stands in `cell` (an obstacle); the cell is
+  /// never promoted, nor renewed if outstanding, until a kRobotRecovered names it (kept in the
+  /// outstanding sites if it was one: an old lease may still let a robot fill it once it is
+  /// clear). kRobotAbandoned: the dead robot stays for good: the cell is blocked and leaves
+  /// the target, with every cell that can then no longer reach the ground through the target
+  /// (abandonCell). Returns false for the kinds it does not act on (ignored).
+  bool onFault(const FaultEvent& fault);
   /// Moves the node's clock on to `t` (never back): a time source telling it the time when
   /// no message does (for instance before re-publishing its sites with fresh leases).
   void tick(SimTime t) { advanceClock(t); }
   /// Dispatches an input by type. Returns false for a message the node does not act on
-  /// (site sets, statuses, target announcements, robot states, faults): it is ignored.
+  /// (site sets, statuses, target announcements, robot states, faults onFault ignores).
   bool receive(const Message& message);
 
   // --- Outputs. ---
@@ -141,6 +148,11 @@ class PlannerNode {
   /// Sites published and not yet known to be built, in publication order (a support order):
   /// the cells that robots may still fill, whatever the node decides next.
   const std::vector<Cell>& outstanding() const { return outstanding_; }
+  /// Cells where a dead robot stands now (faults), in cell order: never promoted.
+  std::vector<Cell> blockedCells() const { return {blocked_.begin(), blocked_.end()}; }
+  /// Target cells given up for good (kRobotAbandoned faults), in the order they were dropped:
+  /// each abandoned cell, then the cells that depended on it in cell order.
+  const std::vector<Cell>& unbuildable() const { return unbuildable_; }
   /// Reported cubes held back (touching nothing yet), in cell order.
   std::vector<Cell> heldCells() const;
   /// Reported cells outside the target, in cell order.
@@ -168,6 +180,9 @@ class PlannerNode {
   // Throws Error when an outstanding site is outside `target` or not safe in it (kJoint).
   void refuseIfOutstandingUnsafe(const ShapeMap& target) const;
   void record(const SiteSet& sites);
+  // Drops the unfilled target cell `cell`, where a robot stays for good, and the cells left
+  // without a way to the ground through the target (a target change); false if refused.
+  bool abandonCell(Cell cell);
 
   std::string name_;
   AssemblyState state_;
@@ -189,6 +204,9 @@ class PlannerNode {
   std::vector<std::vector<Cell>> sitesByEpoch_;
   std::optional<SiteSet> lastSiteSet_;
   std::vector<Cell> outstanding_;  // published, not yet in state_, in publication order
+  std::set<Cell> blocked_;         // a dead robot stands there (faults)
+  std::vector<Cell> unbuildable_;  // dropped from the target for good (abandonCell)
+  std::string abandonBase_;        // the target's name before the first cell was dropped
   SimTime lease_ = 0;
   std::vector<PlacementRecord> placements_;
   std::vector<PlacementRecord> conflicts_;

@@ -10,8 +10,8 @@ namespace swarmbuild {
 
 PlannerService::PlannerService(PlannerNode& node, MessageBus& bus, EventLogWriter* log)
     : node_(&node), bus_(&bus), log_(log) {
-  for (std::string_view channel :
-       {channels::kPlacement, channels::kTarget, channels::kRates, channels::kCensus}) {
+  for (std::string_view channel : {channels::kPlacement, channels::kTarget, channels::kRates,
+                                   channels::kCensus, channels::kFault}) {
     bus_->subscribe(channel, [this](const Delivery& d) { onDelivery(d); });
   }
 }

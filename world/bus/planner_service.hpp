@@ -10,10 +10,10 @@
 namespace swarmbuild {
 
 /// A PlannerNode on a message bus, with its event log: it takes placement reports, target
-/// changes, rate updates and censuses from the bus and publishes site sets and statuses. Every
-/// input it acts on (undecodable bytes included, as they came) and every output it publishes
-/// is written to the log, stamped with the node's simulated clock, in the order it handled
-/// them: the log alone rebuilds the node (replayLog). Republications are not logged.
+/// changes, rate updates, censuses and robot faults from the bus and publishes site sets and
+/// statuses. Every input it acts on (undecodable bytes included, as they came) and every output it
+/// publishes is written to the log, stamped with the node's simulated clock, in the order it
+/// handled them: the log alone rebuilds the node (replayLog). Republications are not logged.
 ///
 /// Every placement report it hands to the node (duplicates and malformed ones included) is
 /// answered at once, before the next plan, by a PlacementAck on channels::kPlacementAck with
