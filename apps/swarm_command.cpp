@@ -78,6 +78,11 @@ int runSwarmCommand(const SwarmOptions& options) {
                                        : 0.0;
   summary["trips"] = trips;
   summary["give_ups"] = giveUps;
+  summary["robots_rescued"] = run.robotsRescued;
+  summary["unbuildable_cells"] = Json::array();
+  for (const Cell& c : run.unbuildableCells) {
+    summary["unbuildable_cells"].push_back(Json::array({c.x, c.y, c.z}));
+  }
   summary["motion_plans"] = run.motionPlans;
   summary["motion_failures"] = run.motionFailures;
   summary["motion_not_found"] = run.motionNotFound;
@@ -98,6 +103,11 @@ int runSwarmCommand(const SwarmOptions& options) {
       "({:.0f}x simulated time)\n",
       toString(run.stopReason), initiallyBuilt + placed, state.target().size(), total,
       placed > 0 ? total / static_cast<double>(placed) : 0.0, wall, wall > 0 ? total / wall : 0.0);
+  if (!run.unbuildableCells.empty()) {
+    std::string cells;
+    for (const Cell& c : run.unbuildableCells) cells += " " + toString(c);
+    fmt::print("unbuildable (robots stalled there for good):{}\n", cells);
+  }
   fmt::print("dead states: {}, illegal placements: {}, messages: {} sent, {} lost\n",
              run.deadStates, run.invalidPlacements, run.messagesSent, run.messagesLost);
   fmt::print("outputs: {}/{{placements.csv,robots.csv,summary.json,events.lcm,target.xyz}}\n",
