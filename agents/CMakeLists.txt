@@ -7,6 +7,7 @@ add_library(swarmbuild_agents
   climbable_space.cpp
   depot_patch.cpp
   motion_planner.cpp
+  robot_log.cpp
   site_memory_controllers.cpp
   structure_caches.cpp
   swarm.cpp

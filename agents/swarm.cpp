@@ -3,6 +3,7 @@
 #include "agents/climbable_space.hpp"
 #include "agents/depot_patch.hpp"
 #include "agents/robot_controller.hpp"
+#include "agents/robot_log.hpp"
 #include "agents/structure_caches.hpp"
 #include "maps/error.hpp"
 #include "planner/random.hpp"
@@ -22,6 +23,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <span>
 #include <unordered_map>
 
 namespace swarmbuild {
@@ -76,7 +78,8 @@ struct Robot {
 class Swarm final : public TransportModel {
  public:
   Swarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
-        uint64_t seed, EventLogWriter* log, const std::function<void(std::size_t)>& onProgress)
+        uint64_t seed, EventLogWriter* log, const std::function<void(std::size_t)>& onProgress,
+        MessageBus* robotBus)
       : config_(config),
         seed_(seed),
         world_(state, seed, run_, onProgress),
@@ -99,7 +102,8 @@ class Swarm final : public TransportModel {
         bus_("memq://"),
         node_("planner", state, std::move(planner), deriveSeed(seed, "planner")),
         service_(node_, bus_, log),
-        log_(log) {
+        log_(log),
+        robotLog_(log, robotBus, config.motion) {
     node_.setLease(fromSeconds(config_.leaseSeconds));
     // Depots: evenly spaced along the rim.
     const std::vector<Cell> rim = area_.rimGroundCells();
@@ -139,6 +143,10 @@ class Swarm final : public TransportModel {
 
   void start() override {
     service_.announceStart("");
+    started_ = true;
+    for (const Robot& r : robots_) {  // after the planner's start records
+      robotLog_.added(r.id, world_.now(), depots_[static_cast<std::size_t>(r.depot)], false);
+    }
     processBus();
     scheduleRepublish();
   }
@@ -229,6 +237,10 @@ class Swarm final : public TransportModel {
     r.depot = id % static_cast<int>(depots_.size());
     r.controller = makeController(config_.controller, controllerConfig());
     robots_.push_back(std::move(r));
+    if (started_) {
+      robotLog_.added(id, world_.now(), depots_[static_cast<std::size_t>(robots_.back().depot)],
+                      true);
+    }
     population_.scheduleFailure(id, robots_.back().rng);
     later(id, fromSeconds(config_.pickupSeconds), [this, id] { enter(id); });
   }
@@ -258,12 +270,22 @@ class Swarm final : public TransportModel {
                                                  r.carrying ? ", its cube lost" : "")}});
     }
     if (r.onLattice) {
+      robotLog_.stopped(id, world_.now(), r.cell, RobotRoute::Reason::kFailed);
       r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
       if (config_.failureMode == FailureMode::kVanish) {
         space_.setRobot(r.cell, false);
         r.onLattice = false;
       }
     }
+    logState(r, r.onLattice ? RobotMode::kFailed : RobotMode::kGone);
+  }
+
+  // Its state in the robot log (sent when it changed).
+  void logState(const Robot& r, RobotMode mode) {
+    const Cell at = onLattice(mode) ? r.cell : depots_[static_cast<std::size_t>(r.depot)];
+    const bool carrying = r.carrying || mode == RobotMode::kWaiting;  // loaded, about to leave
+    robotLog_.state(r.id, world_.now(), mode, at, carrying,
+                    r.mode == Mode::kToSite ? r.site : Cell{}, r.siteEpoch, r.record.deposits);
   }
 
   // Leaves the depot with a cube when its controller, reading the depot's patch, lets it go
@@ -274,11 +296,13 @@ class Swarm final : public TransportModel {
     if (const SimTime wait = r.controller->inDepot(patch.read(caches_, world_.now())); wait > 0) {
       ++r.record.depotWaits;
       ++run_.depotWaits;
+      logState(r, RobotMode::kWaiting);
       later(id, wait, [this, id] { enter(id); });
       return;
     }
     const Cell exit = depots_[static_cast<std::size_t>(r.depot)];
     if (!space_.isFree(exit)) {
+      logState(r, RobotMode::kWaiting);
       later(id, fromSeconds(config_.waitStepSeconds + r.rng.uniform01()),
             [this, id] { enter(id); });
       return;
@@ -295,6 +319,7 @@ class Swarm final : public TransportModel {
     r.cell = exit;
     if (!r.carrying) ++r.record.trips;  // a new cube (not one brought back)
     r.carrying = true;
+    logState(r, RobotMode::kCarrying);
     r.controller->beginTrip(senses(r));
     run_.maxRobotsOnLattice = std::max(run_.maxRobotsOnLattice, space_.robotCount());
     touch(r);
@@ -383,23 +408,26 @@ class Swarm final : public TransportModel {
       }
       std::stable_sort(stands.begin(), stands.end(),
                        [&](Cell a, Cell b) { return manhattan(a, r.cell) < manhattan(b, r.cell); });
-      if (!stands.empty() && travelTo(id, stands.front())) {
+      if (!stands.empty() && travelTo(id, stands.front(), RobotRoute::Reason::kToSite, site)) {
         r.mode = Mode::kToSite;
         r.site = site;
+        logState(r, RobotMode::kCarrying);
         return;
       }
       giveUp(r, site);
     }
     r.mode = Mode::kExploring;
+    logState(r, RobotMode::kCarrying);
     explore(id);
   }
 
   // Plans a route with OMPL and starts along it. False if there is none.
-  bool travelTo(int id, Cell goal) {
+  bool travelTo(int id, Cell goal, RobotRoute::Reason why, Cell site = {}) {
     Robot& r = robot(id);
     if (goal == r.cell) {
       r.route = {r.cell};
       r.routePos = 0;
+      robotLog_.planned(id, world_.now(), r.route, why, r.carrying, site);
       later(id, 0, [this, id] { arrived(id); });
       return true;
     }
@@ -417,6 +445,7 @@ class Swarm final : public TransportModel {
     r.route = plan.cells;
     r.routePos = 0;
     r.waited = 0;
+    robotLog_.planned(id, world_.now(), r.route, why, r.carrying, site);
     later(id, 0, [this, id] { step(id); });
     return true;
   }
@@ -429,6 +458,9 @@ class Swarm final : public TransportModel {
     }
     const Cell next = r.route[r.routePos + 1];
     if (!space_.isFree(next)) {
+      robotLog_.stopped(
+          id, world_.now(), r.cell,
+          space_.isClimbable(next) ? RobotRoute::Reason::kBlocked : RobotRoute::Reason::kReplan);
       if (!space_.isClimbable(next)) {
         // The structure changed under the route: plan again.
         ++r.record.replans;
@@ -448,9 +480,12 @@ class Swarm final : public TransportModel {
     space_.setRobot(r.cell, false);
     space_.setRobot(next, true);
     const double seconds = stepSeconds(r.cell, next, config_.motion);
+    const Cell from = r.cell;
     r.cell = next;
     r.record.distance += 1;
     ++r.routePos;
+    robotLog_.moved(id, world_.now(), from, std::span<const Cell>(r.route).subspan(r.routePos),
+                    r.carrying, RobotRoute::Reason::kResumed);
     touch(r);
     later(id, fromSeconds(seconds), [this, id] { step(id); });
   }
@@ -482,6 +517,7 @@ class Swarm final : public TransportModel {
       r.onLattice = false;
       r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
       r.mode = Mode::kInDepot;
+      logState(r, r.carrying ? RobotMode::kBackingOff : RobotMode::kPickingUp);
       DepotPatch& patch = patches_[static_cast<std::size_t>(r.depot)];
       // Its mark is in the patch of the depot it left from; elsewhere it rubs out none.
       if (r.leftFrom == r.depot) patch.markReturn(world_.now(), r.mark);
@@ -497,6 +533,7 @@ class Swarm final : public TransportModel {
     }
     // At the site: the freshest cache it can touch decides, with the rules.
     if (depositAllowed(r)) {
+      logState(r, RobotMode::kDepositing);
       later(id, fromSeconds(config_.depositSeconds), [this, id] { deposit(id); });
     } else {
       giveUp(r, r.site);
@@ -533,6 +570,7 @@ class Swarm final : public TransportModel {
     caches_.addHolder(r.site, world_.now());
     lastDeposit_ = world_.now();
     ++r.record.deposits;
+    recordPositions();
     r.fruitless = 0;
     r.carrying = false;
     r.controller->deposited(r.site);
@@ -545,6 +583,7 @@ class Swarm final : public TransportModel {
   void goHome(int id) {
     Robot& r = robot(id);
     r.mode = Mode::kReturning;
+    logState(r, RobotMode::kToDepot);
     // The nearest depot whose cell it can reach now (its own first if its controller says so).
     std::vector<int> order(depots_.size());
     for (std::size_t d = 0; d < order.size(); ++d) order[d] = static_cast<int>(d);
@@ -566,7 +605,7 @@ class Swarm final : public TransportModel {
     for (int d : order) {
       const Cell home = depots_[static_cast<std::size_t>(d)];
       if (home != r.cell && !space_.isFree(home)) continue;
-      if (travelTo(id, home)) {
+      if (travelTo(id, home, RobotRoute::Reason::kToDepot)) {
         r.depot = d;
         return;
       }
@@ -593,10 +632,21 @@ class Swarm final : public TransportModel {
     space_.setRobot(r.cell, false);
     space_.setRobot(to, true);
     const double seconds = stepSeconds(r.cell, to, config_.motion);
+    robotLog_.moved(id, world_.now(), r.cell, std::span<const Cell>(&to, 1), r.carrying,
+                    RobotRoute::Reason::kStep);
     r.cell = to;
     r.record.distance += 1;
     touch(r);
     later(id, fromSeconds(seconds), std::move(next));
+  }
+
+  // Every robot's cell after the 1st, 2nd, 4th, 8th, ... deposit (SwarmRun::positionChecks).
+  void recordPositions() {
+    const int64_t n = static_cast<int64_t>(run_.placements.size());
+    if (n <= 0 || (n & (n - 1)) != 0) return;
+    for (const Robot& r : robots_) {
+      run_.positionChecks.push_back({world_.now(), r.id, r.onLattice, r.cell});
+    }
   }
 
   SwarmConfig config_;
@@ -614,6 +664,8 @@ class Swarm final : public TransportModel {
   PlannerNode node_;
   PlannerService service_;
   EventLogWriter* log_;  // the planner's log, which also records robot failures
+  RobotLog robotLog_;    // every robot's routes and states, into log_ and the live bus
+  bool started_ = false;
   std::vector<Cell> depots_;
   std::vector<DepotPatch> patches_;  // one per depot, in the same order
   std::vector<Robot> robots_;
@@ -628,10 +680,10 @@ class Swarm final : public TransportModel {
 
 SwarmRun runSwarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
                   uint64_t seed, EventLogWriter* log,
-                  const std::function<void(std::size_t)>& onProgress) {
+                  const std::function<void(std::size_t)>& onProgress, MessageBus* robotBus) {
   config.validate();
   initOmplOnce(seed);
-  Swarm swarm(state, std::move(planner), config, seed, log, onProgress);
+  Swarm swarm(state, std::move(planner), config, seed, log, onProgress, robotBus);
   return swarm.run();
 }
 

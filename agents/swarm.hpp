@@ -21,6 +21,7 @@
 namespace swarmbuild {
 
 class EventLogWriter;
+class MessageBus;
 
 /// The automatic margin with the "waiting" controller is that of at most this many robots.
 inline constexpr int kWaitingCrowd = 100;
@@ -174,6 +175,14 @@ struct SwarmRobotRecord {
   SimTime failedAt = -1;   ///< -1 if it did not fail.
 };
 
+/// Where a robot was at a moment of the run (SwarmRun::positionChecks).
+struct RobotPositionCheck {
+  SimTime t = 0;
+  int robot = 0;  ///< Its id (robot-ID in the log).
+  bool onLattice = false;
+  Cell cell;  ///< Where it stands, when on the lattice.
+};
+
 /// How a swarm run went (see runSwarm): the record every transport model keeps, and the
 /// swarm's own figures. Stop reasons: complete (once the planner knows it too), planner dead,
 /// no robot left, blocked by stalled robots (a stalled robot stands in a target cell, which
@@ -187,14 +196,20 @@ struct SwarmRun : TransportRun {
   std::vector<double> motionMillis;  ///< Wall-clock time per OMPL query (a figure only).
   int maxRobotsOnLattice = 0;
   int64_t depotWaits = 0;  ///< Waits in depots, all robots (SwarmRobotRecord::depotWaits).
+  /// Every robot's cell just after the 1st, 2nd, 4th, 8th, ... deposit: a check of the
+  /// positions rebuilt from the log (RobotTraffic).
+  std::vector<RobotPositionCheck> positionChecks;
 };
 
 /// Runs the swarm on `state`'s target with `planner` (joint site safety unless told otherwise)
 /// and the master `seed`. Every report, acknowledgement and site set goes over an in-process
 /// LCM bus (memq://) between the structure and a PlannerNode in a PlannerService, whose event
-/// log goes to `log` if given. Deterministic for a seed (wall-clock figures aside).
+/// log goes to `log` if given, with every robot's routes and states (agents/robot_log.hpp);
+/// those go to `robotBus` too, if given (a live bus, for lcm-spy). Deterministic for a seed
+/// (wall-clock figures aside).
 SwarmRun runSwarm(const AssemblyState& state, SamplingPlanner planner, const SwarmConfig& config,
                   uint64_t seed, EventLogWriter* log = nullptr,
-                  const std::function<void(std::size_t placed)>& onProgress = {});
+                  const std::function<void(std::size_t placed)>& onProgress = {},
+                  MessageBus* robotBus = nullptr);
 
 }  // namespace swarmbuild

@@ -328,6 +328,11 @@ int runReplay(const ReplayCommandOptions& options) {
     fmt::print("conflict: {} at {} s\n", toString(p.cell), formatTime(p.t));
   }
   if (node.dead()) fmt::print("dead state: {}\n", node.status().detail);
+  if (r.robots.robots() > 0) {
+    fmt::print("robots: {} robots, {} states, {} routes, {} route ends, {} inconsistencies\n",
+               r.robots.robots(), r.robots.states(), r.robots.routes(), r.robots.ends(),
+               r.robots.problems().size());
+  }
   if (!options.out.empty()) {
     writePlannerOutputs(
         options.out, description, node,
@@ -342,6 +347,14 @@ int runReplay(const ReplayCommandOptions& options) {
                options.out);
   }
   if (!options.check) return 0;
+  if (const auto& problems = r.robots.problems(); !problems.empty()) {
+    for (std::size_t i = 0; i < problems.size() && i < 5; ++i) {
+      std::fprintf(stderr, "swarmbuild: replay --check: robot traffic: %s\n", problems[i].c_str());
+    }
+    std::fprintf(stderr, "swarmbuild: replay --check: %zu inconsistencies in the robot traffic\n",
+                 problems.size());
+    return 1;
+  }
   if (r.mismatches.empty()) {
     fmt::print("check: {} site sets and {} statuses reproduced exactly\n", r.checkedSiteSets,
                r.checkedStatuses);

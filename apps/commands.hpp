@@ -67,6 +67,7 @@ struct AsyncOptions {
 struct SwarmOptions {
   PlanningOptions planning;
   SwarmConfig config;
+  std::string lcmUrl;  ///< A live bus for the robots' states and routes; "": none.
   std::string out = "out/swarm";
   bool quiet = false;
 };

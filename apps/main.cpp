@@ -69,6 +69,9 @@ int runProgram(int argc, char** argv) {
       swarm);
   // The climbing robots need the 3-D world.
   swarmCmd->remove_option(swarmCmd->get_option("--world"));
+  swarmCmd->add_option("--lcm-url", swarm.lcmUrl,
+                       "Also publish every robot's states and routes on this LCM bus, live (as "
+                       "for `planner`; \"\": none)");
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(

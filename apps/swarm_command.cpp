@@ -5,12 +5,14 @@
 #include "apps/run_outputs.hpp"
 #include "maps/shape_io.hpp"
 #include "world/bus/event_log.hpp"
+#include "world/bus/message_bus.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
@@ -29,14 +31,17 @@ Json swarmConfigJson(const SwarmConfig& c) {
 int runSwarmCommand(const SwarmOptions& options) {
   const PlanningOptions& o = options.planning;
   options.config.validate();
+  // The live bus first: a bad URL is refused before anything is written.
+  std::unique_ptr<MessageBus> live;
+  if (!options.lcmUrl.empty()) live = std::make_unique<MessageBus>(options.lcmUrl);
   RunStart start = startRun(o, options.out, "swarm", options.quiet);
   const AttachmentRates& rates = start.rates;
   const AssemblyState& state = start.state;
   const std::size_t initiallyBuilt = start.initiallyBuilt;
   const std::filesystem::path& out = start.out;
-  const SwarmRun run =
-      runSwarm(state, SamplingPlanner(o.planner, rates), options.config, o.seed, &start.log,
-               [&start](std::size_t assembled) { start.progress(assembled); });
+  const SwarmRun run = runSwarm(
+      state, SamplingPlanner(o.planner, rates), options.config, o.seed, &start.log,
+      [&start](std::size_t assembled) { start.progress(assembled); }, live.get());
   const double wall = start.finish();
 
   writeFile(out / "placements.csv", depositsCsv(run.placements));

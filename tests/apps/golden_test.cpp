@@ -98,10 +98,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Golden{"swarm_hand",
                              "swarm --shape hand --robots 100 --controller nearest --seed 1",
                              "2d6fedd1a1268fda876c5367e450ce36faccc3699a8b583e8e7107a117f0026f",
-                             "7eed9ad420bfc74ff5ccf075d1eaf7f3577db847c1eb0ccf712c3822097ca87d"},
+                             "78ebad2c77c78fa82bf950f1aa2cf4e9280a495303577c8ccc28dcfb03716927"},
                       Golden{"swarm_hand_waiting", "swarm --shape hand --robots 100 --seed 1",
                              "cbd94877fec49f1842f74471b31b760fda0360d3e2e44a34067d4e4ff6c713ce",
-                             "958265a7cebe405f61cd398babf75c7d64409f562cbb7eef6185d8ec6dd18a32"}),
+                             "f97ab6bb2b7494fb6c1c790c680e0ec2e5979fc2344a56d716323bb9a8da4873"}),
     [](const ::testing::TestParamInfo<Golden>& run) { return std::string(run.param.name); });
 
 }  // namespace

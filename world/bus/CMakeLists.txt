@@ -14,6 +14,7 @@ add_library(swarmbuild_bus
   messages.cpp
   planner_node.cpp
   planner_service.cpp
+  robot_traffic.cpp
   wire_shape.cpp)
 add_library(swarmbuild::bus ALIAS swarmbuild_bus)
 target_link_libraries(swarmbuild_bus PUBLIC swarmbuild::planner

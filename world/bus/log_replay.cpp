@@ -251,6 +251,14 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
     const LoggedEvent& e = events[i];
     if (!isPlannerChannel(e.channel)) {
       ++out.ignored;  // robot states, faults, other programs' channels
+      if ((e.channel == channels::kRobotState || e.channel == channels::kRobotRoute) &&
+          !(options.until && e.timestamp > *options.until)) {
+        try {
+          out.robots.take(decodeMessage(e.channel, e.data), where(logName, e));
+        } catch (const Error& x) {
+          throw Error(fmt::format("{}: {}", where(logName, e), x.what()));
+        }
+      }
       continue;
     }
     std::optional<Message> message;

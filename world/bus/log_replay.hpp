@@ -2,6 +2,7 @@
 
 #include "world/bus/event_log.hpp"
 #include "world/bus/planner_node.hpp"
+#include "world/bus/robot_traffic.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -50,6 +51,9 @@ struct LogReplay {
   std::vector<std::string> mismatches;
   /// The last status logged, if any.
   std::optional<PlannerStatus> lastStatus;
+  /// The robots' states and routes (a swarm's log), up to `until`, with what in them does not
+  /// hold together (RobotTraffic::problems(), whether or not `check`).
+  RobotTraffic robots;
 };
 
 /// Rebuilds a planner run from the events of a log: a PlannerNode built from the start records
@@ -57,8 +61,9 @@ struct LogReplay {
 /// them, if any, else the 3-D one) takes every logged input in order, as the
 /// live node did; logged site sets are adopted (or, with `check`, re-planned and compared).
 /// Placements are checked against the rules and the target as they are applied (the node's
-/// counters). Throws Error naming `logName`, the event and what is wrong for a log that cannot
-/// be a planner run (no start records, undecodable planner output, epochs out of order).
+/// counters). Robot states and routes go to LogReplay::robots. Throws Error naming `logName`, the
+/// event and what is wrong for a log that cannot be a planner run (no start records, undecodable
+/// planner output, epochs out of order).
 LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& logName,
                     const ReplayOptions& options = {});
 

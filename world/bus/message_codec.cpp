@@ -15,6 +15,7 @@
 #include <swarmbuild_v1/placement_report_t.hpp>
 #include <swarmbuild_v1/planner_status_t.hpp>
 #include <swarmbuild_v1/rate_update_t.hpp>
+#include <swarmbuild_v1/robot_route_t.hpp>
 #include <swarmbuild_v1/robot_state_t.hpp>
 #include <swarmbuild_v1/site_set_t.hpp>
 #include <swarmbuild_v1/target_change_t.hpp>
@@ -48,6 +49,17 @@ static_assert(static_cast<int8_t>(ReportOutcome::kNotInTarget) ==
               wire::placement_ack_t::OUTCOME_NOT_IN_TARGET);
 static_assert(static_cast<int8_t>(ReportOutcome::kMalformed) ==
               wire::placement_ack_t::OUTCOME_MALFORMED);
+
+// RobotMode and RobotRoute's enums travel as their values too.
+static_assert(static_cast<int8_t>(RobotMode::kFailed) == wire::robot_state_t::MODE_FAILED);
+static_assert(static_cast<int8_t>(RobotMode::kPickingUp) == wire::robot_state_t::MODE_PICKING_UP);
+static_assert(static_cast<int8_t>(RobotMode::kBackingOff) == wire::robot_state_t::MODE_BACKING_OFF);
+static_assert(static_cast<int8_t>(RobotMode::kWaiting) == wire::robot_state_t::MODE_WAITING);
+static_assert(static_cast<int8_t>(RobotMode::kGone) == wire::robot_state_t::MODE_GONE);
+static_assert(static_cast<int8_t>(RobotMode::kReplaced) == wire::robot_state_t::MODE_REPLACED);
+static_assert(static_cast<int8_t>(RobotRoute::Kind::kEnd) == wire::robot_route_t::KIND_END);
+static_assert(static_cast<int8_t>(RobotRoute::Reason::kStep) == wire::robot_route_t::REASON_STEP);
+static_assert(static_cast<int8_t>(RobotRoute::Reason::kLeft) == wire::robot_route_t::REASON_LEFT);
 
 int32_t checkedCount(std::size_t n, std::string_view what) {
   SWARMBUILD_DEMAND(n <= static_cast<std::size_t>(INT32_MAX),
@@ -283,6 +295,23 @@ std::vector<uint8_t> encode(const RobotState& m) {
   return encodeLcm(w);
 }
 
+std::vector<uint8_t> encode(const RobotRoute& m) {
+  SWARMBUILD_DEMAND(
+      m.cells.size() == m.enterAt.size(),
+      fmt::format("route of {}: {} cells, {} times", m.robot, m.cells.size(), m.enterAt.size()));
+  wire::robot_route_t w;
+  w.utime = m.utime;
+  w.kind = static_cast<int8_t>(m.kind);
+  w.reason = static_cast<int8_t>(m.reason);
+  w.carrying = m.carrying ? 1 : 0;
+  w.goal = toWire(m.goal);
+  w.num_cells = checkedCount(m.cells.size(), "robot_route_t.cells");
+  w.cells = toWire(m.cells);
+  w.enter_utime = m.enterAt;
+  w.robot = m.robot;
+  return encodeLcm(w);
+}
+
 std::vector<uint8_t> encode(const FaultEvent& m) {
   wire::fault_event_t w;
   w.utime = m.utime;
@@ -452,12 +481,31 @@ RobotState decodeRobotState(std::string_view channel, std::span<const uint8_t> b
   RobotState m;
   m.utime = w.utime;
   m.robot = w.robot;
-  m.mode = checkedEnum<RobotMode>(channel, "mode", w.mode, wire::robot_state_t::MODE_FAILED);
+  m.mode = checkedEnum<RobotMode>(channel, "mode", w.mode, wire::robot_state_t::MODE_REPLACED);
   m.position = fromWire(w.position);
   m.carrying = w.carrying != 0;
   m.goal = fromWire(w.goal);
   m.siteEpoch = w.site_epoch;
   m.deposits = w.deposits;
+  return m;
+}
+
+RobotRoute decodeRobotRoute(std::string_view channel, std::span<const uint8_t> bytes) {
+  const auto w = decodeLcm<wire::robot_route_t>(channel, bytes);
+  RobotRoute m;
+  m.utime = w.utime;
+  m.robot = w.robot;
+  m.kind = checkedEnum<RobotRoute::Kind>(channel, "kind", w.kind, wire::robot_route_t::KIND_END);
+  m.reason = checkedEnum<RobotRoute::Reason>(channel, "reason", w.reason,
+                                             wire::robot_route_t::REASON_LEFT);
+  m.carrying = w.carrying != 0;
+  m.goal = fromWire(w.goal);
+  m.cells = fromWire(w.cells);
+  m.enterAt = w.enter_utime;
+  if (m.cells.empty() || (m.kind == RobotRoute::Kind::kEnd && m.cells.size() != 1)) {
+    throw Error(fmt::format("{}: {} cells: expected {}", channel, m.cells.size(),
+                            m.kind == RobotRoute::Kind::kEnd ? "1 (an end)" : "at least 1"));
+  }
   return m;
 }
 
@@ -497,7 +545,7 @@ struct ChannelType {
   Message (*decode)(std::string_view channel, std::span<const uint8_t> bytes);
 };
 
-constexpr std::array<ChannelType, 10> kChannelTypes = {{
+constexpr std::array<ChannelType, 11> kChannelTypes = {{
     {channels::kPlacement, &lcmTypeName<wire::placement_report_t>, &asMessage<decodePlacement>},
     {channels::kSites, &lcmTypeName<wire::site_set_t>, &asMessage<decodeSiteSet>},
     {channels::kStatus, &lcmTypeName<wire::planner_status_t>, &asMessage<decodeStatus>},
@@ -508,6 +556,7 @@ constexpr std::array<ChannelType, 10> kChannelTypes = {{
     {channels::kFault, &lcmTypeName<wire::fault_event_t>, &asMessage<decodeFault>},
     {channels::kPlacementAck, &lcmTypeName<wire::placement_ack_t>, &asMessage<decodePlacementAck>},
     {channels::kWorld, &lcmTypeName<wire::world_t>, &asMessage<decodeWorld>},
+    {channels::kRobotRoute, &lcmTypeName<wire::robot_route_t>, &asMessage<decodeRobotRoute>},
 }};
 
 const ChannelType* findChannel(std::string_view channel) {

@@ -18,12 +18,66 @@ std::string_view channelOf(const Message& message) {
         if constexpr (std::is_same_v<T, FaultEvent>) return channels::kFault;
         if constexpr (std::is_same_v<T, PlacementAck>) return channels::kPlacementAck;
         if constexpr (std::is_same_v<T, WorldRecord>) return channels::kWorld;
+        if constexpr (std::is_same_v<T, RobotRoute>) return channels::kRobotRoute;
       },
       message);
 }
 
 SimTime utimeOf(const Message& message) {
   return std::visit([](const auto& m) { return m.utime; }, message);
+}
+
+const char* robotModeName(RobotMode mode) {
+  switch (mode) {
+    case RobotMode::kIdle:
+      return "idle";
+    case RobotMode::kToDepot:
+      return "to depot";
+    case RobotMode::kCarrying:
+      return "carrying";
+    case RobotMode::kDepositing:
+      return "depositing";
+    case RobotMode::kFailed:
+      return "failed";
+    case RobotMode::kPickingUp:
+      return "picking up";
+    case RobotMode::kBackingOff:
+      return "backing off";
+    case RobotMode::kWaiting:
+      return "waiting";
+    case RobotMode::kGone:
+      return "gone";
+    case RobotMode::kReplaced:
+      return "replaced";
+  }
+  return "unknown";
+}
+
+bool onLattice(RobotMode mode) {
+  return mode == RobotMode::kToDepot || mode == RobotMode::kCarrying ||
+         mode == RobotMode::kDepositing || mode == RobotMode::kFailed;
+}
+
+const char* routeReasonName(RobotRoute::Reason reason) {
+  switch (reason) {
+    case RobotRoute::Reason::kToSite:
+      return "to site";
+    case RobotRoute::Reason::kToDepot:
+      return "to depot";
+    case RobotRoute::Reason::kResumed:
+      return "resumed";
+    case RobotRoute::Reason::kStep:
+      return "step";
+    case RobotRoute::Reason::kBlocked:
+      return "blocked";
+    case RobotRoute::Reason::kReplan:
+      return "replan";
+    case RobotRoute::Reason::kFailed:
+      return "failed";
+    case RobotRoute::Reason::kLeft:
+      return "left";
+  }
+  return "unknown";
 }
 
 std::string_view toString(NodeState state) {

@@ -34,6 +34,7 @@ inline constexpr std::string_view kTarget = "SWARMBUILD_TARGET";           ///< 
 inline constexpr std::string_view kRates = "SWARMBUILD_RATES";             ///< RateUpdate
 inline constexpr std::string_view kCensus = "SWARMBUILD_CENSUS";           ///< Census
 inline constexpr std::string_view kRobotState = "SWARMBUILD_ROBOT_STATE";  ///< RobotState
+inline constexpr std::string_view kRobotRoute = "SWARMBUILD_ROBOT_ROUTE";  ///< RobotRoute
 inline constexpr std::string_view kFault = "SWARMBUILD_FAULT";             ///< FaultEvent
 inline constexpr std::string_view kWorld = "SWARMBUILD_WORLD";             ///< WorldRecord
 
@@ -184,8 +185,29 @@ struct Census {
   std::vector<Cell> cells;  ///< Any order.
 };
 
-/// What a robot is doing (for the robot issue).
-enum class RobotMode : int8_t { kIdle, kToDepot, kCarrying, kDepositing, kFailed };
+/// What a robot is doing. In a depot (off the lattice): kIdle, kPickingUp, kBackingOff,
+/// kWaiting; on the lattice: kToDepot, kCarrying, kDepositing, kFailed (stalled there, an
+/// obstacle, replaced or not); kGone: failed off the lattice (vanished, or in a depot);
+/// kReplaced: gone, and a new robot came in its place. The values are lcmtypes/robot_state_t.lcm's
+/// MODE_*.
+enum class RobotMode : int8_t {
+  kIdle,
+  kToDepot,
+  kCarrying,
+  kDepositing,
+  kFailed,
+  kPickingUp,
+  kBackingOff,
+  kWaiting,
+  kGone,
+  kReplaced,
+};
+
+/// "idle", "to depot", "carrying", "depositing", "failed", "picking up", "backing off",
+/// "waiting", "gone", "replaced".
+const char* robotModeName(RobotMode mode);
+/// Whether a robot in `mode` stands on the lattice (takes a cell there).
+bool onLattice(RobotMode mode);
 
 /// A robot's state, as it reports it.
 struct RobotState {
@@ -197,7 +219,41 @@ struct RobotState {
   Cell goal;               ///< The site it heads for, when carrying.
   int64_t siteEpoch = -1;  ///< The cached site set it acts on; -1 if none.
   int32_t deposits = 0;    ///< Cubes placed so far.
+
+  friend bool operator==(const RobotState&, const RobotState&) = default;
 };
+
+/// A robot's route (lcmtypes/robot_route_t.lcm): the cells it passes through and when it enters
+/// each. Its position at time t is the last cell entered at or before t; the route holds until
+/// the robot's next route message. A kEnd message cuts the route short at `utime`: the robot
+/// stands in cells[0] from then on.
+struct RobotRoute {
+  enum class Kind : int8_t { kRoute, kEnd };
+  /// Why a route was planned (kRoute) or why it ended (kEnd).
+  enum class Reason : int8_t {
+    kToSite,   ///< Planned to a free face of a site (OMPL).
+    kToDepot,  ///< Planned to a depot (OMPL).
+    kResumed,  ///< The rest of a route, after waiting for a robot in the way.
+    kStep,     ///< One random step (exploring, or stepping aside).
+    kBlocked,  ///< End: a robot in the way.
+    kReplan,   ///< End: the structure changed under the route.
+    kFailed,   ///< End: the robot failed.
+    kLeft,     ///< End: it left the lattice.
+  };
+  SimTime utime = 0;  ///< When planned, or when it ends.
+  std::string robot;
+  Kind kind = Kind::kRoute;
+  Reason reason = Reason::kToSite;
+  bool carrying = false;
+  Cell goal;                     ///< The site (kToSite).
+  std::vector<Cell> cells;       ///< Face neighbours in order; kEnd: the one cell it stands in.
+  std::vector<SimTime> enterAt;  ///< When it enters each cell, non-decreasing.
+
+  friend bool operator==(const RobotRoute&, const RobotRoute&) = default;
+};
+
+/// "to site", "to depot", "resumed", "step", "blocked", "replan", "failed", "left".
+const char* routeReasonName(RobotRoute::Reason reason);
 
 /// Something went wrong in the swarm (for the robot issue).
 enum class FaultKind : int8_t {
@@ -229,7 +285,7 @@ struct WorldRecord {
 
 /// Any message; its type fixes its channel.
 using Message = std::variant<PlacementReport, SiteSet, PlannerStatus, TargetChange, RateUpdate,
-                             Census, RobotState, FaultEvent, PlacementAck, WorldRecord>;
+                             Census, RobotState, FaultEvent, PlacementAck, WorldRecord, RobotRoute>;
 
 /// The channel a message travels on.
 std::string_view channelOf(const Message& message);

@@ -34,8 +34,10 @@ std::string commandFromSummary(const fs::path& dir) {
 }  // namespace
 
 std::size_t RunSnapshot::activeRobots() const {
-  return static_cast<std::size_t>(std::count_if(
-      robots.begin(), robots.end(), [](const auto& r) { return r.mode != RobotMode::kFailed; }));
+  return static_cast<std::size_t>(std::count_if(robots.begin(), robots.end(), [](const auto& r) {
+    return r.mode != RobotMode::kFailed && r.mode != RobotMode::kGone &&
+           r.mode != RobotMode::kReplaced;
+  }));
 }
 
 RunLog::RunLog(const std::string& run) {
@@ -70,7 +72,7 @@ RunSnapshot RunLog::at(std::optional<double> seconds) const {
 
 std::vector<RunSnapshot> RunLog::at(const std::vector<SimTime>& times) const {
   std::vector<RunSnapshot> out;
-  std::map<std::string, RobotState> robots;  // each robot's newest state so far
+  RobotTraffic robots;  // the robots' states and routes so far
   std::size_t robotEvent = 0;
   ReplayOptions options;
   options.stops = times;
@@ -108,16 +110,16 @@ std::vector<RunSnapshot> RunLog::at(const std::vector<SimTime>& times) const {
     // Robots: the states logged up to this moment (the log is in time order).
     for (; robotEvent < events_.size() && events_[robotEvent].timestamp <= at; ++robotEvent) {
       const LoggedEvent& e = events_[robotEvent];
-      if (e.channel != channels::kRobotState) continue;
+      if (e.channel != channels::kRobotState && e.channel != channels::kRobotRoute) continue;
       try {
-        RobotState state = std::get<RobotState>(decodeMessage(e.channel, e.data));
-        robots[state.robot] = std::move(state);
+        robots.take(decodeMessage(e.channel, e.data));
       } catch (const Error& error) {
         throw Error(fmt::format("{}: event {} (byte {}) on {}: {}", path_, e.eventNumber, e.offset,
                                 e.channel, error.what()));
       }
     }
-    for (const auto& [name, state] : robots) snap.robots.push_back(state);
+    snap.robots = robots.at(at);
+    snap.depots = robots.depots();
     out.push_back(std::move(snap));
   };
   replayLog(events_, path_, options);

@@ -4,6 +4,7 @@
 #include "planner/sim_time.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/messages.hpp"
+#include "world/bus/robot_traffic.hpp"
 
 #include <cstddef>
 #include <optional>
@@ -25,13 +26,16 @@ struct RunSnapshot {
     SimTime t = 0;         ///< When it was placed (0 for cubes built at the start).
     bool initial = false;  ///< Built before the run started (the start census).
   };
-  std::vector<Cell> target;        ///< Every cell of the target in force, in cell order.
-  std::vector<Built> built;        ///< Every cube known at `at`, in placement order.
-  std::vector<Cell> sites;         ///< Promoted sites outstanding at `at` (not yet built).
-  std::vector<RobotState> robots;  ///< Each robot's latest state logged at or before `at`.
+  std::vector<Cell> target;  ///< Every cell of the target in force, in cell order.
+  std::vector<Built> built;  ///< Every cube known at `at`, in placement order.
+  std::vector<Cell> sites;   ///< Promoted sites outstanding at `at` (not yet built).
+  /// Each robot's latest state logged at or before `at`; on the lattice, in the cell its
+  /// logged route has it in at `at` (RobotTraffic).
+  std::vector<RobotState> robots;
+  std::vector<Cell> depots;  ///< The cells of the depots robots were in, up to `at`.
 
   std::size_t targetCubes() const { return target.size(); }
-  /// Robots whose latest state is not failed.
+  /// Robots whose latest state is not failed (nor gone, nor replaced).
   std::size_t activeRobots() const;
 };
 

@@ -230,6 +230,15 @@ TColor robotColour(RobotMode mode) {
       return {0, 220, 90};
     case RobotMode::kFailed:
       return {200, 0, 0};
+    case RobotMode::kPickingUp:
+      return {150, 150, 150};
+    case RobotMode::kBackingOff:
+      return {140, 80, 200};
+    case RobotMode::kWaiting:
+      return {120, 120, 160};
+    case RobotMode::kGone:
+    case RobotMode::kReplaced:
+      return {90, 0, 0};
   }
   return {255, 255, 255};
 }
@@ -246,7 +255,10 @@ mrpt::opengl::COpenGLScene::Ptr buildScene(const RunSnapshot& snap, const ViewCo
   };
   for (const Cell& c : snap.target) include(c);
   for (const RunSnapshot::Built& b : snap.built) include(b.cell);
-  for (const RobotState& r : snap.robots) include(r.position);
+  for (const RobotState& r : snap.robots) {
+    if (onLattice(r.mode)) include(r.position);
+  }
+  for (const Cell& d : snap.depots) include(d);
 
   // The ground and its grid, a margin round the structure.
   const float margin = 3;
@@ -309,9 +321,22 @@ mrpt::opengl::COpenGLScene::Ptr buildScene(const RunSnapshot& snap, const ViewCo
   sites->setName("sites");
   scene->insert(sites);
 
-  // Robots: a body in the cell they stand in, coloured by mode; a cube on top when carrying.
+  // Depots: a dark pad on the ground of each depot's cell.
+  auto depots = mrpt::opengl::CSetOfTriangles::Create();
+  for (const Cell& c : snap.depots) {
+    const auto x = static_cast<float>(c.x), y = static_cast<float>(c.y),
+               z = static_cast<float>(c.z);
+    addBox(*depots, {x + 0.05f, y + 0.05f, z}, {x + 0.95f, y + 0.95f, z + 0.06f},
+           TColor(40, 90, 90));
+  }
+  depots->setName("depots");
+  scene->insert(depots);
+
+  // Robots on the lattice: a body in the cell they stand in, coloured by mode; a cube on top
+  // when carrying. Those in a depot, gone or replaced are not drawn.
   auto robots = mrpt::opengl::CSetOfTriangles::Create();
   for (const RobotState& r : snap.robots) {
+    if (!onLattice(r.mode)) continue;
     const float x = static_cast<float>(r.position.x) + 0.5f,
                 y = static_cast<float>(r.position.y) + 0.5f, z = static_cast<float>(r.position.z);
     addBox(*robots, {x - 0.3f, y - 0.3f, z}, {x + 0.3f, y + 0.3f, z + 0.5f}, robotColour(r.mode));

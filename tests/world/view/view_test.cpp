@@ -400,5 +400,43 @@ TEST(AnimateCommandTest, WritesVideosThatFfprobeReadsWithTheFramesAsked) {
   }
 }
 
+// A swarm's robots at the middle of its run, from the routes in its log: on the lattice, one
+// to a cell, drawn in their mode's colours over what the picture shows without them; the depots
+// where they started.
+TEST(PictureTest, ASwarmRunShowsItsRobotsAtTheirLoggedPositions) {
+  ScratchDir dir("view");
+  const fs::path run = dir.path() / "swarm";
+  ASSERT_EQ(support::runProgram("swarm --shape wall --robots 20 --seed 2 -q --out " + run.string(),
+                                dir.path())
+                .code,
+            0);
+  const RunLog log(run.string());
+  const RunSnapshot mid = log.at(toSeconds(log.end()) / 2);
+  EXPECT_GE(mid.depots.size(), 4u);
+  std::set<Cell> cells;
+  int onTheLattice = 0;
+  for (const RobotState& r : mid.robots) {
+    if (!onLattice(r.mode)) continue;
+    ++onTheLattice;
+    EXPECT_TRUE(cells.insert(r.position).second) << "two robots in one cell";
+  }
+  EXPECT_EQ(mid.robots.size(), 20u);
+  ASSERT_GT(onTheLattice, 0);
+  ViewConfig view;
+  view.size = "480x320";
+  view.view = ViewPreset::kTop;
+  const mrpt::img::CImage with = renderPicture(*buildScene(mid, view), mid, view);
+  RunSnapshot without = mid;
+  without.robots.clear();
+  const mrpt::img::CImage bare = renderPicture(*buildScene(without, view), without, view);
+  const auto robotPixels = differing(with, bare);
+  EXPECT_GT(robotPixels.size(), 10u * static_cast<std::size_t>(onTheLattice));
+  int coloured = 0;
+  for (const RobotState& r : mid.robots) {
+    if (onLattice(r.mode)) coloured += pixelsNear(with, robotColour(r.mode), 90);
+  }
+  EXPECT_GT(coloured, 20);
+}
+
 }  // namespace
 }  // namespace swarmbuild
