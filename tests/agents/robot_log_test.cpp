@@ -43,6 +43,7 @@ SwarmConfig crowded() {
   c.robots = 40;
   c.controller = "nearest";
   c.robotFailureRate = 2;
+  c.failureMode = FailureMode::kVanish;  // gone, then replaced
   c.replaceAfterSeconds = 30;
   return c;
 }
