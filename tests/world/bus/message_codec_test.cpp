@@ -208,7 +208,7 @@ TEST(MessageCodecTest, BadBytesGiveOneClearError) {
             "SWARMBUILD_NOPE: not a swarmbuild channel (expected one of SWARMBUILD_PLACEMENT, "
             "SWARMBUILD_SITES, SWARMBUILD_STATUS, SWARMBUILD_TARGET, SWARMBUILD_RATES, "
             "SWARMBUILD_CENSUS, SWARMBUILD_ROBOT_STATE, SWARMBUILD_FAULT, "
-            "SWARMBUILD_PLACEMENT_ACK, SWARMBUILD_WORLD)");
+            "SWARMBUILD_PLACEMENT_ACK, SWARMBUILD_WORLD, SWARMBUILD_ROBOT_ROUTE)");
 }
 
 TEST(MessageCodecTest, AnAckWithAnUnknownOutcomeIsRefused) {
@@ -254,7 +254,15 @@ TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
       RobotState{},
       FaultEvent{},
       PlacementAck{1, "r", 1, {0, 0, 0}, ReportOutcome::kNotInTarget},
-      WorldRecord{1, LatticeWorld::kPlanar}};
+      WorldRecord{1, LatticeWorld::kPlanar},
+      RobotRoute{1,
+                 "r",
+                 RobotRoute::Kind::kRoute,
+                 RobotRoute::Reason::kStep,
+                 true,
+                 {0, 0, 0},
+                 {{0, 0, 0}, {1, 0, 0}},
+                 {1, 1}}};
   int decoded = 0, refused = 0;
   for (const Message& m : messages) {
     const std::vector<uint8_t> bytes = encodeMessage(m);
