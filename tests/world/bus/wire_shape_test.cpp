@@ -67,6 +67,7 @@ TEST(WireShapeTest, EachTypeHasTheSizesOfItsGeneratedClass) {
   expectShapeOfType<wire::planner_status_t>();
   expectShapeOfType<wire::rate_update_t>();
   expectShapeOfType<wire::report_counters_t>();
+  expectShapeOfType<wire::robot_route_t>();
   expectShapeOfType<wire::robot_state_t>();
   expectShapeOfType<wire::site_set_t>();
   expectShapeOfType<wire::site_t>();
@@ -108,6 +109,14 @@ TEST(WireShapeTest, EachMessageTypesShapeCoversItsEncoding) {
   expectShapeCovers<wire::placement_ack_t>(
       PlacementAck{10, "module-3", 42, {3, -4, 5}, ReportOutcome::kHeld});
   expectShapeCovers<wire::world_t>(WorldRecord{11, LatticeWorld::kPlanar});
+  expectShapeCovers<wire::robot_route_t>(RobotRoute{12,
+                                                    "robot-1",
+                                                    RobotRoute::Kind::kRoute,
+                                                    RobotRoute::Reason::kToDepot,
+                                                    false,
+                                                    {},
+                                                    {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}},
+                                                    {12, 12, 14}});
 }
 
 // --- Nested structs of varying size (tests/world/bus/wire_shape_types/) ---
