@@ -109,6 +109,7 @@ swarmbuild_test(cell_traversal_test agents/cell_traversal_test.cpp unit swarmbui
 swarmbuild_test(motion_planner_test agents/motion_planner_test.cpp unit swarmbuild::agents)
 swarmbuild_test(swarm_test agents/swarm_test.cpp scenario swarmbuild::agents)
 swarmbuild_test(robot_log_test agents/robot_log_test.cpp scenario swarmbuild::agents)
+add_dependencies(robot_log_test swarmbuild)
 swarmbuild_test(depot_patch_test agents/depot_patch_test.cpp unit swarmbuild::agents)
 # The sweep (scripts/sweep.sh, scripts/test_sweep.sh): bad experiment files (no run starts),
 # CI's tiny sweep, and the workflow (killed and resumed, the file changed, a failed check).

@@ -7,6 +7,7 @@
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
+#include "tests/support/program.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/log_replay.hpp"
@@ -226,6 +227,25 @@ TEST(RobotLogTest, TheLiveBusCarriesWhatTheLogHolds) {
   }
   EXPECT_GT(logged.size(), 20u);
   EXPECT_EQ(received, logged);
+}
+
+TEST(RobotLogTest, TheCommandPublishesLiveAndReplayChecksTheTraffic) {
+  const support::ScratchDir scratch("robot_log");
+  const fs::path run = scratch.path() / "run";
+  const auto bad = support::runProgram(
+      "swarm --shape wall --robots 3 -q --lcm-url nowhere --out " + run.string(), scratch.path());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--lcm-url \"nowhere\""), std::string::npos) << bad.err;
+  ASSERT_EQ(support::runProgram(
+                "swarm --shape wall --robots 5 -q --lcm-url memq:// --out " + run.string(),
+                scratch.path())
+                .code,
+            0);
+  const auto replay =
+      support::runProgram("replay --check " + run.string() + "/events.lcm", scratch.path());
+  EXPECT_EQ(replay.code, 0) << replay.err;
+  EXPECT_NE(replay.out.find("robots: 5 robots"), std::string::npos) << replay.out;
+  EXPECT_NE(replay.out.find(" 0 inconsistencies"), std::string::npos) << replay.out;
 }
 
 TEST(RobotLogTest, RouteMessagesRoundTrip) {
