@@ -4,6 +4,7 @@
 #include "planner/sequence_generator.hpp"
 #include "world/bus/log_replay.hpp"
 #include "world/bus/message_codec.hpp"
+#include "world/bus/robot_traffic.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -124,6 +125,10 @@ std::string_view toString(FaultKind kind) {
       return "message_lost";
     case FaultKind::kModuleFailed:
       return "module_failed";
+    case FaultKind::kRobotStalled:
+      return "robot_stalled";
+    case FaultKind::kRobotAbandoned:
+      return "robot_abandoned";
   }
   return "unknown";
 }
@@ -244,6 +249,24 @@ void flatten(const RobotState& m, RowWriter& w) {
   w.text("robot", m.robot);
 }
 
+void flatten(const RobotRoute& m, RowWriter& w) {
+  w.integer("utime", m.utime);
+  w.text("kind", m.kind == RobotRoute::Kind::kRoute ? "route" : "end");
+  w.text("reason", routeReasonName(m.reason));
+  w.flag("carrying", m.carrying);
+  w.cell("goal", m.goal);
+  w.text("robot", m.robot);
+  w.integer("num_cells", static_cast<int64_t>(m.cells.size()));
+  std::vector<std::pair<Cell, SimTime>> steps;
+  for (std::size_t i = 0; i < m.cells.size(); ++i) {
+    steps.emplace_back(m.cells[i], i < m.enterAt.size() ? m.enterAt[i] : SimTime{0});
+  }
+  w.list("cells", steps, [](const std::pair<Cell, SimTime>& step, RowWriter& s) {
+    s.cell("", step.first);
+    s.number("enter_at", toSeconds(step.second));
+  });
+}
+
 void flatten(const FaultEvent& m, RowWriter& w) {
   w.integer("utime", m.utime);
   w.text("kind", toString(m.kind));
@@ -299,7 +322,7 @@ std::string modeColumn(RobotMode mode) {
 }
 
 ExportTable series(const std::vector<LoggedEvent>& events, const std::string& logName,
-                   const std::vector<std::pair<SimTime, RobotState>>& robotStates) {
+                   const std::vector<std::pair<SimTime, Message>>& robotMessages) {
   const std::vector<RobotMode> modes = robotModes();
   ExportTable table{
       "series", "", {"t", "cubes_built", "sites_outstanding", "robots", "robots_on_structure"}, {}};
@@ -316,19 +339,20 @@ ExportTable series(const std::vector<LoggedEvent>& events, const std::string& lo
   options.stops.erase(std::unique(options.stops.begin(), options.stops.end()), options.stops.end());
   options.until = options.stops.empty() ? SimTime{0} : options.stops.back();
 
-  std::map<std::string, RobotState> robots;  // each robot's newest state so far
+  RobotTraffic traffic;  // the robots' states and routes taken so far
   std::size_t next = 0;
   options.onStop = [&](SimTime at, const PlannerNode& node) {
-    for (; next < robotStates.size() && robotStates[next].first <= at; ++next) {
-      robots[robotStates[next].second.robot] = robotStates[next].second;
+    for (; next < robotMessages.size() && robotMessages[next].first <= at; ++next) {
+      traffic.take(robotMessages[next].second);
     }
+    const std::vector<RobotState> robots = traffic.at(at);  // where the routes have them
     int64_t outstanding = 0;
     for (const Cell& c : node.outstanding()) {
       if (!node.state().isAssembled(c) && node.state().target().contains(c)) ++outstanding;
     }
     int64_t onStructure = 0;
     std::vector<int64_t> byMode(modes.size(), 0);
-    for (const auto& [name, state] : robots) {
+    for (const RobotState& state : robots) {
       if (state.position.z >= 1) ++onStructure;
       const auto it = std::find(modes.begin(), modes.end(), state.mode);
       if (it != modes.end()) ++byMode[static_cast<std::size_t>(it - modes.begin())];
@@ -382,7 +406,7 @@ LogExport exportLog(const std::vector<LoggedEvent>& events, const std::string& l
     w.finish();
   }
 
-  std::vector<std::pair<SimTime, RobotState>> robotStates;
+  std::vector<std::pair<SimTime, Message>> robotMessages;  // states and routes
   for (const LoggedEvent& e : events) {
     if (!isSwarmbuildChannel(e.channel)) {
       ++out.skipped[e.channel];
@@ -395,8 +419,8 @@ LogExport exportLog(const std::vector<LoggedEvent>& events, const std::string& l
       throw Error(fmt::format("{}: event {} (byte {}) on {}: {}", logName, e.eventNumber, e.offset,
                               e.channel, error.what()));
     }
-    if (const auto* state = std::get_if<RobotState>(&message)) {
-      robotStates.emplace_back(e.timestamp, *state);
+    if (std::holds_alternative<RobotState>(message) || std::holds_alternative<RobotRoute>(message)) {
+      robotMessages.emplace_back(e.timestamp, message);
     }
     RowWriter w(tables, tableName(e.channel), e.channel, /*headerOnly=*/false);
     w.setTime(toSeconds(e.timestamp));
@@ -405,10 +429,10 @@ LogExport exportLog(const std::vector<LoggedEvent>& events, const std::string& l
     std::visit([&](const auto& m) { flatten(m, w); }, message);
     w.finish();
   }
-  std::stable_sort(robotStates.begin(), robotStates.end(),
+  std::stable_sort(robotMessages.begin(), robotMessages.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   out.tables = tables.take();
-  out.tables.push_back(series(events, logName, robotStates));
+  out.tables.push_back(series(events, logName, robotMessages));
   return out;
 }
 
