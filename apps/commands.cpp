@@ -1,5 +1,6 @@
 #include "apps/commands.hpp"
 
+#include "apps/config_flags.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_directory.hpp"
 #include "apps/run_outputs.hpp"
@@ -148,6 +149,7 @@ int runAssemble(const AssembleOptions& options) {
   GillespieArrivals arrivals;
   OnlineAssembly assembly(std::move(state), SamplingPlanner(o.planner, rates), rates, arrivals,
                           o.seed);
+  assembly.setCalibratedEstimate(options.calibrated);
   for (ScheduledChange& c : changes) assembly.schedule(std::move(c));
 
   ProgressBar bar("assembling " + shapeName, cubes - initiallyBuilt, !options.quiet);
@@ -180,7 +182,9 @@ int runAssemble(const AssembleOptions& options) {
       o.world.world};
   writeFile(out / "placements.csv", placementsCsv(run));
   writeFile(out / "stages.csv", stagesCsv(run));
-  writeFile(out / "summary.json", summaryJson(description, run).dump(2) + "\n");
+  Json summary = summaryJson(description, run);
+  summary["calibrated_estimate"] = fieldsJson(options.calibrated);
+  writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(
       "swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "

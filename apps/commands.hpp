@@ -4,6 +4,7 @@
 #include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/calibrated_estimate.hpp"
 #include "planner/lattice_world.hpp"
 #include "planner/sampling_planner.hpp"
 #include "world/async_assembly.hpp"
@@ -52,6 +53,7 @@ struct AssembleOptions {
   std::string out = "out/assemble";
   std::vector<std::string> retargets;    ///< "STEP:MAP"
   std::vector<std::string> rateChanges;  ///< "STEP:RATES"
+  CalibratedEstimateConfig calibrated;   ///< docs/estimator.md
   bool quiet = false;
 };
 

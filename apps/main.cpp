@@ -53,6 +53,7 @@ int runProgram(int argc, char** argv) {
   assembleCmd->add_option("--rates-at", assemble.rateChanges,
                           "Change the rates after STEP placements: STEP:RATES (repeatable)");
   assembleCmd->add_flag("--quiet,-q", assemble.quiet, "No progress bar");
+  swarmbuild::addFlags(*assembleCmd, assemble.calibrated);
   swarmbuild::addRunDirectoryFlags(*assembleCmd);
 
   swarmbuild::AsyncOptions async;

@@ -83,14 +83,16 @@ std::string depositsCsv(const std::vector<DepositRecord>& deposits) {
 std::string stagesCsv(const AssemblyRun& run) {
   std::string s =
       "stage,t,remaining,samples,failed_samples,sites_found,sites_chosen,estimate,normal_low,"
-      "normal_high,gamma_low,gamma_high\n";
+      "normal_high,gamma_low,gamma_high,calibrated_estimate,calibrated_low,calibrated_high\n";
   for (const StageRecord& r : run.stages) {
     const TimeEstimate& e = r.estimate;
     s += fmt::format("{},{},{},{},{},{},{},", r.stage, formatTime(r.t), r.remaining, r.samples,
                      r.failedSamples, r.sitesFound, r.sitesChosen);
-    s += e.valid ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", e.expected, e.normalLow,
+    s += e.valid ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},", e.expected, e.normalLow,
                                e.normalHigh, e.gammaLow, e.gammaHigh)
-                 : ",,,,\n";
+                 : ",,,,,";
+    const CalibratedEstimate& c = r.calibrated;
+    s += c.valid ? fmt::format("{:.9g},{:.9g},{:.9g}\n", c.expected, c.low, c.high) : ",,\n";
   }
   return s;
 }
@@ -133,10 +135,14 @@ Json summaryJson(const RunDescription& d, const AssemblyRun& run) {
                                      {"k3", run.configurationCounts[2]}};
   summary["first_estimate"] =
       run.stages.empty() ? Json(nullptr) : estimateJson(run.stages.front().estimate);
-  summary["estimate_coverage"] = {{"stages", coverage.stages},
-                                  {"normal", coverage.normal},
-                                  {"gamma", coverage.gamma},
-                                  {"mean_relative_error", coverage.meanRelativeError}};
+  summary["estimate_coverage"] = {
+      {"stages", coverage.stages},
+      {"normal", coverage.normal},
+      {"gamma", coverage.gamma},
+      {"mean_relative_error", coverage.meanRelativeError},
+      {"calibrated_stages", coverage.calibratedStages},
+      {"calibrated", coverage.calibrated},
+      {"calibrated_mean_relative_error", coverage.calibratedMeanRelativeError}};
   Json changesJson = Json::array();
   for (const ChangeOutcome& c : run.changes) {
     changesJson.push_back({{"after_placements", c.atPlacement},

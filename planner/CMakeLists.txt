@@ -4,6 +4,7 @@ add_library(swarmbuild_planner
   assembly_run.cpp
   assembly_state.cpp
   attachment_rates.cpp
+  calibrated_estimate.cpp
   lattice_grid.cpp
   lattice_world.cpp
   plane_cut_check.cpp

@@ -52,6 +52,19 @@ EstimateCoverage measureCoverage(const AssemblyRun& run) {
     inGamma += (truth >= s.estimate.gammaLow && truth <= s.estimate.gammaHigh) ? 1 : 0;
     relativeError += std::abs(s.estimate.expected - truth) / truth;
   }
+  int inCalibrated = 0;
+  double calibratedError = 0;
+  for (const StageRecord& s : run.stages) {
+    const double truth = toSeconds(run.totalTime - s.t);
+    if (!s.calibrated.valid || truth <= 0) continue;
+    ++c.calibratedStages;
+    inCalibrated += (truth >= s.calibrated.low && truth <= s.calibrated.high) ? 1 : 0;
+    calibratedError += std::abs(s.calibrated.expected - truth) / truth;
+  }
+  if (c.calibratedStages > 0) {
+    c.calibrated = static_cast<double>(inCalibrated) / c.calibratedStages;
+    c.calibratedMeanRelativeError = calibratedError / c.calibratedStages;
+  }
   if (c.stages > 0) {
     c.normal = static_cast<double>(inNormal) / c.stages;
     c.gamma = static_cast<double>(inGamma) / c.stages;

@@ -5,6 +5,7 @@
 #include "maps/shape_map.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
+#include "planner/calibrated_estimate.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 
@@ -53,6 +54,7 @@ struct StageRecord {
   int sitesFound = 0;
   int sitesChosen = 0;
   TimeEstimate estimate;
+  CalibratedEstimate calibrated;  ///< docs/estimator.md; invalid when switched off.
 };
 
 /// A whole on-line assembly.
@@ -74,6 +76,9 @@ struct EstimateCoverage {
   double normal = 0;  ///< Fraction whose true remaining time is inside [normalLow, High].
   double gamma = 0;   ///< The same for [gammaLow, gammaHigh].
   double meanRelativeError = 0;  ///< Mean of |expected - truth| / truth.
+  int calibratedStages = 0;      ///< Stages with a valid calibrated estimate.
+  double calibrated = 0;         ///< Fraction whose truth is inside [calibrated low, high].
+  double calibratedMeanRelativeError = 0;  ///< Mean of |calibrated expected - truth| / truth.
 };
 
 /// Coverage of a complete run's estimates (all zero for an incomplete run).

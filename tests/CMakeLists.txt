@@ -56,6 +56,9 @@ swarmbuild_test(site_protocol_model_test world/site_protocol_model_test.cpp scen
 swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
                 swarmbuild::world Boost::headers
                 SLOW OnlineAssemblyTest.HeuristicsOrderAsInThePaperWhenOneConfigurationIsExpensive)
+swarmbuild_test(calibrated_estimate_test world/calibrated_estimate_test.cpp scenario
+                swarmbuild::world Boost::headers
+                SLOW CalibratedEstimateTest.IntervalHoldsTheTruthNinetyFivePercentOfTheTime)
 swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swarmbuild::world)
 add_dependencies(view_test swarmbuild)
 swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json)

@@ -150,6 +150,7 @@ AssemblyRun OnlineAssembly::run(const AssemblyWatch& watch) {
   record_ = {};
   ConstructionWorld world(state_, seed_, record_, watch.onProgress);
   PlannerNode node("assemble", state_, std::move(planner_), seed_);
+  node.setCalibratedEstimate(calibrated_);
   GillespieModel model(world, node, trueRates_, *arrivals_, changes_, watch);
   world.run(model);
   state_ = node.state();

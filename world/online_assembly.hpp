@@ -3,6 +3,7 @@
 #include "planner/assembly_run.hpp"
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
+#include "planner/calibrated_estimate.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
 #include "world/arrival_model.hpp"
@@ -42,6 +43,9 @@ class OnlineAssembly {
   OnlineAssembly(AssemblyState state, SamplingPlanner planner, AttachmentRates trueRates,
                  ArrivalModel& arrivals, uint64_t seed);
 
+  /// The calibrated estimate its planner node records per stage (PlannerNode).
+  void setCalibratedEstimate(CalibratedEstimateConfig config) { calibrated_ = config; }
+
   /// Adds a change; changes at the same placement count apply in the order added.
   void schedule(ScheduledChange change);
 
@@ -61,6 +65,7 @@ class OnlineAssembly {
   uint64_t seed_;
   std::vector<ScheduledChange> changes_;
   TransportRun record_;
+  CalibratedEstimateConfig calibrated_;
 };
 
 }  // namespace swarmbuild

@@ -377,7 +377,12 @@ void PlannerNode::record(const SiteSet& sites) {
     stages_.push_back({static_cast<int>(sites.epoch), sites.utime,
                        static_cast<std::size_t>(std::max(sites.remaining, 0)), sites.samples,
                        sites.failedSamples, sites.candidates, static_cast<int>(sites.sites.size()),
-                       sites.estimate});
+                       sites.estimate, CalibratedEstimate{}});
+    if (lease_ == 0 && calibrated_.config().enabled && sites.status == PlanStatus::kOk) {
+      stages_.back().calibrated = calibrated_.estimate(
+          state_, sites.sites, planner_.config(), planner_.rates(),
+          deriveSeed(deriveSeed(seed_, "calibrated"), static_cast<uint64_t>(sites.epoch)));
+    }
   }
   dead_ = sites.status == PlanStatus::kStuck;
   if (dead_) {

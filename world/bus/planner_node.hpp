@@ -3,6 +3,7 @@
 #include "maps/cell.hpp"
 #include "planner/assembly_run.hpp"
 #include "planner/assembly_state.hpp"
+#include "planner/calibrated_estimate.hpp"
 #include "planner/config_fields.hpp"
 #include "planner/sampling_planner.hpp"
 #include "planner/sim_time.hpp"
@@ -79,6 +80,13 @@ class PlannerNode {
   /// with joint site safety new sites are safe together with them.
   void setLease(SimTime lease) { lease_ = lease; }
   SimTime lease() const { return lease_; }
+  /// The calibrated estimate recorded with each stage (docs/estimator.md), on by default.
+  /// Computed only under the sequential protocol (lease 0), where each site set is one stage
+  /// of the Gillespie process, from its own streams deriveSeed(deriveSeed(seed, "calibrated"),
+  /// epoch): it changes no site set and no message.
+  void setCalibratedEstimate(CalibratedEstimateConfig config) {
+    calibrated_ = CalibratedEstimator(config);
+  }
 
   // --- Inputs. None throws for bad content: it is counted and described in the status. ---
   ReportOutcome onPlacement(const PlacementReport& report);
@@ -190,6 +198,7 @@ class PlannerNode {
   std::optional<SiteSet> lastSiteSet_;
   std::vector<Cell> outstanding_;  // published, not yet in state_, in publication order
   SimTime lease_ = 0;
+  CalibratedEstimator calibrated_;
   std::vector<PlacementRecord> placements_;
   std::vector<PlacementRecord> conflicts_;
   std::vector<StageRecord> stages_;

@@ -1,0 +1,333 @@
+#include "planner/calibrated_estimate.hpp"
+
+#include "planner/random.hpp"
+
+#include <boost/math/special_functions/gamma.hpp>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+namespace swarmbuild {
+
+namespace {
+
+// The sites one state of a walk offers: every empty target cell that is insertable, touches a
+// cube or the ground, and whose cube would not leave a neighbouring empty target cell between
+// two occupied cells (a cell that could then never be filled), counted by configuration k.
+class SiteCounter {
+ public:
+  void reset(const AssemblyState& state) {
+    layout_ = &state.layout();
+    const std::vector<CellState>& s = state.states();
+    const auto size = static_cast<std::size_t>(layout_->size());
+    occupied_.assign(size, 0);
+    empty_.assign(size, 0);
+    k_.assign(size, 0);
+    position_.assign(size, 0);
+    for (auto& m : members_) m.clear();
+    remaining_ = 0;
+    targetCells_.clear();
+    for (std::size_t i = 0; i < size; ++i) {
+      occupied_[i] = (s[i] == CellState::kGround || s[i] == CellState::kFixed) ? 1 : 0;
+      if (s[i] == CellState::kRemaining) {
+        empty_[i] = 1;
+        ++remaining_;
+        targetCells_.push_back(static_cast<int32_t>(i));
+      }
+    }
+    if (offsets_.empty()) {
+      // Every cell within two face steps: the cells whose site status a placement can change.
+      std::vector<int32_t> o{0};
+      for (int d = 0; d < 6; ++d) {
+        o.push_back(layout_->faceStride(d));
+        for (int e = 0; e < 6; ++e) o.push_back(layout_->faceStride(d) + layout_->faceStride(e));
+      }
+      std::sort(o.begin(), o.end());
+      o.erase(std::unique(o.begin(), o.end()), o.end());
+      offsets_ = std::move(o);
+    }
+    for (int32_t i : targetCells_) update(i);
+  }
+
+  // Rebuilds the offsets when a walk on another layout starts.
+  void forgetLayout() { offsets_.clear(); }
+
+  void place(int32_t c) {
+    --remaining_;
+    occupied_[static_cast<std::size_t>(c)] = 1;
+    empty_[static_cast<std::size_t>(c)] = 0;
+    for (int32_t o : offsets_) {
+      const int32_t i = c + o;
+      if (i >= 0 && i < layout_->size()) update(i);
+    }
+  }
+
+  /// Sites of configuration k (1..3), in no particular order.
+  const std::vector<int32_t>& sites(int k) const {
+    return members_[static_cast<std::size_t>(k - 1)];
+  }
+  int count(int k) const { return static_cast<int>(sites(k).size()); }
+  /// Every empty target cell that is insertable and touches something, blocking or not, with
+  /// its k (the fallback when no site blocks nothing).
+  void legalCells(std::vector<std::pair<int32_t, int>>& out) const {
+    out.clear();
+    for (int32_t i : targetCells_) {
+      if (empty_[static_cast<std::size_t>(i)] == 0) continue;
+      int k = 0;
+      bool insertable = true;
+      for (int axis = 0; axis < 3 && insertable; ++axis) {
+        const bool a = occupied_[static_cast<std::size_t>(i + layout_->faceStride(2 * axis))] != 0;
+        const bool b =
+            occupied_[static_cast<std::size_t>(i + layout_->faceStride(2 * axis + 1))] != 0;
+        insertable = !(a && b);
+        k += (a ? 1 : 0) + (b ? 1 : 0);
+      }
+      if (insertable && k > 0) out.emplace_back(i, k);
+    }
+  }
+  /// Target cells not built yet.
+  int remaining() const { return remaining_; }
+
+ private:
+  void update(int32_t i) {
+    const auto u = static_cast<std::size_t>(i);
+    int k = 0;
+    if (empty_[u] != 0) k = siteConfiguration(i);
+    if (k_[u] == k) return;
+    if (k_[u] != 0) {
+      // Swap-remove from its class.
+      std::vector<int32_t>& m = members_[static_cast<std::size_t>(k_[u] - 1)];
+      const int32_t last = m.back();
+      m[position_[u]] = last;
+      position_[static_cast<std::size_t>(last)] = position_[u];
+      m.pop_back();
+    }
+    k_[u] = static_cast<uint8_t>(k);
+    if (k != 0) {
+      std::vector<int32_t>& m = members_[static_cast<std::size_t>(k - 1)];
+      position_[u] = static_cast<uint32_t>(m.size());
+      m.push_back(i);
+    }
+  }
+
+  // k of the empty target cell i if it is a site, else 0.
+  int siteConfiguration(int32_t i) const {
+    int k = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const bool a = occupied_[static_cast<std::size_t>(i + layout_->faceStride(2 * axis))] != 0;
+      const bool b =
+          occupied_[static_cast<std::size_t>(i + layout_->faceStride(2 * axis + 1))] != 0;
+      if (a && b) return 0;  // not insertable
+      k += (a ? 1 : 0) + (b ? 1 : 0);
+    }
+    if (k == 0) return 0;  // touches nothing
+    for (int d = 0; d < 6; ++d) {
+      const int32_t j = i + layout_->faceStride(d);
+      if (empty_[static_cast<std::size_t>(j)] == 0) continue;
+      // j would lie between i and the cell beyond it.
+      if (occupied_[static_cast<std::size_t>(j + layout_->faceStride(d))] != 0) return 0;
+    }
+    return k;
+  }
+
+  const GridLayout* layout_ = nullptr;
+  std::vector<uint8_t> occupied_;
+  std::vector<uint8_t> empty_;  // target cells not built yet
+  std::vector<uint8_t> k_;      // configuration of each site, 0 for a cell that is not one
+  std::vector<int32_t> targetCells_;
+  std::vector<int32_t> offsets_;
+  std::vector<uint32_t> position_;  // of each site in its class's list
+  std::array<std::vector<int32_t>, 3> members_;
+  int remaining_ = 0;
+};
+
+// One stage of the simulated process: which sites the planner promotes (by configuration: how
+// many of each k), the summed rate, and which k the arrival fills.
+struct SimulatedStage {
+  double rate = 0;
+  int filled = 0;  // k of the site the arrival fills, 0 if no site exists
+};
+
+// The planner promotes min(N, sites) sites, drawn without replacement with weight `weight[k]`
+// for a site of configuration k: the heuristic's preference, learnt from the stages so far.
+// Each of the min(N, sites) places is kept with probability `keep` (at least one): the share of
+// them the planner has filled so far (joint safety and the candidates sampling finds promote
+// fewer).
+SimulatedStage simulateStage(const SiteCounter& sites, const std::array<double, 3>& weight,
+                             double keep, const PlannerConfig& planner,
+                             const AttachmentRates& rates, Rng& rng) {
+  const std::array<int, 3> counts{sites.count(1), sites.count(2), sites.count(3)};
+  const int total = counts[0] + counts[1] + counts[2];
+  SimulatedStage out;
+  std::array<int, 3> promoted{0, 0, 0};
+  int places = std::min(planner.sites, total);
+  if (keep < 1) {
+    int kept = 0;
+    for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
+    places = std::max(std::min(places, 1), kept);
+  }
+  for (int m = places; m > 0; --m) {
+    double w = 0;
+    for (std::size_t k = 0; k < 3; ++k) w += weight[k] * (counts[k] - promoted[k]);
+    double u = rng.uniform01() * w;
+    std::size_t k = 0;
+    while (k < 2 && (counts[k] == promoted[k] || u >= weight[k] * (counts[k] - promoted[k]))) {
+      u -= weight[k] * (counts[k] - promoted[k]);
+      ++k;
+    }
+    while (counts[k] == promoted[k]) --k;  // rounding at the end of the range
+    ++promoted[k];
+  }
+  for (int k = 1; k <= 3; ++k)
+    out.rate += promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
+  if (out.rate <= 0) return out;
+  double u = rng.uniform01() * out.rate;
+  out.filled = 3;
+  for (int k = 1; k <= 3; ++k) {
+    const double r = promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
+    if (r > 0 && u < r) {
+      out.filled = k;
+      break;
+    }
+    u -= r;
+  }
+  while (promoted[static_cast<std::size_t>(out.filled - 1)] == 0) --out.filled;  // rounding
+  return out;
+}
+
+// P(T <= t) for the equal mixture of the gamma laws with these shapes and scales.
+double mixtureCdf(const std::vector<double>& shape, const std::vector<double>& scale, double t) {
+  double p = 0;
+  for (std::size_t j = 0; j < shape.size(); ++j) p += boost::math::gamma_p(shape[j], t / scale[j]);
+  return p / static_cast<double>(shape.size());
+}
+
+double mixtureQuantile(const std::vector<double>& shape, const std::vector<double>& scale,
+                       double p) {
+  double lo = std::numeric_limits<double>::max(), hi = 0;
+  for (std::size_t j = 0; j < shape.size(); ++j) {
+    const double q = boost::math::gamma_p_inv(shape[j], p) * scale[j];
+    lo = std::min(lo, q);
+    hi = std::max(hi, q);
+  }
+  // The mixture's quantile lies between its components' quantiles.
+  for (int iteration = 0; iteration < 100 && hi - lo > 1e-9 * hi; ++iteration) {
+    const double mid = 0.5 * (lo + hi);
+    (mixtureCdf(shape, scale, mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+struct CalibratedEstimator::Workspace {
+  const GridLayout* layout = nullptr;
+  // Over the stages seen so far: sites of each k that the state offered, and that the planner
+  // promoted. Their ratio is how strongly the heuristic favours a configuration.
+  std::array<double, 3> offered{};
+  std::array<double, 3> promoted{};
+  std::vector<std::pair<int32_t, int>> loose;  // scratch of the fallback
+  double places = 0;                           // min(N, sites offered), summed over the stages seen
+  double promotions = 0;                       // sites promoted, summed
+  SiteCounter counter;
+};
+
+CalibratedEstimator::CalibratedEstimator(CalibratedEstimateConfig config)
+    : config_(config), workspace_(std::make_unique<Workspace>()) {
+  config_.validate();
+}
+
+CalibratedEstimator::~CalibratedEstimator() = default;
+CalibratedEstimator::CalibratedEstimator(CalibratedEstimator&&) noexcept = default;
+CalibratedEstimator& CalibratedEstimator::operator=(CalibratedEstimator&&) noexcept = default;
+
+CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
+                                                 std::span<const Candidate> sites,
+                                                 const PlannerConfig& planner,
+                                                 const AttachmentRates& rates, uint64_t seed) {
+  CalibratedEstimate e;
+  if (sites.empty() || state.complete()) return e;
+  double firstRate = 0;
+  for (const Candidate& c : sites) firstRate += rates.rate(std::clamp(c.configuration, 1, 3));
+
+  Workspace& ws = *workspace_;
+  if (ws.layout != &state.layout()) ws.counter.forgetLayout();
+  ws.layout = &state.layout();
+
+  // Each simulated path's time left is a sum of exponential waits, one per stage, whose rates
+  // the path's states fix (the jump chain of a Gillespie process is independent of its waits):
+  // its mean and variance are exact for that path, and its law is matched by a gamma of the
+  // same moments.
+  ws.counter.reset(state);
+  for (int k = 1; k <= 3; ++k) ws.offered[static_cast<std::size_t>(k - 1)] += ws.counter.count(k);
+  for (const Candidate& c : sites)
+    ws.promoted[static_cast<std::size_t>(std::clamp(c.configuration, 1, 3) - 1)] += 1;
+  ws.places +=
+      std::min<int>(planner.sites, ws.counter.count(1) + ws.counter.count(2) + ws.counter.count(3));
+  ws.promotions += static_cast<double>(sites.size());
+  const double keep = std::min(1.0, (ws.promotions + 1) / (ws.places + 1));
+  std::array<double, 3> weight{};
+  for (std::size_t k = 0; k < 3; ++k) weight[k] = (ws.promoted[k] + 1) / (ws.offered[k] + 1);
+
+  std::vector<double> shape, scale;
+  double meanSum = 0;
+  for (int j = 0; j < config_.paths; ++j) {
+    Rng rng(deriveSeed(seed, static_cast<uint64_t>(j)));
+    ws.counter.reset(state);
+    double mean = 1.0 / firstRate;
+    double variance = mean * mean;
+    // The first arrival fills one of the published sites, in proportion to its rate.
+    double u = rng.uniform01() * firstRate;
+    std::size_t first = 0;
+    while (first + 1 < sites.size()) {
+      u -= rates.rate(std::clamp(sites[first].configuration, 1, 3));
+      if (u < 0) break;
+      ++first;
+    }
+    ws.counter.place(state.layout().index(sites[first].cell));
+    while (ws.counter.remaining() > 0) {
+      const SimulatedStage stage = simulateStage(ws.counter, weight, keep, planner, rates, rng);
+      if (stage.filled == 0) {
+        // Every site left would block another cell: the planner's sampling still finds an
+        // order among them; take the legal cells, the first N of a random order.
+        ws.counter.legalCells(ws.loose);
+        if (ws.loose.empty()) break;  // a dead end of the walk: nothing can be placed
+        const std::size_t m =
+            std::min<std::size_t>(static_cast<std::size_t>(planner.sites), ws.loose.size());
+        double rate = 0;
+        for (std::size_t a = 0; a < m; ++a) {
+          std::swap(ws.loose[a], ws.loose[a + rng.uniformBelow(ws.loose.size() - a)]);
+          rate += rates.rate(ws.loose[a].second);
+        }
+        double pick = rng.uniform01() * rate;
+        std::size_t chosen = 0;
+        while (chosen + 1 < m && (pick -= rates.rate(ws.loose[chosen].second)) >= 0) ++chosen;
+        mean += 1.0 / rate;
+        variance += 1.0 / (rate * rate);
+        ws.counter.place(ws.loose[chosen].first);
+        continue;
+      }
+      mean += 1.0 / stage.rate;
+      variance += 1.0 / (stage.rate * stage.rate);
+      const std::vector<int32_t>& of = ws.counter.sites(stage.filled);
+      ws.counter.place(of[rng.uniformBelow(of.size())]);
+    }
+    meanSum += mean;
+    shape.push_back(mean * mean / variance);
+    scale.push_back(variance / mean);
+  }
+  if (shape.empty()) return e;
+  e.expected = meanSum / static_cast<double>(shape.size());
+  e.low = mixtureQuantile(shape, scale, 0.025);
+  e.high = mixtureQuantile(shape, scale, 0.975);
+  e.valid = true;
+  return e;
+}
+
+}  // namespace swarmbuild

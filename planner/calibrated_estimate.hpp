@@ -1,0 +1,74 @@
+#pragma once
+
+// A calibrated estimate of the time left in the paper's Gillespie process (docs/estimator.md):
+// the rest of the assembly is simulated forward, stage by stage, from the sites each state will
+// offer and the arrival rates, and the sum of the stages' exponential waits is read as a
+// mixture, over the simulated paths, of moment-matched gamma laws.
+#include "planner/assembly_state.hpp"
+#include "planner/attachment_rates.hpp"
+#include "planner/config_fields.hpp"
+#include "planner/sampling_planner.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+namespace swarmbuild {
+
+/// Parameters of the calibrated estimate. Defaults are what docs/estimator.md measured.
+struct CalibratedEstimateConfig {
+  bool enabled = true;  ///< Off: stages.csv leaves the calibrated columns empty.
+  int paths = 16;       ///< Simulated paths of the rest of the assembly per stage, >= 1.
+
+  /// Throws Error naming the flag and value when out of range.
+  void validate() const { validateFields(*this); }
+
+  /// The field list (planner/config_fields.hpp): flags, checks and summary keys come from it.
+  template <class Self, class Visitor>
+  static void visitFields(Self& self, Visitor& v) {
+    v.field("calibrated-estimate", self.enabled,
+            "Write the calibrated time estimate (stages.csv calibrated_*) beside the paper's");
+    v.field("calibrated-paths", self.paths,
+            "Simulated paths of the rest of the assembly the calibrated estimate takes per stage",
+            checks::between(1, 1024, "1 to 1024 paths"));
+  }
+};
+
+/// The calibrated estimate of one stage, seconds.
+struct CalibratedEstimate {
+  double expected = 0;  ///< Mean time left to the last arrival.
+  double low = 0;       ///< 2.5 % and 97.5 % quantiles of the time left.
+  double high = 0;
+  bool valid = false;  ///< False when nothing is promoted or nothing remains.
+};
+
+/// Computes calibrated estimates. Owns a sequence generator (its scratch space); draws only
+/// from the seeds it is given, never from the planner's streams. Movable, not copyable, not
+/// thread safe.
+class CalibratedEstimator {
+ public:
+  explicit CalibratedEstimator(CalibratedEstimateConfig config = {});
+  ~CalibratedEstimator();
+  CalibratedEstimator(CalibratedEstimator&&) noexcept;
+  CalibratedEstimator& operator=(CalibratedEstimator&&) noexcept;
+
+  const CalibratedEstimateConfig& config() const { return config_; }
+
+  /// The time left from `state`, whose promoted sites now are `sites` (their configurations
+  /// as published), for a planner with `planner`'s site count and heuristic and `rates` as
+  /// the arrival rates. The first stage's rate is that of `sites`; each later stage promotes
+  /// the N sites (or fewer, if fewer exist) that the heuristic would favour among the legal
+  /// sites that block no other target cell, and an arrival fills one in proportion to its
+  /// rate, over config().paths simulated paths drawn from `seed`. Invalid if `sites` is empty
+  /// or `state` is complete.
+  CalibratedEstimate estimate(const AssemblyState& state, std::span<const Candidate> sites,
+                              const PlannerConfig& planner, const AttachmentRates& rates,
+                              uint64_t seed);
+
+ private:
+  struct Workspace;
+  CalibratedEstimateConfig config_;
+  std::unique_ptr<Workspace> workspace_;
+};
+
+}  // namespace swarmbuild
