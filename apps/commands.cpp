@@ -1,6 +1,5 @@
 #include "apps/commands.hpp"
 
-#include "apps/config_flags.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_directory.hpp"
 #include "apps/run_outputs.hpp"
@@ -182,9 +181,7 @@ int runAssemble(const AssembleOptions& options) {
       o.world.world};
   writeFile(out / "placements.csv", placementsCsv(run));
   writeFile(out / "stages.csv", stagesCsv(run));
-  Json summary = summaryJson(description, run);
-  summary["calibrated_estimate"] = fieldsJson(options.calibrated);
-  writeFile(out / "summary.json", summary.dump(2) + "\n");
+  writeFile(out / "summary.json", summaryJson(description, run).dump(2) + "\n");
 
   fmt::print(
       "swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "
