@@ -148,6 +148,7 @@ int runAssemble(const AssembleOptions& options) {
   GillespieArrivals arrivals;
   OnlineAssembly assembly(std::move(state), SamplingPlanner(o.planner, rates), rates, arrivals,
                           o.seed);
+  assembly.setCalibratedEstimate(options.calibrated);
   for (ScheduledChange& c : changes) assembly.schedule(std::move(c));
 
   ProgressBar bar("assembling " + shapeName, cubes - initiallyBuilt, !options.quiet);
