@@ -7,6 +7,8 @@
 name: estimator-coverage
 command: assemble
 seeds: 8
+fixed:
+  calibrated-estimate: true
 grid:
   rates: [experimental, case1, case2, case3]
   shape: [arch, vault, wall]

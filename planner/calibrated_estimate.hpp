@@ -17,7 +17,9 @@ namespace swarmbuild {
 
 /// Parameters of the calibrated estimate. Defaults are what docs/estimator.md measured.
 struct CalibratedEstimateConfig {
-  bool enabled = true;  ///< Off: stages.csv leaves the calibrated columns empty.
+  /// Off (the default: it costs about six times the planner's own work): stages.csv leaves
+  /// the calibrated columns empty.
+  bool enabled = false;
   int paths = 16;       ///< Simulated paths of the rest of the assembly per stage, >= 1.
 
   /// Throws Error naming the flag and value when out of range.
@@ -27,7 +29,8 @@ struct CalibratedEstimateConfig {
   template <class Self, class Visitor>
   static void visitFields(Self& self, Visitor& v) {
     v.field("calibrated-estimate", self.enabled,
-            "Write the calibrated time estimate (stages.csv calibrated_*) beside the paper's");
+            "Write the calibrated time estimate (stages.csv calibrated_*) beside the paper's "
+            "(about seven times the CPU time of a run)");
     v.field("calibrated-paths", self.paths,
             "Simulated paths of the rest of the assembly the calibrated estimate takes per stage",
             checks::between(1, 1024, "1 to 1024 paths"));

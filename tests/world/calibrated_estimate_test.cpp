@@ -23,8 +23,14 @@ namespace {
 
 ShapeMap builtin(std::string_view name) { return loadBuiltinShape(*findBuiltinShape(name)); }
 
+CalibratedEstimateConfig switchedOn() {
+  CalibratedEstimateConfig on;
+  on.enabled = true;
+  return on;
+}
+
 AssemblyRun assemble(const ShapeMap& target, uint64_t seed, const AttachmentRates& rates,
-                     CalibratedEstimateConfig calibrated = {}) {
+                     CalibratedEstimateConfig calibrated = switchedOn()) {
   GillespieArrivals arrivals;
   OnlineAssembly dut(AssemblyState(target), SamplingPlanner(PlannerConfig{}, rates), rates,
                      arrivals, seed);
