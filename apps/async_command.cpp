@@ -45,6 +45,7 @@ int runAsync(const AsyncOptions& options) {
   summary["max_outstanding"] = run.maxOutstanding;
   addPlannerParameters(summary, o.planner, rates, o.seed);
   summary["async"] = fieldsJson(options.config);
+  summary["preset"] = toString(o.preset.preset);
   writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(

@@ -180,7 +180,9 @@ int runAssemble(const AssembleOptions& options) {
       o.world.world};
   writeFile(out / "placements.csv", placementsCsv(run));
   writeFile(out / "stages.csv", stagesCsv(run));
-  writeFile(out / "summary.json", summaryJson(description, run).dump(2) + "\n");
+  Json summary = summaryJson(description, run);
+  summary["preset"] = toString(o.preset.preset);
+  writeFile(out / "summary.json", summary.dump(2) + "\n");
 
   fmt::print(
       "swarmbuild assemble: {} ({} cubes), S={} N={} {}, rates {} ({:g}/{:g}/{:g} s), "
@@ -218,6 +220,7 @@ int runPlan(const PlanningOptions& o) {
   out["sites_requested"] = o.planner.sites;
   out["heuristic"] = toString(o.planner.heuristic);
   out["site_safety"] = toString(o.planner.siteSafety);
+  out["preset"] = toString(o.preset.preset);
   out["unsafe_candidates"] = plan.unsafeCandidates;
   out["withdrawn_sites"] = plan.withdrawnSites;
   out["rates"] = ratesJson(rates);
@@ -243,7 +246,7 @@ int runCheck(const std::string& shape, bool json, uint64_t seed, LatticeWorld wo
   computeReachable(layout, state.states().data(), reachable, world);
   std::size_t enclosed = 0;
   for (int32_t i = 0; i < layout.size(); ++i) {
-    const bool counted = world == LatticeWorld::k3d || layout.cell(i).z == 0;
+    const bool counted = world != LatticeWorld::kPlanar || layout.cell(i).z == 0;
     if (counted && layout.inBox(layout.cell(i)) && state.states()[i] == CellState::kEmpty &&
         !reachable[i]) {
       ++enclosed;

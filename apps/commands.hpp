@@ -1,6 +1,7 @@
 #pragma once
 
 #include "agents/swarm.hpp"
+#include "apps/paper_preset.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "planner/assembly_state.hpp"
@@ -22,6 +23,7 @@ namespace swarmbuild {
 
 /// Flags shared by the planning subcommands.
 struct PlanningOptions {
+  PresetConfig preset;         ///< --preset: applied after parsing (applyPreset).
   std::string shape = "hand";  ///< MAP: a file or a built-in name.
   std::string assembled;       ///< Optional MAP of cubes already built.
   WorldConfig world;           ///< The world of the rules (--world).
@@ -32,6 +34,7 @@ struct PlanningOptions {
   /// The field list (planner/config_fields.hpp): the planning flags of every command.
   template <class Self, class Visitor>
   static void visitFields(Self& self, Visitor& v) {
+    PresetConfig::visitFields(self.preset, v);
     v.text("shape", self.shape,
            "Target shape map: a file (.xyz .txt .csv .layers .vox .binvox) or a built-in name "
            "(see `swarmbuild shapes`)");

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -69,6 +70,7 @@ int runProgram(int argc, char** argv) {
       swarm);
   // The climbing robots need the 3-D world.
   swarmCmd->remove_option(swarmCmd->get_option("--world"));
+  swarmCmd->remove_option(swarmCmd->get_option("--preset"));
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
@@ -96,6 +98,7 @@ int runProgram(int argc, char** argv) {
   addPlanningFlags(*plannerCmd, planner.planning);
   // A planner service plans in the 3-D world (its logs carry no world record).
   plannerCmd->remove_option(plannerCmd->get_option("--world"));
+  plannerCmd->remove_option(plannerCmd->get_option("--preset"));
   swarmbuild::addFlags(*plannerCmd, planner);
   CLI::Option* resumeOpt = plannerCmd->get_option("--resume");
   for (const char* flag : {"--shape", "--assembled", "--samples", "--sites", "--heuristic",
@@ -186,6 +189,11 @@ int runProgram(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+    // --preset paper sets what no explicit flag set (apps/paper_preset.hpp).
+    for (auto [cmd, o] : {std::pair{assembleCmd, &assemble.planning}, std::pair{planCmd, &plan},
+                          std::pair{asyncCmd, &async.planning}}) {
+      if (*cmd) swarmbuild::applyPreset(*cmd, o->preset.preset, o->world.world, o->planner);
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -12,6 +12,8 @@ std::string_view toString(LatticeWorld world) {
       return "3d";
     case LatticeWorld::kPlanar:
       return "planar";
+    case LatticeWorld::k3dOpen:
+      return "3d-open";
   }
   return "?";
 }
@@ -19,7 +21,8 @@ std::string_view toString(LatticeWorld world) {
 LatticeWorld parseLatticeWorld(std::string_view text) {
   if (text == "3d") return LatticeWorld::k3d;
   if (text == "planar") return LatticeWorld::kPlanar;
-  throw Error(fmt::format("--world \"{}\": unknown world; expected 3d or planar", text));
+  if (text == "3d-open") return LatticeWorld::k3dOpen;
+  throw Error(fmt::format("--world \"{}\": unknown world; expected 3d, planar or 3d-open", text));
 }
 
 void validateForWorld(const ShapeMap& map, LatticeWorld world) {

@@ -14,11 +14,14 @@ namespace swarmbuild {
 enum class LatticeWorld {
   k3d,      ///< Cubes anywhere at z >= 0; a cell is reachable through free cells of z >= 0.
   kPlanar,  ///< One layer, z == 0, under a lid: reachable only through free cells of the plane.
+  /// The 3-D world under the paper's rules (its section 3 ignores hollow shapes): every empty
+  /// cell counts as reachable from outside, so an enclosed cell is never refused as sealed.
+  k3dOpen,
 };
 
-/// "3d" or "planar", for flags, texts and JSON.
+/// "3d", "planar" or "3d-open", for flags, texts and JSON.
 std::string_view toString(LatticeWorld world);
-/// Parses "3d" or "planar"; throws Error naming the flag and the value otherwise.
+/// Parses "3d", "planar" or "3d-open"; throws Error naming the flag and the value otherwise.
 LatticeWorld parseLatticeWorld(std::string_view text);
 
 /// Throws Error naming the map and a cube when `map` cannot be a target of `world`: under
@@ -34,7 +37,8 @@ struct WorldConfig {
   static void visitFields(Self& self, Visitor& v) {
     v.choice("world", self.world,
              "3d: cubes anywhere above the ground; planar: one layer at z = 0 under a lid, "
-             "reached only through the plane (docs/planar.md)",
+             "reached only through the plane (docs/planar.md); 3d-open: 3d with the paper's "
+             "rules, every empty cell reachable (no free path asked of hollow shapes)",
              FieldChoice<LatticeWorld>{parseLatticeWorld, [](const LatticeWorld& w) {
                                          return std::string(toString(w));
                                        }});

@@ -384,6 +384,13 @@ void computeReachable(const GridLayout& layout, const CellState* s, std::vector<
     return;
   }
   reachable.assign(layout.size(), 0);
+  if (world == LatticeWorld::k3dOpen) {
+    // The paper's rules: no free path is asked for, so every empty cell is reachable.
+    for (int32_t i = 0; i < layout.size(); ++i) {
+      reachable[i] = layout.isExterior(i) || s[i] == CellState::kEmpty ? 1 : 0;
+    }
+    return;
+  }
   std::vector<int32_t> queue;
   for (int32_t i = 0; i < layout.size(); ++i) {
     if (layout.isExterior(i)) reachable[i] = 1;
@@ -414,7 +421,7 @@ void computeReachable(const GridLayout& layout, const CellState* s, std::vector<
 
 bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_t i,
                             bool remainingIsEmpty, LatticeWorld world) {
-  if (layout.isExterior(i)) return true;
+  if (layout.isExterior(i) || world == LatticeWorld::k3dOpen) return true;
   auto free = [&](CellState st) {
     return st == CellState::kEmpty || (remainingIsEmpty && st == CellState::kRemaining);
   };

@@ -79,7 +79,8 @@ class ConnectivityChecker {
 /// through empty cells of z >= 0 (face moves): where a module from the outside can get to.
 /// Under LatticeWorld::kPlanar, only cells of the plane z == 0 connected to the exterior of
 /// that plane through empty cells of it (the four in-plane moves); every other cell is marked
-/// unreachable (the lid above, the ground below).
+/// unreachable (the lid above, the ground below). Under LatticeWorld::k3dOpen every empty cell
+/// is marked (the paper's rules ask for no free path).
 void computeReachable(const GridLayout& layout, const CellState* s, std::vector<uint8_t>& reachable,
                       LatticeWorld world = LatticeWorld::k3d);
 
@@ -87,7 +88,7 @@ void computeReachable(const GridLayout& layout, const CellState* s, std::vector<
 /// breadth-first search from i that stops at the first exterior cell; O(cells visited). With
 /// `remainingIsEmpty`, kRemaining cells count as empty: the physical view, where only the
 /// assembled cubes and the ground are there. Under kPlanar, i must lie in the plane z == 0 and
-/// the search moves in that plane only.
+/// the search moves in that plane only. Always true under k3dOpen.
 bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_t i,
                             bool remainingIsEmpty = false, LatticeWorld world = LatticeWorld::k3d);
 

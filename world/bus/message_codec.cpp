@@ -265,8 +265,17 @@ std::vector<uint8_t> encode(const Census& m) {
 std::vector<uint8_t> encode(const WorldRecord& m) {
   wire::world_t w;
   w.utime = m.utime;
-  w.world =
-      m.world == LatticeWorld::kPlanar ? wire::world_t::WORLD_PLANAR : wire::world_t::WORLD_3D;
+  switch (m.world) {
+    case LatticeWorld::k3d:
+      w.world = wire::world_t::WORLD_3D;
+      break;
+    case LatticeWorld::kPlanar:
+      w.world = wire::world_t::WORLD_PLANAR;
+      break;
+    case LatticeWorld::k3dOpen:
+      w.world = wire::world_t::WORLD_3D_OPEN;
+      break;
+  }
   return encodeLcm(w);
 }
 
@@ -444,7 +453,7 @@ Census decodeCensus(std::string_view channel, std::span<const uint8_t> bytes) {
 WorldRecord decodeWorld(std::string_view channel, std::span<const uint8_t> bytes) {
   const auto w = decodeLcm<wire::world_t>(channel, bytes);
   return {w.utime,
-          checkedEnum<LatticeWorld>(channel, "world", w.world, wire::world_t::WORLD_PLANAR)};
+          checkedEnum<LatticeWorld>(channel, "world", w.world, wire::world_t::WORLD_3D_OPEN)};
 }
 
 RobotState decodeRobotState(std::string_view channel, std::span<const uint8_t> bytes) {
