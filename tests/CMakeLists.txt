@@ -62,6 +62,8 @@ swarmbuild_test(cli_test apps/cli_test.cpp scenario nlohmann_json::nlohmann_json
 add_dependencies(cli_test swarmbuild)
 swarmbuild_test(planar_cli_test apps/planar_cli_test.cpp scenario nlohmann_json::nlohmann_json)
 add_dependencies(planar_cli_test swarmbuild)
+swarmbuild_test(paper_preset_test apps/paper_preset_test.cpp scenario nlohmann_json::nlohmann_json)
+add_dependencies(paper_preset_test swarmbuild)
 # Run directories: manifest, refusal and --force, --validate-only, `flags --json`, --threads 0.
 swarmbuild_test(run_directory_test apps/run_directory_test.cpp scenario
                 nlohmann_json::nlohmann_json)
@@ -118,6 +120,10 @@ foreach(part files tiny workflow)
   set_tests_properties(sweep_${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS scenario)
 endforeach()
 set_tests_properties(sweep_workflow PROPERTIES LABELS "scenario;slow")
+# The paper's section 6 (scripts/reproduce_paper.sh --tiny): every claim's section written.
+add_test(NAME paper_tiny
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper/test_reproduce.sh $<TARGET_FILE:swarmbuild>)
+set_tests_properties(paper_tiny PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS "scenario;slow")
 # The physical tank (Box2D): the sinks' flow, captures, the Fig. 8 fit and the `tank` command.
 swarmbuild_test(flow_field_test world/tank/flow_field_test.cpp unit swarmbuild::tank)
 swarmbuild_test(tank_test world/tank/tank_test.cpp unit swarmbuild::tank)

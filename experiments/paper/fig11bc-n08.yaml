@@ -1,0 +1,10 @@
+# Fig. 11(b, c): N = 8 sites with S = 10 N = 80 samples, quickest and random, both rate sets, 50 runs.
+# Run by scripts/reproduce_paper.sh (docs/paper-results.md), which may scale the seeds.
+name: paper-fig11bc-n08
+command: assemble
+seeds: 50
+fixed: {shape: hand, sites: 8, samples: 80, preset: paper}
+grid:
+  heuristic: [quickest, random]
+  rates: [experimental, case2]
+results: [time_per_cube, completion_rate]

@@ -1,0 +1,668 @@
+#!/usr/bin/env python3
+"""The paper's section 6 reproduced: runs experiments/paper/*.yaml through the sweep
+(scripts/sweep.sh) and writes docs/paper-results.md, each claim with the paper's words, our
+figure with 95 % intervals and a verdict from a statistical test.
+
+    reproduce.py [--out DIR] [--doc FILE] [--runs-scale F] [--jobs J] [--only NAMES] [--tiny]
+
+--runs-scale F multiplies every experiment's seed count (at least 2 runs per condition are
+kept); the default 1 is the paper's counts. "F,PART=G,..." gives some parts their own factor,
+e.g. --runs-scale 0.1,fig9b=0.2. --only runs and reports only the named parts
+(fig9b, fig9c, fig10, fig11a, fig11bc, fig12, scaling). --tiny is the ctest version: 2 runs
+per condition, the small wall in place of the hand, fewer grid values, into DIR/paper-results.md.
+Every figure in the document is read from the sweeps' files under DIR; the document names the
+command and the run counts that made it.
+"""
+import argparse
+import json
+import math
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+from scipy import stats
+
+ROOT = Path(__file__).resolve().parents[2]
+EXPERIMENTS = ROOT / "experiments" / "paper"
+PAPER = Path("/work/shared/paper/001_dab9405c3f10cbb2.txt")
+PARTS = ("fig9b", "fig9c", "fig10", "fig11a", "fig11bc", "fig12", "scaling")
+ALPHA = 0.05
+SCALING_SIZES = (5, 11, 23, 39, 55, 79)  # pyramid:K, up to 85,320 cubes
+TINY_SCALING_SIZES = (5, 11)
+
+# The paper's words, quoted from its text (our copy of the IJRR article).
+QUOTES = {
+    "fig9b": "We found no statistical decrease in the assembly times for the heuristics as "
+             "compared to the random baseline.",
+    "fig9c": "In all three cases, the *Quickest Paths* heuristic was found to lead to the fastest "
+             "assembly times (or at least be tied with one of the other two heuristics for fastest "
+             "assembly times). Conversely, the *Most Paths* heuristic actually increased assembly "
+             "times in two cases with respect to random selection.",
+    "fig10": "For each of the new shapes, the average assembly time for the *Quickest Paths* "
+             "heuristic was significantly shorter than for either the *Most Paths* or *Random* "
+             "alternatives. In addition, in each case, the *Most Paths* heuristic's average "
+             "assembly time was longer than random, except for the *Eiffel* shape, which was not "
+             "significantly different.",
+    "fig11a": "for the test case, the average assembly time per cube decreased as the number of "
+              "samples increased from 10 to 40, even with random location selection.",
+    "fig11a-exp": "The experimental assembly rates showed no change.",
+    "fig11a-beyond": "this effect diminished as the number of samples increased from 40 to 60",
+    "fig11b": "As expected, the average assembly time per cube decreases as the allowed number of "
+              "parallel sites increases.",
+    "fig11b-dim": "However, we see diminishing returns as the number of promotion sites "
+                  "increases.",
+    "fig11c": "as the number of promotion sites increases from two up to 10, this reduction "
+              "decreases from 20% down to 5%.",
+    "fig11c-cap": "Beyond four sites, the reduction in assembly time due to the *Quickest Paths* "
+                  "heuristic remained relatively constant at approximately 7%.",
+    "fig12": "For this particular run, we see that the simulated assembly time falls within these "
+             "bounds for the majority of the assembly.",
+    "fig12-eval": "We tested our assembly time predictions over the course of 120 runs",
+    "scaling": "Finally, we analyze the scaling of the computational effort exerted by our "
+               "algorithm with the number of modules in the target structure.",
+}
+
+
+def check_quotes():
+    """Every quote must be in the paper's text (whitespace aside), or the script stops."""
+    if not PAPER.exists():
+        return
+    text = " ".join(PAPER.read_text().split())
+    for key, q in QUOTES.items():
+        if " ".join(q.split()) not in text:
+            sys.exit(f"reproduce: the quote {key!r} is not in {PAPER}")
+
+
+# ----------------------------------------------------------------------------------- running
+
+def experiment_files(part):
+    if part == "fig9b":
+        return ["fig9b", "fig9b-defaults", "fig9b-tank"]
+    if part == "fig11bc":
+        return sorted(p.stem for p in EXPERIMENTS.glob("fig11bc-n*.yaml"))
+    return [part]
+
+
+def tiny_edit(name, doc):
+    """The ctest version of an experiment: the wall for the hand, fewer grid values."""
+    fixed = doc.setdefault("fixed", {})
+    if fixed.get("shape") == "hand":
+        fixed["shape"] = "wall"
+    grid = doc.get("grid") or {}
+    if "shape" in grid:
+        grid["shape"] = ["wall", "arch"]
+    if "samples" in grid:
+        grid["samples"] = [10, 40]
+    if name.startswith("fig11bc") and name not in ("fig11bc-n02", "fig11bc-n04"):
+        return None
+    return doc
+
+
+def parse_scale(text):
+    """"F" or "F,PART=G,...": the default factor and each part's own; None if malformed."""
+    scales = {}
+    try:
+        for i, item in enumerate(text.split(",")):
+            part, _, value = item.rpartition("=")
+            if (i == 0) != (part == ""):
+                return None
+            if part and part not in PARTS:
+                return None
+            scales[part or "*"] = float(value)
+    except ValueError:
+        return None
+    if not all(v > 0 and math.isfinite(v) for v in scales.values()):
+        return None
+    return scales
+
+
+def part_of(name):
+    return "fig11bc" if name.startswith("fig11bc") else ("fig9b" if name.startswith("fig9b")
+                                                        else name)
+
+
+def prepare(name, a, out, tank_rates):
+    """Writes the experiment as run (seeds scaled, the tank's rates file) to OUT/experiments."""
+    doc = yaml.safe_load((EXPERIMENTS / f"{name}.yaml").read_text())
+    if a.tiny:
+        doc = tiny_edit(name, doc)
+        if doc is None:
+            return None
+    scale = a.scales.get(part_of(name), a.scales["*"])
+    seeds = 2 if a.tiny else max(2, int(round(doc["seeds"] * scale)))
+    doc["seeds"] = seeds
+    if doc["fixed"].get("rates", "").endswith(".json"):
+        doc["fixed"]["rates"] = str(tank_rates)
+    path = out / "experiments" / f"{name}.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+def run_sweep(path, out, a):
+    sweep_dir = out / "sweeps" / path.stem
+    cmd = [str(ROOT / "scripts" / "sweep.sh"), str(path), "--out", str(sweep_dir),
+           "--jobs", str(a.jobs), "--binary", a.binary]
+    print("reproduce:", " ".join(shlex.quote(c) for c in cmd), flush=True)
+    code = subprocess.run(cmd, cwd=ROOT).returncode
+    if code not in (0, 1):
+        sys.exit(f"reproduce: the sweep of {path} exited {code}")
+    runs = pd.read_csv(sweep_dir / "runs.csv")
+    return runs, sweep_dir
+
+
+def run_tank(out, a):
+    trials = 3 if a.tiny else 50
+    tank_dir = out / f"tank-{trials}"
+    if not (tank_dir / "rates.json").exists():  # the same seed gives the same rates
+        cmd = [a.binary, "tank", "--trials", str(trials), "--seed", "1", "--out", str(tank_dir),
+               "--quiet"]
+        print("reproduce:", " ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return tank_dir / "rates.json", trials
+
+
+# ---------------------------------------------------------------------------------- statistics
+
+def ok_values(runs, column="time_per_cube", **where):
+    r = runs[runs["status"] == "ok"]
+    for k, v in where.items():
+        r = r[r[k].astype(str) == str(v)]
+    return r[column].astype(float).to_numpy()
+
+
+def mean_ci(x):
+    x = np.asarray(x, float)
+    n = len(x)
+    m = float(np.mean(x)) if n else float("nan")
+    if n < 2:
+        return m, float("nan"), float("nan")
+    h = stats.t.ppf(0.975, n - 1) * np.std(x, ddof=1) / math.sqrt(n)
+    return m, m - h, m + h
+
+
+def fmt_ci(x, digits=3):
+    m, lo, hi = mean_ci(x)
+    return f"{m:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def welch(x, y, alternative="two-sided"):
+    """Welch's t test p value (SciPy); nan when either side has fewer than 2 runs."""
+    if len(x) < 2 or len(y) < 2:
+        return float("nan")
+    return float(stats.ttest_ind(x, y, equal_var=False, alternative=alternative).pvalue)
+
+
+def fmt_p(p):
+    return "n/a" if math.isnan(p) else (f"{p:.2g}" if p >= 1e-4 else "< 1e-4")
+
+
+def verdict(ok):
+    return "**agrees**" if ok else "**differs**"
+
+
+def reduction_ci(q, r, seed=1, resamples=2000):
+    """1 - mean(q) / mean(r) with a 95 % percentile bootstrap interval (fixed seed)."""
+    rng = np.random.default_rng(seed)
+    point = 1 - np.mean(q) / np.mean(r)
+    if len(q) < 2 or len(r) < 2:
+        return point, float("nan"), float("nan")
+    boots = [1 - np.mean(rng.choice(q, len(q))) / np.mean(rng.choice(r, len(r)))
+             for _ in range(resamples)]
+    return point, float(np.percentile(boots, 2.5)), float(np.percentile(boots, 97.5))
+
+
+# ------------------------------------------------------------------------------------ the parts
+
+class Doc:
+    def __init__(self):
+        self.lines = []
+
+    def __call__(self, *lines):
+        self.lines.extend(lines)
+
+    def table(self, header, rows):
+        self("| " + " | ".join(header) + " |", "|" + "---|" * len(header))
+        for r in rows:
+            self("| " + " | ".join(str(c) for c in r) + " |")
+        self("")
+
+
+def counts_text(runs):
+    n_ok = int((runs["status"] == "ok").sum())
+    per = runs.groupby("condition").size()
+    return f"{len(runs)} runs ({n_ok} ok), {int(per.min())} per condition"
+
+
+HEURISTICS = ("quickest", "most", "random")
+
+
+def heuristic_table(doc, runs, where=None):
+    where = where or {}
+    rows = []
+    for h in HEURISTICS:
+        x = ok_values(runs, heuristic=h, **where)
+        if len(x):
+            rows.append([h, len(x), fmt_ci(x)])
+    doc.table(["heuristic", "runs", "time per cube, s: mean [95 % t interval]"], rows)
+
+
+def part_fig9b(doc, res, cmdline):
+    doc("## Fig. 9(b): the heuristics with the experimental rates", "",
+        f"> {QUOTES['fig9b']}", "")
+    for name, label in (("fig9b", "the paper's preset (`--preset paper`), experimental "
+                                  "placeholder rates"),
+                        ("fig9b-defaults", "our defaults (joint site safety, reachable sites), "
+                                           "experimental placeholder rates"),
+                        ("fig9b-tank", "the paper's preset, the rates the Box2D tank measured")):
+        runs, _ = res[name]
+        doc(f"**{label}** (`experiments/paper/{name}.yaml`, {counts_text(runs)}):", "")
+        if name == "fig9b-tank":
+            doc(f"Rates: {res['tank_rates_text']}.", "")
+        heuristic_table(doc, runs)
+        r = ok_values(runs, heuristic="random")
+        ps = {h: welch(ok_values(runs, heuristic=h), r, "less") for h in ("quickest", "most")}
+        agree = all(not p < ALPHA for p in ps.values() if not math.isnan(p))
+        doc(f"Welch's t test, one-sided (heuristic faster than random): quickest p = "
+            f"{fmt_p(ps['quickest'])}, most p = {fmt_p(ps['most'])}. No significant decrease "
+            f"at 5 %: {verdict(agree)} with the paper.", "")
+
+
+def part_fig9c(doc, res, cmdline):
+    runs, _ = res["fig9c"]
+    doc("## Fig. 9(c): one configuration 100 times dearer (cases 1-3)", "",
+        f"> {QUOTES['fig9c']}", "",
+        f"`experiments/paper/fig9c.yaml`, the paper's preset, {counts_text(runs)}. Case k: "
+        "configuration k expects 100 s, the other two 1 s (`--rates caseK`).", "")
+    rows = []
+    fastest_ok = 0
+    most_slower = 0
+    for case in ("case1", "case2", "case3"):
+        x = {h: ok_values(runs, heuristic=h, rates=case) for h in HEURISTICS}
+        best_other = min(("most", "random"), key=lambda h: np.mean(x[h]))
+        p_best = welch(x[best_other], x["quickest"], "less")  # another faster than quickest?
+        fastest = np.mean(x["quickest"]) <= np.mean(x[best_other]) or not p_best < ALPHA
+        p_most = welch(x["most"], x["random"], "greater")
+        slower = p_most < ALPHA
+        fastest_ok += fastest
+        most_slower += slower
+        rows.append([case] + [fmt_ci(x[h]) for h in HEURISTICS] +
+                    [f"{'yes' if fastest else 'no'} (p = {fmt_p(p_best)} that {best_other} is "
+                     f"faster)", f"{'yes' if slower else 'no'} (p = {fmt_p(p_most)})"])
+    doc.table(["rates", "quickest", "most", "random", "quickest fastest or tied",
+               "most slower than random"], rows)
+    doc("Time per cube in seconds, mean [95 % t interval]; Welch's t tests, one-sided, 5 %.", "",
+        f"Quickest fastest or tied in {fastest_ok} of 3 cases (paper: 3): "
+        f"{verdict(fastest_ok == 3)}. Most slower than random in {most_slower} of 3 (paper: 2): "
+        f"{verdict(most_slower == 2)}.", "")
+    doc("**The configuration mix** (summary.json's `configuration_counts`, as a share of the "
+        "cubes placed, mean over the runs): which configurations each heuristic fills.", "")
+    rows = []
+    ok = runs[runs["status"] == "ok"]
+    for case in ("case1", "case2", "case3"):
+        for h in HEURISTICS:
+            r = ok[(ok["rates"] == case) & (ok["heuristic"] == h)]
+            if r.empty:
+                continue
+            placed = r["placed"].astype(float)
+            shares = [f"{np.mean(r[f'configuration_counts.k{k}'] / placed):.3f}"
+                      for k in (1, 2, 3)]
+            rows.append([case, h] + shares)
+    doc.table(["rates", "heuristic", "k = 1", "k = 2", "k = 3"], rows)
+
+
+def part_fig10(doc, res, cmdline):
+    runs, _ = res["fig10"]
+    shapes = list(dict.fromkeys(runs["shape"].astype(str)))
+    doc("## Fig. 10: other shapes, configuration 2 expensive", "", f"> {QUOTES['fig10']}", "",
+        f"`experiments/paper/fig10.yaml`, `--rates case2`, the paper's preset, "
+        f"{counts_text(runs)}. The paper's four shapes are pictured only; we use built-in shapes "
+        "of other topologies (`swarmbuild shapes`): `eiffel` (the paper's Eiffel: legs and "
+        "platforms in loops through the ground), `arch` (arches: closed loops), `cantilever` "
+        "(overhangs) and `shell` (a hollow box with a door and an inner pillar: an enclosed "
+        "space, where the preset's `3d-open` world matters).", "")
+    rows = []
+    agree_all = True
+    for s in shapes:
+        x = {h: ok_values(runs, heuristic=h, shape=s) for h in HEURISTICS}
+        pq_m = welch(x["quickest"], x["most"], "less")
+        pq_r = welch(x["quickest"], x["random"], "less")
+        pm_r = welch(x["most"], x["random"], "two-sided")
+        longer = pm_r < ALPHA and np.mean(x["most"]) > np.mean(x["random"])
+        quick_ok = pq_m < ALPHA and pq_r < ALPHA
+        most_ok = (not pm_r < ALPHA) if s == "eiffel" else longer
+        agree_all &= quick_ok and most_ok
+        rows.append([s, int(runs[runs["shape"] == s]["cubes"].iloc[0])] +
+                    [fmt_ci(x[h]) for h in HEURISTICS] +
+                    [f"{fmt_p(pq_m)} / {fmt_p(pq_r)}",
+                     f"{fmt_p(pm_r)} ({'longer' if longer else 'not longer'})",
+                     verdict(quick_ok and most_ok)])
+    doc.table(["shape", "cubes", "quickest", "most", "random",
+               "p: quickest < most / < random", "p: most vs random", "verdict"], rows)
+    doc("Welch's t tests (quickest: one-sided; most against random: two-sided), 5 %. The paper "
+        "expects most longer than random on every shape but the Eiffel, where no difference. "
+        f"All shapes: {verdict(agree_all)}.", "")
+
+
+def part_fig11a(doc, res, cmdline):
+    runs, _ = res["fig11a"]
+    samples = sorted(runs["samples"].astype(int).unique())
+    doc("## Fig. 11(a): samples per stage", "", f"> {QUOTES['fig11a']}", "",
+        f"> {QUOTES['fig11a-beyond']}", "", f"> {QUOTES['fig11a-exp']}", "",
+        f"`experiments/paper/fig11a.yaml`, N = 4, the paper's preset, {counts_text(runs)}.", "")
+    rows = []
+    for rates in ("case2", "experimental"):
+        for h in ("quickest", "random"):
+            rows.append([rates, h] + [fmt_ci(ok_values(runs, heuristic=h, rates=rates, samples=s))
+                                      for s in samples])
+    doc.table(["rates", "heuristic"] + [f"S = {s}" for s in samples], rows)
+    lo, mid, hi = samples[0], (40 if 40 in samples else samples[-1]), samples[-1]
+    lines = []
+    all_ok = True
+    for h in ("quickest", "random"):
+        x = {s: ok_values(runs, heuristic=h, rates="case2", samples=s) for s in samples}
+        p_fall = welch(x[lo], x[mid], "greater")
+        falls = p_fall < ALPHA
+        line = f"- case2, {h}: S = {lo} slower than S = {mid}: p = {fmt_p(p_fall)}"
+        ok = falls
+        if hi != mid:
+            p_beyond = welch(x[mid], x[hi], "greater")
+            ok = ok and not p_beyond < ALPHA
+            line += f"; S = {mid} slower than S = {hi}: p = {fmt_p(p_beyond)}"
+        all_ok &= ok
+        lines.append(line + f" ({verdict(ok)}).")
+        xe = [ok_values(runs, heuristic=h, rates="experimental", samples=s) for s in samples]
+        xe = [v for v in xe if len(v) >= 2]
+        p_anova = float(stats.f_oneway(*xe).pvalue) if len(xe) >= 2 else float("nan")
+        exp_ok = not p_anova < ALPHA
+        all_ok &= exp_ok
+        lines.append(f"- experimental, {h}: one-way ANOVA over S: p = {fmt_p(p_anova)} "
+                     f"({'no change' if exp_ok else 'a change'}: {verdict(exp_ok)}).")
+    doc("Welch's t tests one-sided, ANOVA (SciPy's f_oneway), 5 %:", "", *lines, "",
+        f"All: {verdict(all_ok)}.", "")
+
+
+def part_fig11bc(doc, res, cmdline):
+    frames = [res[n][0] for n in experiment_files("fig11bc") if n in res]
+    runs = pd.concat(frames, ignore_index=True)
+    sites = sorted(runs["sites"].astype(int).unique())
+    doc("## Fig. 11(b, c): parallel promotion sites, S = 10 N", "", f"> {QUOTES['fig11b']}", "",
+        f"> {QUOTES['fig11b-dim']}", "", f"> {QUOTES['fig11c']}", "", f"> {QUOTES['fig11c-cap']}",
+        "", f"`experiments/paper/fig11bc-nNN.yaml` (one file per N: the sweep's grid is a "
+        f"product, S = 10 N is not), the paper's preset, {counts_text(runs)}.", "")
+    rows = []
+    for rates in ("experimental", "case2"):
+        for h in ("quickest", "random"):
+            rows.append([rates, h] + [fmt_ci(ok_values(runs, heuristic=h, rates=rates, sites=n))
+                                      for n in sites])
+    doc.table(["rates", "heuristic"] + [f"N = {n}" for n in sites], rows)
+    lines = []
+    b_ok = True
+    for rates in ("experimental", "case2"):
+        for h in ("quickest", "random"):
+            m = [np.mean(ok_values(runs, heuristic=h, rates=rates, sites=n)) for n in sites]
+            falls = all(a > b for a, b in zip(m, m[1:]))
+            drops = [a - b for a, b in zip(m, m[1:])]
+            dim = len(drops) < 2 or drops[-1] < drops[0]
+            b_ok &= falls and dim
+            lines.append(f"- {rates}, {h}: falls at every step: {'yes' if falls else 'no'}; "
+                         f"first drop {drops[0]:.3f} s, last {drops[-1]:.3f} s "
+                         f"({'diminishing' if dim else 'not diminishing'})." if drops else
+                         f"- {rates}, {h}: one N only.")
+    doc("Fig. 11(b), means:", "", *lines, "", f"Falls with diminishing returns: {verdict(b_ok)}.",
+        "")
+    rows = []
+    red = []
+    for n in sites:
+        q = ok_values(runs, heuristic="quickest", rates="case2", sites=n)
+        r = ok_values(runs, heuristic="random", rates="case2", sites=n)
+        point, lo, hi = reduction_ci(q, r)
+        red.append(point)
+        rows.append([n, f"{100 * point:.1f} % [{100 * lo:.1f}, {100 * hi:.1f}]"])
+    doc("Fig. 11(c): quickest's reduction of the time per cube against random, case2, "
+        "1 - quickest / random, with a 95 % bootstrap interval (2,000 resamples, seed 1):", "")
+    doc.table(["N", "reduction"], rows)
+    c_ok = len(red) >= 2 and red[0] > red[-1]
+    doc(f"Falls from N = {sites[0]} to N = {sites[-1]} ({100 * red[0]:.1f} % to "
+        f"{100 * red[-1]:.1f} %; paper: about 20 % to 5-7 %): {verdict(c_ok)} in direction; "
+        "the sizes are compared in the table.", "")
+
+
+def part_fig12(doc, res, cmdline, out, plots):
+    runs, sweep_dir = res["fig12"]
+    ok = runs[runs["status"] == "ok"]
+    doc("## Fig. 12 and section 6.5: the estimate of the time remaining", "",
+        f"> {QUOTES['fig12']}", "", f"> {QUOTES['fig12-eval']}", "",
+        f"`experiments/paper/fig12.yaml`: the hand, quickest, experimental placeholder rates, "
+        f"the paper's preset, {counts_text(runs)}. At every stage stages.csv holds the estimate "
+        "of the time left with its two 95 % intervals: `normal_*` for the sampling uncertainty "
+        "(section 6.5.1), `gamma_*` adding the exponential arrivals (6.5.2). The truth is the "
+        "run's total time less the stage's time.", "")
+    stage_frames = []
+    for _, row in ok.iterrows():
+        d = sweep_dir / "runs" / row["condition"] / f"seed-{int(row['seed'])}"
+        s = pd.read_csv(d / "stages.csv")
+        s["truth"] = float(row["total_time"]) - s["t"]
+        s["seed"] = int(row["seed"])
+        stage_frames.append(s.dropna(subset=["estimate"]))
+    st = pd.concat(stage_frames, ignore_index=True)
+    st = st[st["truth"] > 0]
+    first = plots / "fig12.png"
+    one = st[st["seed"] == st["seed"].min()]
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.fill_between(one["t"], one["gamma_low"], one["gamma_high"], color="tab:blue", alpha=0.2,
+                    label="95 % with arrivals (gamma)")
+    ax.fill_between(one["t"], one["normal_low"], one["normal_high"], color="tab:orange",
+                    alpha=0.6, label="95 % sampling (normal)")
+    ax.plot(one["t"], one["estimate"], color="tab:orange", lw=1, label="estimate")
+    ax.plot(one["t"], one["truth"], color="k", lw=1.2, label="truth")
+    if "calibrated_estimate" in one.columns:
+        ax.plot(one["t"], one["calibrated_low"], "g--", lw=0.8, label="calibrated 95 %")
+        ax.plot(one["t"], one["calibrated_high"], "g--", lw=0.8)
+    ax.set_xlabel("simulated time, s")
+    ax.set_ylabel("time remaining, s")
+    ax.set_title(f"One run (seed {int(one['seed'].iloc[0])}): time remaining, estimated and true")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(first, dpi=110)
+    plt.close(fig)
+    doc(f"![Fig. 12]({first.name if plots.name == 'docs' else first})", "")
+
+    def inside(lo, hi):
+        return ((st["truth"] >= st[lo]) & (st["truth"] <= st[hi])).to_numpy()
+
+    rows = []
+    intervals = [("sampling (normal)", "normal_low", "normal_high"),
+                 ("with arrivals (gamma)", "gamma_low", "gamma_high")]
+    if {"calibrated_estimate", "calibrated_low", "calibrated_high"} <= set(st.columns):
+        intervals.append(("calibrated", "calibrated_low", "calibrated_high"))
+    one_in = {}
+    for label, lo, hi in intervals:
+        per_run = st.assign(i=inside(lo, hi)).groupby("seed")["i"].mean().to_numpy()
+        firsts = st.groupby("seed").head(1)
+        f_in = ((firsts["truth"] >= firsts[lo]) & (firsts["truth"] <= firsts[hi])).to_numpy()
+        one_in[label] = float(np.mean(inside(lo, hi)[st["seed"].to_numpy() ==
+                                                      one["seed"].iloc[0]]))
+        rows.append([label, f"{100 * np.mean(inside(lo, hi)):.1f} %",
+                     f"{100 * mean_ci(per_run)[0]:.1f} % [{100 * mean_ci(per_run)[1]:.1f}, "
+                     f"{100 * mean_ci(per_run)[2]:.1f}]",
+                     f"{int(f_in.sum())} of {len(f_in)}"])
+    doc(f"In the run plotted, the truth lies inside the gamma interval at "
+        f"{100 * one_in['with arrivals (gamma)']:.0f} % of its stages (paper: \"the majority\"): "
+        f"{verdict(one_in['with arrivals (gamma)'] > 0.5)}.", "")
+    doc(f"Over the {len(ok)} runs ({len(st)} stages with something left):", "")
+    doc.table(["95 % interval", "stages with the truth inside", "per run: mean [95 % t]",
+               "runs whose total lies in the first stage's interval"], rows)
+    doc("A 95 % interval should hold the truth about 95 % of the time; our copy of the paper "
+        "stops before it gives its own count.", "")
+
+
+def plan_seconds(a, k, samples):
+    """Median wall time of `swarmbuild plan` on pyramid:K over 3 seeds, and the cubes."""
+    walls = []
+    for rep in range(3):
+        t0 = time.perf_counter()
+        proc = subprocess.run([a.binary, "plan", "--shape", f"pyramid:{k}", "--samples",
+                               str(samples), "--sites", "4", "--threads", "1", "--seed",
+                               str(rep + 1), "--preset", "paper"],
+                              capture_output=True, text=True, check=True)
+        walls.append(time.perf_counter() - t0)
+    return float(np.median(walls)), json.loads(proc.stdout)["cubes"]
+
+
+def part_scaling(doc, a, out, plots):
+    sizes = TINY_SCALING_SIZES if a.tiny else SCALING_SIZES
+    rows = []
+    data = []
+    for k in sizes:
+        w40, cubes = plan_seconds(a, k, 40)
+        w1, _ = plan_seconds(a, k, 1)
+        sampling = max(w40 - w1, 1e-6) * 40 / 39  # 40 samples, less the process and the load
+        data.append((cubes, sampling))
+        rows.append([f"pyramid:{k}", f"{cubes:,}", f"{w40:.3f}", f"{w1:.3f}",
+                     f"{1000 * sampling:.1f}", f"{1e9 * sampling / 40 / cubes:.1f}"])
+        print(f"reproduce: plan pyramid:{k} ({cubes} cubes): {w40:.3f} s, sampling "
+              f"{sampling:.3f} s", flush=True)
+    doc("## The scaling of the computation with the number of modules", "",
+        f"> {QUOTES['scaling']}", "",
+        "Our copy of the paper stops before this analysis; we measure ours on generated stepped "
+        "pyramids (`pyramid:K`, K odd: square layers K x K, K - 2, ..., 1). One stage's plan, "
+        "`swarmbuild plan --shape pyramid:K --samples S --sites 4 --threads 1 --preset paper`, "
+        "the first and dearest stage (nothing built: each sample removes every cube), wall time "
+        "of the whole process, median of 3 seeds, with S = 40 and S = 1; the sampling of one "
+        "stage is the difference scaled to 40 samples (the process's start and the shape's "
+        "load cancel). Measured on this project's shared 2-core machine, with other work "
+        "running: the small shapes' differences are within its noise.", "")
+    doc.table(["shape", "cubes", "plan S = 40, s", "plan S = 1, s", "40 samples, ms",
+               "ns per cube removed"], rows)
+    if len(data) >= 2:
+        x = np.log([d[0] for d in data])
+        y = np.log([d[1] for d in data])
+        slope = float(np.polyfit(x[-3:], y[-3:], 1)[0])
+        doc(f"Log-log slope of the sampling time over the three largest shapes: {slope:.2f} "
+            "(1 is linear in the cubes).", "")
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        ax.loglog([d[0] for d in data], [d[1] for d in data], "o-")
+        ax.set_xlabel("cubes in the target")
+        ax.set_ylabel("one stage's sampling (S = 40), wall s")
+        ax.grid(True, which="both", alpha=0.3)
+        fig.tight_layout()
+        png = plots / "paper-scaling.png"
+        fig.savefig(png, dpi=110)
+        plt.close(fig)
+        doc(f"![scaling]({png.name if plots.name == 'docs' else png})", "")
+
+
+# --------------------------------------------------------------------------------------- main
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default="out/paper", help="where the sweeps go (default out/paper)")
+    p.add_argument("--doc", help="the markdown to write (default docs/paper-results.md; with "
+                                 "--tiny OUT/paper-results.md)")
+    p.add_argument("--runs-scale", default="1",
+                   help="multiplies the paper's run counts (default 1: the paper's); "
+                        "F,PART=G,... gives parts their own factor")
+    p.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
+    p.add_argument("--only", default=",".join(PARTS), help="parts to run: " + ", ".join(PARTS))
+    p.add_argument("--tiny", action="store_true", help="the ctest version: 2 runs, small shapes")
+    p.add_argument("--binary", default=str(ROOT / "build" / "bin" / "swarmbuild"))
+    a = p.parse_args()
+    a.scales = parse_scale(a.runs_scale)
+    if a.scales is None:
+        print(f"reproduce: error: --runs-scale {a.runs_scale}: expected a number > 0, or "
+              f"F,PART=G,... with parts among {', '.join(PARTS)}", file=sys.stderr)
+        return 2
+    parts = [s.strip() for s in a.only.split(",") if s.strip()]
+    for part in parts:
+        if part not in PARTS:
+            print(f"reproduce: error: --only {part}: expected one of {', '.join(PARTS)}",
+                  file=sys.stderr)
+            return 2
+    check_quotes()
+    out = Path(a.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    doc_path = Path(a.doc) if a.doc else (out / "paper-results.md" if a.tiny else
+                                          ROOT / "docs" / "paper-results.md")
+    doc_path = doc_path.resolve()
+    plots = doc_path.parent
+    start = time.time()
+
+    res = {}
+    tank_rates, trials = None, None
+    if "fig9b" in parts:
+        tank_rates, trials = run_tank(out, a)
+        r = json.loads(tank_rates.read_text())
+        res["tank_rates_text"] = (f"`swarmbuild tank --trials {trials} --seed 1` gave "
+                                  + json.dumps(r))
+    for part in parts:
+        if part == "scaling":
+            continue
+        for name in experiment_files(part):
+            path = prepare(name, a, out, tank_rates)
+            if path is not None:
+                res[name] = run_sweep(path, out, a)
+
+    doc = Doc()
+    invocation = "scripts/reproduce_paper.sh " + " ".join(shlex.quote(s) for s in sys.argv[1:])
+    doc("# The paper's section 6, reproduced", "",
+        "Tolley & Lipson (IJRR 2011), section 6: each claim in the paper's words, our figure "
+        "with its 95 % interval, and whether they agree, by a statistical test at 5 %. Made by",
+        "", "```sh", invocation.strip(), "```", "",
+        f"from the experiment files in `experiments/paper/`, run by `scripts/sweep.sh` into "
+        f"`{a.out}/sweeps/` (each sweep's runs.csv, summary.csv and report.md are there). "
+        f"Runs per condition: the paper's counts (150, 150, 50, 120) times "
+        f"`--runs-scale {a.runs_scale}`{' (the tiny test version)' if a.tiny else ''}; each "
+        "section gives its own.", "",
+        "**Rates.** Unless a section says otherwise the figures use the paper's experimental "
+        "rates as the named placeholders `experimental` (our copy of the paper lacks the numbers "
+        "of its Fig. 8(d); `swarmbuild assemble --help` shows them) or the test cases "
+        "`case1`-`case3` (100 s for one configuration, 1 s for the others). Fig. 9(b) is also "
+        "run with the rates the Box2D tank measures (`swarmbuild tank`).", "",
+        "**Preset.** Every figure uses `--preset paper`: each site safe on its own "
+        "(`--site-safety none`) and the `3d-open` world (no free path asked of hollow shapes' "
+        "insides), the paper's choices. Our defaults (joint site safety, the `3d` world) "
+        "differ on every shape in site safety, and on shapes with enclosed space in "
+        "reachability; Fig. 9(b) is given with both.", "",
+        "**Running it.** `scripts/reproduce_paper.sh` with no options runs the paper's counts "
+        "(6,420 runs; a run of the hand and its replay check take about 1 s of one core, so "
+        "hours on this 2-core machine, minutes on a cluster through the sweep's Slurm "
+        "profile). "
+        "`--runs-scale F` (or `F,PART=G,...`) shrinks the counts, `--only PARTS` runs some "
+        "parts, and a second call resumes: runs already done are kept.", "")
+    if "fig9b" in parts:
+        part_fig9b(doc, res, invocation)
+    if "fig9c" in parts:
+        part_fig9c(doc, res, invocation)
+    if "fig10" in parts:
+        part_fig10(doc, res, invocation)
+    if "fig11a" in parts:
+        part_fig11a(doc, res, invocation)
+    if "fig11bc" in parts:
+        part_fig11bc(doc, res, invocation)
+    if "fig12" in parts:
+        part_fig12(doc, res, invocation, out, plots)
+    if "scaling" in parts:
+        part_scaling(doc, a, out, plots)
+    doc(f"The whole reproduction took {(time.time() - start) / 60:.1f} min of wall time on this "
+        "project's shared 2-core machine.")
+    doc_path.parent.mkdir(parents=True, exist_ok=True)
+    doc_path.write_text("\n".join(doc.lines) + "\n")
+    print(f"reproduce: wrote {doc_path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
