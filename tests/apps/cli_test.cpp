@@ -84,6 +84,8 @@ TEST_F(CliTest, ReplayCheckReproducesAnAssembleRun) {
     liveSummary.erase(key);
     replaySummary.erase(key);
   }
+  // The preset is how the command line was written; the log holds the values it gave.
+  liveSummary.erase("preset");
   for (const char* key : {"node", "lease", "epochs", "reports", "conflicts", "held", "off_target",
                           "log", "events", "until", "check"}) {
     EXPECT_TRUE(replaySummary.contains(key)) << key;

@@ -145,7 +145,7 @@ TEST_F(PlanarCliTest, AMapAboveThePlaneIsRefusedWithOneLineAndExitCode2) {
   }
   const Result bad = run("assemble --world flat --shape disk");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--world \"flat\": unknown world; expected 3d or planar"),
+  EXPECT_NE(bad.err.find("--world \"flat\": unknown world; expected 3d, planar or 3d-open"),
             std::string::npos)
       << bad.err;
   // The climbing robots of `swarm` and the planner service work in 3-D only.

@@ -60,8 +60,10 @@ TEST(PlanarWorldTest, TheWorldsParseAndShowAndTheFlagRefusesOthers) {
   EXPECT_EQ(parseLatticeWorld("planar"), kPlanar);
   EXPECT_EQ(toString(kPlanar), "planar");
   EXPECT_EQ(toString(LatticeWorld::k3d), "3d");
+  EXPECT_EQ(toString(LatticeWorld::k3dOpen), "3d-open");
+  EXPECT_EQ(parseLatticeWorld("3d-open"), LatticeWorld::k3dOpen);
   EXPECT_EQ(errorOf([] { parseLatticeWorld("flat"); }),
-            "--world \"flat\": unknown world; expected 3d or planar");
+            "--world \"flat\": unknown world; expected 3d, planar or 3d-open");
 }
 
 TEST(PlanarWorldTest, ATargetWithACubeAboveThePlaneIsRefusedNamingTheMapAndTheCube) {

@@ -282,15 +282,16 @@ TEST(MessageCodecTest, NoByteStringCrashesTheDecoder) {
 
 TEST(MessageCodecTest, TheWorldRecordRoundTripsAndRefusesAnUnknownWorld) {
   EXPECT_EQ(lcmTypeOf(channels::kWorld), "swarmbuild_v1.world_t");
-  for (const LatticeWorld world : {LatticeWorld::k3d, LatticeWorld::kPlanar}) {
+  for (const LatticeWorld world :
+       {LatticeWorld::k3d, LatticeWorld::kPlanar, LatticeWorld::k3dOpen}) {
     const Message record = WorldRecord{5, world};
     EXPECT_EQ(channelOf(record), channels::kWorld);
     EXPECT_EQ(std::get<WorldRecord>(decodeMessage(channels::kWorld, encodeMessage(record))),
               std::get<WorldRecord>(record));
   }
   std::vector<uint8_t> bytes = encodeMessage(WorldRecord{5, LatticeWorld::kPlanar});
-  bytes.back() = 2;  // the world byte, after the hash and utime
-  EXPECT_EQ(decodeError(channels::kWorld, bytes), "SWARMBUILD_WORLD: world 2: expected 0 to 1");
+  bytes.back() = 3;  // the world byte, after the hash and utime
+  EXPECT_EQ(decodeError(channels::kWorld, bytes), "SWARMBUILD_WORLD: world 3: expected 0 to 2");
 }
 
 }  // namespace
