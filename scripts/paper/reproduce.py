@@ -6,8 +6,8 @@ figure with 95 % intervals and a verdict from a statistical test.
     reproduce.py [--out DIR] [--doc FILE] [--runs-scale F] [--jobs J] [--only NAMES] [--tiny]
 
 --runs-scale F multiplies every experiment's seed count (at least 2 runs per condition are
-kept); the default 1 is the paper's counts. "F,PART=G,..." gives some parts their own factor,
-e.g. --runs-scale 0.1,fig9b=0.2. --only runs and reports only the named parts
+kept); the default 1 is the paper's counts. "F,PART=G,..." gives some parts (or single experiment
+files, by name) their own factor, e.g. --runs-scale 0.1,fig9b=0.2,fig9b-tank=0.05. --only runs and reports only the named parts
 (fig9b, fig9c, fig10, fig11a, fig11bc, fig12, scaling). --tiny is the ctest version: 2 runs
 per condition, the small wall in place of the hand, fewer grid values, into DIR/paper-results.md.
 Every figure in the document is read from the sweeps' files under DIR; the document names the
@@ -111,7 +111,7 @@ def parse_scale(text):
             part, _, value = item.rpartition("=")
             if (i == 0) != (part == ""):
                 return None
-            if part and part not in PARTS:
+            if part and part not in PARTS and not (EXPERIMENTS / f"{part}.yaml").exists():
                 return None
             scales[part or "*"] = float(value)
     except ValueError:
@@ -133,7 +133,7 @@ def prepare(name, a, out, tank_rates):
         doc = tiny_edit(name, doc)
         if doc is None:
             return None
-    scale = a.scales.get(part_of(name), a.scales["*"])
+    scale = a.scales.get(name, a.scales.get(part_of(name), a.scales["*"]))
     seeds = 2 if a.tiny else max(2, int(round(doc["seeds"] * scale)))
     doc["seeds"] = seeds
     if doc["fixed"].get("rates", "").endswith(".json"):
@@ -199,7 +199,7 @@ def welch(x, y, alternative="two-sided"):
 
 
 def fmt_p(p):
-    return "n/a" if math.isnan(p) else (f"{p:.2g}" if p >= 1e-4 else "< 1e-4")
+    return "n/a" if math.isnan(p) else (f"{p:.2g}" if p >= 1e-4 else f"{p:.1e}")
 
 
 def verdict(ok):
@@ -314,6 +314,20 @@ def part_fig9c(doc, res, cmdline):
                       for k in (1, 2, 3)]
             rows.append([case, h] + shares)
     doc.table(["rates", "heuristic", "k = 1", "k = 2", "k = 3"], rows)
+    lines = []
+    for case, k in (("case1", 1), ("case2", 2), ("case3", 3)):
+        share = {}
+        for h in HEURISTICS:
+            r = ok[(ok["rates"] == case) & (ok["heuristic"] == h)]
+            if not r.empty:
+                share[h] = float(np.mean(r[f"configuration_counts.k{k}"] /
+                                         r["placed"].astype(float)))
+        if share:
+            low = min(share, key=share.get)
+            lines.append(f"- {case}: the expensive configuration k = {k} is the share "
+                         + ", ".join(f"{share[h]:.3f} ({h})" for h in share)
+                         + f" of the cubes; {low} fills it least.")
+    doc("Where the dear configuration goes:", "", *lines, "")
 
 
 def part_fig10(doc, res, cmdline):
@@ -452,7 +466,7 @@ def part_fig12(doc, res, cmdline, out, plots):
         stage_frames.append(s.dropna(subset=["estimate"]))
     st = pd.concat(stage_frames, ignore_index=True)
     st = st[st["truth"] > 0]
-    first = plots / "fig12.png"
+    first = plots / "paper-fig12.png"
     one = st[st["seed"] == st["seed"].min()]
     import matplotlib
     matplotlib.use("Agg")
@@ -523,12 +537,17 @@ def part_scaling(doc, a, out, plots):
     rows = []
     data = []
     for k in sizes:
+        n = (k + 1) // 2
+        big = int(min(200000, max(40, 4e7 / (n * (2 * n - 1) * (2 * n + 1) // 3))))
         w40, cubes = plan_seconds(a, k, 40)
+        wbig, _ = plan_seconds(a, k, big)
         w1, _ = plan_seconds(a, k, 1)
-        sampling = max(w40 - w1, 1e-6) * 40 / 39  # 40 samples, less the process and the load
+        # 40 samples' share of the difference: the process's start and the load cancel.
+        sampling = max(wbig - w1, 1e-6) * 40 / (big - 1)
         data.append((cubes, sampling))
-        rows.append([f"pyramid:{k}", f"{cubes:,}", f"{w40:.3f}", f"{w1:.3f}",
-                     f"{1000 * sampling:.1f}", f"{1e9 * sampling / 40 / cubes:.1f}"])
+        rows.append([f"pyramid:{k}", f"{cubes:,}", f"{w40:.3f}", f"{w1:.3f}", f"{big:,}",
+                     f"{wbig:.3f}", f"{1000 * sampling:.2f}",
+                     f"{1e9 * sampling / 40 / cubes:.1f}"])
         print(f"reproduce: plan pyramid:{k} ({cubes} cubes): {w40:.3f} s, sampling "
               f"{sampling:.3f} s", flush=True)
     doc("## The scaling of the computation with the number of modules", "",
@@ -537,12 +556,14 @@ def part_scaling(doc, a, out, plots):
         "pyramids (`pyramid:K`, K odd: square layers K x K, K - 2, ..., 1). One stage's plan, "
         "`swarmbuild plan --shape pyramid:K --samples S --sites 4 --threads 1 --preset paper`, "
         "the first and dearest stage (nothing built: each sample removes every cube), wall time "
-        "of the whole process, median of 3 seeds, with S = 40 and S = 1; the sampling of one "
-        "stage is the difference scaled to 40 samples (the process's start and the shape's "
-        "load cancel). Measured on this project's shared 2-core machine, with other work "
-        "running: the small shapes' differences are within its noise.", "")
-    doc.table(["shape", "cubes", "plan S = 40, s", "plan S = 1, s", "40 samples, ms",
-               "ns per cube removed"], rows)
+        "of the whole process, median of 3 seeds, with S = 40, S = 1 and a large S (about 40 "
+        "million removals, so that the sampling outweighs the process's start); the sampling "
+        "time of a stage of 40 samples is the large S's excess over S = 1, scaled to 40 "
+        "samples (the start and the shape's load cancel). Measured on this project's shared "
+        "2-core machine with other work running (its process start alone takes about a "
+        "second).", "")
+    doc.table(["shape", "cubes", "plan S = 40, s", "plan S = 1, s", "large S", "plan large S, s",
+               "40 samples, ms", "ns per cube removed"], rows)
     if len(data) >= 2:
         x = np.log([d[0] for d in data])
         y = np.log([d[1] for d in data])
@@ -583,7 +604,8 @@ def main():
     a.scales = parse_scale(a.runs_scale)
     if a.scales is None:
         print(f"reproduce: error: --runs-scale {a.runs_scale}: expected a number > 0, or "
-              f"F,PART=G,... with parts among {', '.join(PARTS)}", file=sys.stderr)
+              f"F,PART=G,... with parts among {', '.join(PARTS)} or experiments/paper/ names",
+              file=sys.stderr)
         return 2
     parts = [s.strip() for s in a.only.split(",") if s.strip()]
     for part in parts:

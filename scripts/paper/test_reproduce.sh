@@ -42,7 +42,7 @@ if [ -f "$md" ]; then
   grep -qF "reproduce_paper.sh --tiny" "$md" || bad "$md does not name its command"
   grep -qF "We found no statistical decrease" "$md" || bad "$md does not quote the paper"
   grep -qF "configuration mix" "$md" || bad "$md has no configuration mix"
-  for f in fig12.png paper-scaling.png; do
+  for f in paper-fig12.png paper-scaling.png; do
     [ -s "$tmp/paper/$f" ] || bad "no $f"
   done
   for s in fig9b fig9b-defaults fig9b-tank fig9c fig10 fig11a fig11bc-n02 fig11bc-n04 fig12; do
