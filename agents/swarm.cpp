@@ -343,7 +343,7 @@ class Swarm final : public TransportModel {
     space_.setRobot(exit, true);
     // Its mark says whether it leaves knowing a site or to look for one.
     r.mark = r.controller->remembersAny(world_.now()) ? DepotPatch::Mark::kToSite
-                                                        : DepotPatch::Mark::kExploring;
+                                                      : DepotPatch::Mark::kExploring;
     patch.markLeaving(world_.now(), r.mark);
     r.leftFrom = r.depot;
     r.homeTries = 0;

@@ -78,9 +78,9 @@ int runSwarmCommand(const SwarmOptions& options) {
     trips += r.trips;
     giveUps += r.giveUps;
   }
-  summary["robot_utilisation"] =
-      total > 0 && !run.robots.empty() ? busy / (total * static_cast<double>(run.robots.size()))
-                                       : 0.0;
+  summary["robot_utilisation"] = total > 0 && !run.robots.empty()
+                                     ? busy / (total * static_cast<double>(run.robots.size()))
+                                     : 0.0;
   summary["trips"] = trips;
   summary["give_ups"] = giveUps;
   summary["robots_rescued"] = run.robotsRescued;

@@ -20,7 +20,7 @@ struct CalibratedEstimateConfig {
   /// Off (the default: it costs about six times the planner's own work): stages.csv leaves
   /// the calibrated columns empty.
   bool enabled = false;
-  int paths = 16;       ///< Simulated paths of the rest of the assembly per stage, >= 1.
+  int paths = 16;  ///< Simulated paths of the rest of the assembly per stage, >= 1.
 
   /// Throws Error naming the flag and value when out of range.
   void validate() const { validateFields(*this); }

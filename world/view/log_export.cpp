@@ -419,7 +419,8 @@ LogExport exportLog(const std::vector<LoggedEvent>& events, const std::string& l
       throw Error(fmt::format("{}: event {} (byte {}) on {}: {}", logName, e.eventNumber, e.offset,
                               e.channel, error.what()));
     }
-    if (std::holds_alternative<RobotState>(message) || std::holds_alternative<RobotRoute>(message)) {
+    if (std::holds_alternative<RobotState>(message) ||
+        std::holds_alternative<RobotRoute>(message)) {
       robotMessages.emplace_back(e.timestamp, message);
     }
     RowWriter w(tables, tableName(e.channel), e.channel, /*headerOnly=*/false);
