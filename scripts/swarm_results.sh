@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The swarm studies of docs/swarm-results.md: runs the four experiment files through the sweep
 # workflow (a second call runs only what is missing or failed) and writes the page from their
-# summary.csv. About 20 minutes of one core on this machine.
+# summary.csv. About an hour of wall time with --jobs 2 on this project's 2-core machine.
 #   scripts/swarm_results.sh [--jobs J]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
