@@ -2,7 +2,9 @@
 # Time per 1920x1080 picture of `swarmbuild render` (the README's figures): one `assemble` run
 # of each shape (seed 1), then REPEATS renders of its last moment; prints the median time the
 # program reports for building the scene and rendering it, and the whole command's wall time.
-#   scripts/render_bench.sh [REPEATS] [SHAPE...]     defaults: 3, hand sponge:3
+# A shape written SHAPE=built is a run that starts with the whole shape built (`assemble
+# --assembled SHAPE`), for shapes too large to assemble here in a minute.
+#   scripts/render_bench.sh [REPEATS] [SHAPE...]     defaults: 3, hand sponge:3 pyramid:79=built
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin="$root/build/bin/swarmbuild"
@@ -10,13 +12,20 @@ bin="$root/build/bin/swarmbuild"
 repeats=${1:-3}
 shift || true
 shapes=("$@")
-[ ${#shapes[@]} -gt 0 ] || shapes=(hand sponge:3)
+[ ${#shapes[@]} -gt 0 ] || shapes=(hand sponge:3 pyramid:79=built)
 work="$root/out/render-bench"
 mkdir -p "$work"
 printf '| shape | cubes | render (s, median of %s) | whole command (s) |\n|---|---:|---:|---:|\n' "$repeats"
 for shape in "${shapes[@]}"; do
-  run="$work/${shape//:/-}"
-  [ -f "$run/events.lcm" ] || "$bin" assemble --shape "$shape" --seed 1 -q --out "$run" >/dev/null
+  run="$work/${shape//[:=]/-}"
+  if [ ! -f "$run/events.lcm" ]; then
+    if [[ $shape == *=built ]]; then
+      "$bin" assemble --shape "${shape%=built}" --assembled "${shape%=built}" --seed 1 -q \
+        --out "$run" >/dev/null
+    else
+      "$bin" assemble --shape "$shape" --seed 1 -q --out "$run" >/dev/null
+    fi
+  fi
   renders=() walls=()
   for _ in $(seq "$repeats"); do
     start=$(date +%s.%N)
