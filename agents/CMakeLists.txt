@@ -1,8 +1,10 @@
 # swarmbuild::agents — the robots' side: the work area they move in, the climbable space they
 # plan against, their motion planner, the structure's site caches (structure_caches.cpp), the
 # robot controllers that decide what a robot does (robot_controller.hpp), and the swarm, the
-# transport model that puts them to work with the planner node over the message bus (swarm.cpp). OMPL is wrapped here, in one place: motion_planner.cpp
-# is the only file that includes it; the rest of the code sees cells, routes and seconds.
+# transport model that puts them to work with the planner node over the message bus (swarm.cpp;
+# swarm_internal.hpp says which swarm_*.cpp holds what). OMPL is wrapped here, in one place:
+# motion_planner.cpp is the only file that includes it; the rest of the code sees cells, routes
+# and seconds.
 add_library(swarmbuild_agents
   climbable_space.cpp
   depot_patch.cpp
@@ -12,6 +14,10 @@ add_library(swarmbuild_agents
   stall_rescue.cpp
   structure_caches.cpp
   swarm.cpp
+  swarm_depots.cpp
+  swarm_motion.cpp
+  swarm_sites.cpp
+  touched_caches.cpp
   work_area.cpp)
 add_library(swarmbuild::agents ALIAS swarmbuild_agents)
 # OMPL 1.5.2 from Debian has no imported target. Its headers are SYSTEM: they are not

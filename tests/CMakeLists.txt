@@ -124,6 +124,7 @@ swarmbuild_test(stall_test agents/stall_test.cpp scenario swarmbuild::agents)
 swarmbuild_test(robot_log_test agents/robot_log_test.cpp scenario swarmbuild::agents)
 add_dependencies(robot_log_test swarmbuild)
 swarmbuild_test(depot_patch_test agents/depot_patch_test.cpp unit swarmbuild::agents)
+swarmbuild_test(touched_caches_test agents/touched_caches_test.cpp unit swarmbuild::agents)
 # The sweep (scripts/sweep.sh, scripts/test_sweep.sh): bad experiment files (no run starts),
 # CI's tiny sweep, and the workflow (killed and resumed, the file changed, a failed check).
 # Skipped (77) where Snakemake or Debian's python3 packages are missing.

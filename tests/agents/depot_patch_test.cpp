@@ -5,6 +5,7 @@
 
 #include "agents/robot_controller.hpp"
 #include "agents/structure_caches.hpp"
+#include "tests/support/sample_messages.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,17 +15,7 @@
 namespace swarmbuild {
 namespace {
 
-SiteSet siteSet(int64_t epoch, SimTime t, std::vector<Cell> cells) {
-  SiteSet s;
-  s.epoch = epoch;
-  s.utime = t;
-  for (const Cell& c : cells) {
-    Candidate candidate;
-    candidate.cell = c;
-    s.sites.push_back(candidate);
-  }
-  return s;
-}
+using support::siteSet;
 
 constexpr DepotPatch::Mark kToSite = DepotPatch::Mark::kToSite;
 constexpr DepotPatch::Mark kExploring = DepotPatch::Mark::kExploring;

@@ -1,7 +1,10 @@
 #pragma once
 // One message of each kind with every field set, arrays and strings not empty: the samples of
-// the codec and wire-shape tests.
+// the codec and wire-shape tests. And siteSet, a bare site set for the tests of what caches hold.
 #include "world/bus/messages.hpp"
+
+#include <cstdint>
+#include <vector>
 
 namespace swarmbuild::support {
 
@@ -51,6 +54,20 @@ inline PlannerStatus sampleStatus() {
   s.changesAccepted = 4;
   s.changesRefused = 5;
   s.reports = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14};
+  return s;
+}
+
+// A site set of epoch `epoch` published at `utime` that promotes `cells` (in that order), its
+// other fields left at their defaults.
+inline SiteSet siteSet(int64_t epoch, SimTime utime, const std::vector<Cell>& cells) {
+  SiteSet s;
+  s.epoch = epoch;
+  s.utime = utime;
+  for (const Cell& c : cells) {
+    Candidate candidate;
+    candidate.cell = c;
+    s.sites.push_back(candidate);
+  }
   return s;
 }
 

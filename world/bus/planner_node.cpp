@@ -16,6 +16,30 @@ std::string describeReport(const PlacementReport& r) {
   return fmt::format("report {}#{} at {}", r.reporter, r.seq, toString(r.cell));
 }
 
+// The cells of `cells` joined through face neighbours in `cells` to a cell of `cells` for which
+// `isSeed` holds, the seeds included.
+template <class IsSeed>
+std::set<Cell> reachedFromSeeds(const std::set<Cell>& cells, IsSeed isSeed) {
+  std::set<Cell> reached;
+  std::vector<Cell> queue;
+  for (const Cell& c : cells) {
+    if (isSeed(c) && reached.insert(c).second) queue.push_back(c);
+  }
+  for (std::size_t h = 0; h < queue.size(); ++h) {
+    for (const Cell& d : kFaceOffsets) {
+      const Cell n = queue[h] + d;
+      if (cells.count(n) != 0 && reached.insert(n).second) queue.push_back(n);
+    }
+  }
+  return reached;
+}
+
+std::vector<Cell> cellsOf(const std::map<Cell, PlacementReport>& reports) {
+  std::vector<Cell> cells;
+  for (const auto& [cell, report] : reports) cells.push_back(cell);
+  return cells;
+}
+
 }  // namespace
 
 SiteSet toSiteSet(const StagePlan& plan, int64_t epoch, uint64_t seed, SimTime utime,
@@ -176,13 +200,16 @@ void PlannerNode::addAll(std::vector<Cell> cells) {
 
 void PlannerNode::onCensus(const Census& census) {
   advanceClock(census.utime);
+  // A census tells of cubes, not of reports: seq 0 and no site epoch.
+  const auto told = [&census](Cell c) {
+    return PlacementReport{census.utime, "census:" + census.source, 0, c, -1};
+  };
   // New cubes of the target, in cell order (a census has no order of its own).
   std::set<Cell> fresh;
   std::size_t outside = 0;
   for (const Cell& c : census.cells) {
     if (!state_.target().contains(c)) {
-      if (offTarget_.emplace(c, PlacementReport{census.utime, "census:" + census.source, 0, c, -1})
-              .second) {
+      if (offTarget_.emplace(c, told(c)).second) {
         ++counters_.notInTarget;
         ++outside;
       }
@@ -191,33 +218,18 @@ void PlannerNode::onCensus(const Census& census) {
     }
   }
   // Those connected to the ground through known cubes and each other join the state at once.
-  std::vector<Cell> connected;
-  std::vector<Cell> queue;
-  std::set<Cell> reached;
-  const auto touchesKnown = [&](Cell c) {
+  const std::set<Cell> reached = reachedFromSeeds(fresh, [&](Cell c) {
     if (c.z == 0) return true;
     for (const Cell& d : kFaceOffsets) {
       if (state_.isAssembled(c + d)) return true;
     }
     return false;
-  };
-  for (const Cell& c : fresh) {
-    if (touchesKnown(c)) {
-      reached.insert(c);
-      queue.push_back(c);
-    }
-  }
-  for (std::size_t h = 0; h < queue.size(); ++h) {
-    for (const Cell& d : kFaceOffsets) {
-      const Cell n = queue[h] + d;
-      if (fresh.count(n) != 0 && reached.insert(n).second) queue.push_back(n);
-    }
-  }
-  connected.assign(reached.begin(), reached.end());
+  });
+  std::vector<Cell> connected(reached.begin(), reached.end());
   std::size_t held = 0;
   for (const Cell& c : fresh) {
     if (reached.count(c) != 0) continue;
-    held_.emplace(c, PlacementReport{census.utime, "census:" + census.source, 0, c, -1});
+    held_.emplace(c, told(c));
     ++counters_.unsupported;
     ++held;
   }
@@ -234,14 +246,7 @@ std::optional<ChangeOutcome> PlannerNode::onTargetChange(const TargetChange& cha
   if (change.kind != TargetKind::kRequest) return std::nullopt;
   advanceClock(change.utime);
   const std::string source = change.source.empty() ? "(unnamed target)" : change.source;
-  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
-  try {
-    const ShapeMap target(change.cells, source);
-    refuseIfOutstandingUnsafe(target);
-    outcome = applyTargetChange(state_, target, seed_, now_);
-  } catch (const Error& e) {
-    outcome.reason = e.what();
-  }
+  ChangeOutcome outcome = tryTargetChange(change.cells, source);
   if (outcome.accepted) {
     ++changesAccepted_;
     ++targetVersion_;
@@ -249,14 +254,7 @@ std::optional<ChangeOutcome> PlannerNode::onTargetChange(const TargetChange& cha
     detail_ = fmt::format("target changed to {} ({} cubes)", source, state_.target().size());
     // Cubes are where they are: held ones that left the target are outside it now, and cells
     // reported outside the old target may be part of the new one.
-    for (auto it = held_.begin(); it != held_.end();) {
-      if (state_.target().contains(it->first)) {
-        ++it;
-      } else {
-        offTarget_.insert(*it);
-        it = held_.erase(it);
-      }
-    }
+    moveHeldOffTarget();
     for (auto it = offTarget_.begin(); it != offTarget_.end();) {
       if (!state_.target().contains(it->first)) {
         ++it;
@@ -345,17 +343,7 @@ bool PlannerNode::abandonCell(Cell cell) {
   // target cells (a cube resting only on the cell, or on cells above it, can never be built).
   std::set<Cell> keep(state_.target().cells().begin(), state_.target().cells().end());
   keep.erase(cell);
-  std::set<Cell> reached;
-  std::vector<Cell> queue;
-  for (const Cell& c : keep) {
-    if (c.z == 0 && reached.insert(c).second) queue.push_back(c);
-  }
-  for (std::size_t h = 0; h < queue.size(); ++h) {
-    for (const Cell& d : kFaceOffsets) {
-      const Cell n = queue[h] + d;
-      if (keep.count(n) != 0 && reached.insert(n).second) queue.push_back(n);
-    }
-  }
+  const std::set<Cell> reached = reachedFromSeeds(keep, [](Cell c) { return c.z == 0; });
   std::vector<Cell> dropped{cell};
   for (const Cell& c : keep) {
     if (reached.count(c) == 0) dropped.push_back(c);
@@ -363,21 +351,15 @@ bool PlannerNode::abandonCell(Cell cell) {
   const std::string base = unbuildable_.empty() ? state_.target().source() : abandonBase_;
   const std::string source =
       fmt::format("{} less {} unbuildable", base, unbuildable_.size() + dropped.size());
-  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
   // The dropped cells can never be filled (a robot stands in one, the rest are out of the
   // target and unsupported): they are no longer outstanding.
   const std::vector<Cell> outstandingBefore = outstanding_;
   std::erase_if(outstanding_, [&](Cell c) {
     return std::find(dropped.begin(), dropped.end(), c) != dropped.end();
   });
-  try {
-    if (reached.empty()) throw Error("no target cell would be left");
-    const ShapeMap target(std::vector<Cell>(reached.begin(), reached.end()), source);
-    refuseIfOutstandingUnsafe(target);
-    outcome = applyTargetChange(state_, target, seed_, now_);
-  } catch (const Error& e) {
-    outcome.reason = e.what();
-  }
+  ChangeOutcome outcome{state_.assembled().size(),     now_, "target", source, false,
+                        "no target cell would be left"};
+  if (!reached.empty()) outcome = tryTargetChange({reached.begin(), reached.end()}, source);
   changes_.push_back(outcome);
   if (!outcome.accepted) {
     outstanding_ = outstandingBefore;
@@ -390,6 +372,23 @@ bool PlannerNode::abandonCell(Cell cell) {
   ++targetVersion_;
   needsPlan_ = true;
   unbuildable_.insert(unbuildable_.end(), dropped.begin(), dropped.end());
+  moveHeldOffTarget();
+  return true;
+}
+
+ChangeOutcome PlannerNode::tryTargetChange(std::vector<Cell> cells, const std::string& source) {
+  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
+  try {
+    const ShapeMap target(std::move(cells), source);
+    refuseIfOutstandingUnsafe(target);
+    outcome = applyTargetChange(state_, target, seed_, now_);
+  } catch (const Error& e) {
+    outcome.reason = e.what();
+  }
+  return outcome;
+}
+
+void PlannerNode::moveHeldOffTarget() {
   for (auto it = held_.begin(); it != held_.end();) {
     if (state_.target().contains(it->first)) {
       ++it;
@@ -398,7 +397,6 @@ bool PlannerNode::abandonCell(Cell cell) {
       it = held_.erase(it);
     }
   }
-  return true;
 }
 
 bool PlannerNode::receive(const Message& message) {
@@ -559,17 +557,9 @@ PlannerStatus PlannerNode::status() const {
   return s;
 }
 
-std::vector<Cell> PlannerNode::heldCells() const {
-  std::vector<Cell> cells;
-  for (const auto& [cell, report] : held_) cells.push_back(cell);
-  return cells;
-}
+std::vector<Cell> PlannerNode::heldCells() const { return cellsOf(held_); }
 
-std::vector<Cell> PlannerNode::offTargetCells() const {
-  std::vector<Cell> cells;
-  for (const auto& [cell, report] : offTarget_) cells.push_back(cell);
-  return cells;
-}
+std::vector<Cell> PlannerNode::offTargetCells() const { return cellsOf(offTarget_); }
 
 AssemblyRun PlannerNode::history() const {
   AssemblyRun run;

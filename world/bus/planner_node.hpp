@@ -191,6 +191,12 @@ class PlannerNode {
   // Drops the unfilled target cell `cell`, where a robot stays for good, and the cells left
   // without a way to the ground through the target (a target change); false if refused.
   bool abandonCell(Cell cell);
+  // The change of state_'s target to `cells` (named `source`) as applyTargetChange decides it,
+  // refused (the reason in the outcome) while an outstanding site is unsafe in it; not counted
+  // or recorded.
+  ChangeOutcome tryTargetChange(std::vector<Cell> cells, const std::string& source);
+  // After a target change: held cubes whose cells left the target are off-target now.
+  void moveHeldOffTarget();
 
   std::string name_;
   AssemblyState state_;
