@@ -357,9 +357,12 @@ bool PlannerNode::abandonCell(Cell cell) {
   std::erase_if(outstanding_, [&](Cell c) {
     return std::find(dropped.begin(), dropped.end(), c) != dropped.end();
   });
-  ChangeOutcome outcome{state_.assembled().size(),     now_, "target", source, false,
-                        "no target cell would be left"};
-  if (!reached.empty()) outcome = tryTargetChange({reached.begin(), reached.end()}, source);
+  ChangeOutcome outcome{state_.assembled().size(), now_, "target", source, false, ""};
+  if (reached.empty()) {
+    outcome.reason = "no target cell would be left";
+  } else {
+    outcome = tryTargetChange({reached.begin(), reached.end()}, source);
+  }
   changes_.push_back(outcome);
   if (!outcome.accepted) {
     outstanding_ = outstandingBefore;
