@@ -27,11 +27,7 @@ def main():
     p.add_argument("--controllers", default="nearest,oldest")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
     a = p.parse_args()
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    robots = [int(x) for x in a.robots.split(",")]
-    controllers = a.controllers.split(",")
-    seeds = range(1, a.seeds + 1)
+    out, robots, controllers, seeds = study_common.swarm_grid(a)
 
     rows = []
     for n in robots:

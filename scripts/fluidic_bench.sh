@@ -6,9 +6,8 @@
 # shared machine does not distort).
 #   scripts/fluidic_bench.sh [REPEATS] [extra fluidic flags...]     default: 3
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-bin="$root/build/bin/swarmbuild"
-[ -x "$bin" ] || "$root/scripts/build.sh" "$root/build" >/dev/null
+# shellcheck source=scripts/lib/swarmbuild_binary.sh
+source "$(dirname "$0")/lib/swarmbuild_binary.sh"
 repeats=${1:-3}
 shift || true
 work="$root/out/fluidic-bench"

@@ -6,9 +6,8 @@
 # --assembled SHAPE`), for shapes too large to assemble here in a minute.
 #   scripts/render_bench.sh [REPEATS] [SHAPE...]     defaults: 3, hand sponge:3 pyramid:79=built
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-bin="$root/build/bin/swarmbuild"
-[ -x "$bin" ] || "$root/scripts/build.sh" "$root/build" >/dev/null
+# shellcheck source=scripts/lib/swarmbuild_binary.sh
+source "$(dirname "$0")/lib/swarmbuild_binary.sh"
 repeats=${1:-3}
 shift || true
 shapes=("$@")

@@ -63,11 +63,7 @@ def main():
     p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
     a = p.parse_args()
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    robots = [int(x) for x in a.robots.split(",")]
-    controllers = a.controllers.split(",")
-    seeds = range(1, a.seeds + 1)
+    out, robots, controllers, seeds = study_common.swarm_grid(a)
 
     jobs = [(c, n, k) for n in robots for c in controllers for k in seeds]
     with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:

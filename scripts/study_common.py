@@ -2,6 +2,7 @@
 tables."""
 import argparse
 import statistics
+from pathlib import Path
 
 from scipy import stats
 
@@ -15,6 +16,15 @@ def parser(doc, shape="hand", seeds=3, out="out/study"):
     p.add_argument("--seeds", type=int, default=seeds, help="seeds 1..SEEDS")
     p.add_argument("--out", default=out)
     return p
+
+
+def swarm_grid(a):
+    """What a swarm study's flags ask for: the --out folder (made if missing), the robot counts
+    of --robots and the controllers of --controllers (comma lists), and the seeds 1..--seeds."""
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    robots = [int(x) for x in a.robots.split(",")]
+    return out, robots, a.controllers.split(","), range(1, a.seeds + 1)
 
 
 def markdown_table(rows, columns):
