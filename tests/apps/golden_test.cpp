@@ -3,6 +3,7 @@
 // change a run's outputs updates the hashes here in the same commit and says why in it; every
 // other change keeps them.
 #include "tests/support/program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <openssl/evp.h>
@@ -16,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using swarmbuild::support::runProgram;
+using swarmbuild::support::ScratchDir;
 using swarmbuild::support::slurp;
 
 std::string sha256(const std::string& bytes) {
@@ -43,13 +45,8 @@ void PrintTo(const Golden& g, std::ostream* os) { *os << g.name; }
 
 class GoldenTest : public ::testing::TestWithParam<Golden> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / (std::string("swarmbuild_golden_") + GetParam().name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  ScratchDir scratch_{"golden"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST_P(GoldenTest, OutputsKeepTheirHashes) {
@@ -67,14 +64,12 @@ TEST_P(GoldenTest, OutputsKeepTheirHashes) {
 
 TEST(TankGoldenTest, TrialsKeepTheirHash) {
   // The Box2D tank: trials.csv of a short Fig. 8 run (every trial's time to the microsecond).
-  const fs::path dir = fs::temp_directory_path() / "swarmbuild_golden_tank";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const ScratchDir scratch("golden_tank");
+  const fs::path& dir = scratch.path();
   const auto r =
       runProgram("tank --trials 3 --seed 1 --quiet --out " + (dir / "run").string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string trials = slurp(dir / "run" / "trials.csv");
-  fs::remove_all(dir);
   ASSERT_GT(trials.size(), 100u);
   EXPECT_EQ(sha256(trials), "405318b0673a14e8d7a9bed9d930ae63c1d2b7e9ca01f97c45ad94b6f0db85d0");
 }

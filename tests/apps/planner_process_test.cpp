@@ -3,6 +3,7 @@
 // namespace that the test creates (its own loopback, with the multicast route) and deletes;
 // where namespaces are not permitted, the test is skipped.
 #include "tests/support/program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -127,11 +128,6 @@ class NetworkNamespace {
 class PlannerProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swarmbuild_process_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     namespace_ = std::make_unique<NetworkNamespace>();
     if (!namespace_->created()) {
       GTEST_SKIP() << "network namespaces are not permitted here (`ip netns add` failed: it "
@@ -140,10 +136,7 @@ class PlannerProcessTest : public ::testing::Test {
     }
     ASSERT_TRUE(namespace_->ready()) << "could not set up loopback and the multicast route";
   }
-  void TearDown() override {
-    namespace_.reset();
-    fs::remove_all(dir_);
-  }
+  void TearDown() override { namespace_.reset(); }
 
   int runHere(const std::string& args, const std::string& output = "/dev/null") {
     return shell(std::string(SWARMBUILD_BINARY) + " " + args, output);
@@ -231,7 +224,8 @@ class PlannerProcessTest : public ::testing::Test {
     return run;
   }
 
-  fs::path dir_;
+  swarmbuild::support::ScratchDir scratch_{"process"};
+  fs::path dir_ = scratch_.path();
   std::unique_ptr<NetworkNamespace> namespace_;
 };
 

@@ -1,21 +1,37 @@
 #pragma once
-// A fresh, empty directory for one test: TMP/swarmbuild_PREFIX_TEST, removed when the test ends.
+// A fresh, empty directory for one test: TMP/swarmbuild_PREFIX_TEST_XXXXXX, made by mkdtemp (so
+// that no other test, process or checkout running at the same time gets the same one) and
+// removed with everything in it when the test ends.
 #include <gtest/gtest.h>
+#include <stdlib.h>  // mkdtemp (POSIX)
 
+#include <cctype>
+#include <cerrno>
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 namespace swarmbuild::support {
 
 class ScratchDir {
  public:
-  /// Named after `prefix` and the running test (so that tests running at once never share one).
-  explicit ScratchDir(const std::string& prefix)
-      : path_(std::filesystem::temp_directory_path() /
-              ("swarmbuild_" + prefix + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
+  /// Named after `prefix` and the running test, with a unique suffix; throws
+  /// std::filesystem::filesystem_error (the test fails) if it cannot be made.
+  explicit ScratchDir(const std::string& prefix) {
+    std::string name = "swarmbuild_" + prefix + "_" + testName() + "_XXXXXX";
+    // A parameterised test's name holds '/': keep the directory one level deep.
+    for (char& ch : name) {
+      if (std::isalnum(static_cast<unsigned char>(ch)) == 0 && ch != '_' && ch != '-') ch = '_';
+    }
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    std::vector<char> buffer(path.begin(), path.end());
+    buffer.push_back('\0');
+    if (mkdtemp(buffer.data()) == nullptr) {
+      throw std::filesystem::filesystem_error("mkdtemp", path,
+                                              std::error_code(errno, std::generic_category()));
+    }
+    path_ = buffer.data();
   }
   ~ScratchDir() {
     std::error_code ignored;
@@ -27,6 +43,11 @@ class ScratchDir {
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  static std::string testName() {
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    return test == nullptr ? "no_test" : test->name();
+  }
+
   std::filesystem::path path_;
 };
 

@@ -6,6 +6,7 @@
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,34 +30,20 @@ namespace fs = std::filesystem;
 /// A fresh directory under the system's temporary directory, removed with everything in it.
 class TempDir {
  public:
-  TempDir() {
-    std::random_device random;
-    const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
-    // create_directory is false when the name is taken: draw again.
-    do {
-      path_ = fs::temp_directory_path() /
-              ("swarmbuild_shape_io_" + test + "_" + std::to_string(random()));
-    } while (!fs::create_directory(path_));
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
+  TempDir() : scratch_("shape_io") {}
 
   /// Writes `bytes` to the file `name` in this directory and returns its path.
   std::string write(const std::string& name, std::string_view bytes) const {
-    const fs::path file = path_ / name;
+    const fs::path file = scratch_.path() / name;
     std::ofstream out(file, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     EXPECT_TRUE(out.good()) << file;
     return file.string();
   }
-  fs::path path() const { return path_; }
+  fs::path path() const { return scratch_.path(); }
 
  private:
-  fs::path path_;
+  support::ScratchDir scratch_;
 };
 
 /// The text of the Error that `f` throws; a test failure if it throws none.
