@@ -19,10 +19,7 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class CliTest : public swarmbuild::support::ProgramTest {
- protected:
-  CliTest() : ProgramTest("cli") {}
-};
+using CliTest = swarmbuild::support::ProgramTest;
 
 TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
@@ -201,10 +198,7 @@ TEST_F(CliTest, BadLogsAndBusFlagsGiveOneClearErrorAndExitCode2) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
     const bool planner = c.args.rfind("planner", 0) == 0;
-    const Result r = run(c.args + (planner ? " --out " + (dir_ / "never").string() : ""));
-    EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    expectBadInput(c.args + (planner ? " --out " + (dir_ / "never").string() : ""), c.message);
     EXPECT_FALSE(fs::exists(dir_ / "never" / "summary.json"));
   }
 }
@@ -286,10 +280,7 @@ TEST_F(CliTest, BadFlagsGiveOneClearErrorAndExitCode2) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
     const bool assemble = c.args.rfind("plan", 0) != 0;  // the commands that write outputs
-    const Result r = run(c.args + (assemble ? " --out " + (dir_ / "never").string() : ""));
-    EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    expectBadInput(c.args + (assemble ? " --out " + (dir_ / "never").string() : ""), c.message);
     EXPECT_FALSE(fs::exists(dir_ / "never" / "summary.json"));
   }
 }
@@ -347,11 +338,7 @@ TEST_F(CliTest, BadMapsGiveOneClearErrorAndExitCode2) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
-    const fs::path p = write(c.name, c.text);
-    const Result r = run("check --shape " + p.string());
-    EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    expectBadInput("check --shape " + write(c.name, c.text).string(), c.message);
   }
 }
 

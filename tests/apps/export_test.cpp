@@ -344,36 +344,30 @@ TEST(LogExportTest, RobotsByModeAreCountedFromTheStatesLogged) {
 
 TEST_F(ExportTest, BadInputIsOneLineAndExitTwo) {
   ASSERT_EQ(run("assemble --shape wall --seed 2 -q --out " + at("a")).code, 0);
-  const auto refused = [&](const std::string& args, const std::string& text) {
-    const support::ProgramResult r = run(args);
-    EXPECT_EQ(r.code, 2) << args;
-    EXPECT_NE(r.err.find(text), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
-  };
   const std::string a = at("a");
-  refused("export " + at("nothing"), "nothing: no such file");
+  expectBadInput("export " + at("nothing"), "nothing: no such file");
   fs::create_directories(dir_ / "empty");
-  refused("export " + at("empty"), "empty: no events.lcm in this directory");
-  refused("export " + a + " --format xml", "--format xml: expected csv or jsonl");
-  refused("export " + a + " --out " + a, "is the run's own directory");
-  refused("export " + a + "/events.lcm --out " + a + "/.", "is the run's own directory");
+  expectBadInput("export " + at("empty"), "empty: no events.lcm in this directory");
+  expectBadInput("export " + a + " --format xml", "--format xml: expected csv or jsonl");
+  expectBadInput("export " + a + " --out " + a, "is the run's own directory");
+  expectBadInput("export " + a + "/events.lcm --out " + a + "/.", "is the run's own directory");
   write("file", "x");
-  refused("export " + a + " --out " + at("file/x"), "file/x: cannot create the directory");
+  expectBadInput("export " + a + " --out " + at("file/x"), "file/x: cannot create the directory");
 
   // A damaged log: bytes that are no LCM event log; a message the codec refuses.
   write("junk.lcm", "not an event log at all");
-  refused("export " + at("junk.lcm") + " --out " + at("j"), "junk.lcm");
+  expectBadInput("export " + at("junk.lcm") + " --out " + at("j"), "junk.lcm");
   {
     EventLogWriter log((dir_ / "bad.lcm").string());
     log.write(0, channels::kPlacement, std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9});
   }
-  refused("export " + at("bad.lcm") + " --out " + at("b"),
-          "bad.lcm: event 0 (byte 0) on SWARMBUILD_PLACEMENT");
+  expectBadInput("export " + at("bad.lcm") + " --out " + at("b"),
+                 "bad.lcm: event 0 (byte 0) on SWARMBUILD_PLACEMENT");
   EXPECT_FALSE(fs::exists(dir_ / "b"));  // nothing written for a log that cannot be read
 
   // An export directory is a run directory: a second export into it needs --force.
   ASSERT_EQ(run("export " + a).code, 0);
-  refused("export " + a, "holds another run's outputs");
+  expectBadInput("export " + a, "holds another run's outputs");
   EXPECT_EQ(run("export " + a + " --force").code, 0);
 }
 

@@ -15,17 +15,7 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class FluidicCliTest : public swarmbuild::support::ProgramTest {
- protected:
-  FluidicCliTest() : ProgramTest("fluidic_cli") {}
-  void expectBadInput(const std::string& args, const std::string& what) {
-    const Result r = run(args);
-    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.rfind("swarmbuild: error: ", 0), 0u) << r.err;
-  }
-};
+using FluidicCliTest = swarmbuild::support::ProgramTest;
 
 // frame_post: a closed frame whose post must come before the frame shuts it in.
 TEST_F(FluidicCliTest, BuildsAPlanarShapeReplaysExactlyAndRepeatsForASeed) {

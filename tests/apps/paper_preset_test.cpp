@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -74,13 +73,8 @@ TEST_F(PaperPresetTest, PlanAndAsyncTakeThePreset) {
 }
 
 TEST_F(PaperPresetTest, ABadPresetIsOneErrorLine) {
-  const Result r =
-      run("assemble --shape wall --preset papper --quiet --out " + (dir_ / "bad").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--preset \"papper\": unknown preset; expected none or paper"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  expectBadInput("assemble --shape wall --preset papper --quiet --out " + (dir_ / "bad").string(),
+                 "--preset \"papper\": unknown preset; expected none or paper");
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "summary.json"));
 }
 

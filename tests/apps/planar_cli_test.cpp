@@ -21,10 +21,7 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class PlanarCliTest : public swarmbuild::support::ProgramTest {
- protected:
-  PlanarCliTest() : ProgramTest("planar_cli") {}
-};
+using PlanarCliTest = swarmbuild::support::ProgramTest;
 
 struct Placement {
   int x, y, z, k;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,18 +17,7 @@ namespace fs = std::filesystem;
 using swarmbuild::support::slurp;
 using Result = swarmbuild::support::ProgramResult;
 
-class TankCliTest : public swarmbuild::support::ProgramTest {
- protected:
-  TankCliTest() : ProgramTest("tank_cli") {}
-  // The one line of stderr, which must name `what`, and exit code 2.
-  void expectBadInput(const std::string& args, const std::string& what) {
-    const Result r = run(args);
-    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.rfind("swarmbuild: error: ", 0), 0u) << r.err;
-  }
-};
+using TankCliTest = swarmbuild::support::ProgramTest;
 
 TEST_F(TankCliTest, WritesItsFilesAndRepeatsForASeed) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
