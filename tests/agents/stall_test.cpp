@@ -8,18 +8,15 @@
 #include "agents/swarm.hpp"
 #include "agents/work_area.hpp"
 #include "maps/builtin_shapes.hpp"
+#include "tests/support/logged_swarm.hpp"
 #include "tests/support/reference_rules.hpp"
 #include "world/bus/event_log.hpp"
-#include "world/bus/log_replay.hpp"
 #include "world/bus/message_codec.hpp"
 #include "world/bus/planner_node.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <set>
 #include <string>
@@ -28,7 +25,9 @@
 namespace swarmbuild {
 namespace {
 
-namespace fs = std::filesystem;
+using support::expectReplaysExactly;
+using support::LoggedSwarm;
+using support::runSwarmLogged;
 
 SamplingPlanner planner() {
   return SamplingPlanner({40, 4, SiteHeuristic::kQuickest, 1, SiteSafety::kJoint},
@@ -159,30 +158,10 @@ TEST(StallRouteTest, RobotsRouteRoundADeadOne) {
 
 // --- The swarm. ---
 
-struct StallRun {
-  SwarmRun run;
-  std::vector<LoggedEvent> events;
-  std::string bytes;
-};
-
-StallRun runWithLog(const ShapeMap& shape, const SwarmConfig& c, uint64_t seed,
-                    const std::string& name) {
-  const fs::path path = fs::temp_directory_path() / ("swarmbuild_stall_" + name + ".lcm");
-  StallRun out;
-  {
-    EventLogWriter log(path.string());
-    out.run = runSwarm(AssemblyState(shape), planner(), c, seed, &log);
-    log.flush();
-  }
-  out.events = readEventLog(path.string()).events;
-  std::ifstream in(path, std::ios::binary);
-  out.bytes.assign(std::istreambuf_iterator<char>(in), {});
-  ReplayOptions options;
-  options.check = true;
-  const LogReplay replay = replayLogFile(path.string(), options);
-  EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
-  EXPECT_GT(replay.checkedSiteSets, 0u);
-  fs::remove(path);
+// The swarm from the whole of `shape` unbuilt, its log replayed with every site set reproduced.
+LoggedSwarm runWithLog(const ShapeMap& shape, const SwarmConfig& c, uint64_t seed) {
+  LoggedSwarm out = runSwarmLogged(AssemblyState(shape), planner(), c, seed);
+  expectReplaysExactly(out);
   return out;
 }
 
@@ -206,7 +185,7 @@ TEST(StallSwarmTest, WithRescueCellsUnderDeadRobotsArePlannedAroundAndTheRunComp
   const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
   int inTarget = 0, recoveries = 0;
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    const StallRun r = runWithLog(shape, failingSwarm(60), seed, "rescue");
+    const LoggedSwarm r = runWithLog(shape, failingSwarm(60), seed);
     EXPECT_TRUE(r.run.complete) << toString(r.run.stopReason);
     expectLegal(shape, r.run);
     EXPECT_EQ(r.run.placements.size(), shape.size());
@@ -250,7 +229,7 @@ TEST(StallSwarmTest, WithRescueCellsUnderDeadRobotsArePlannedAroundAndTheRunComp
 
 TEST(StallSwarmTest, WithoutRescueItReportsExactlyTheCellsUnderDeadRobotsAndBuildsTheRest) {
   const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
-  const StallRun r = runWithLog(shape, failingSwarm(-1), 3, "abandon");
+  const LoggedSwarm r = runWithLog(shape, failingSwarm(-1), 3);
   EXPECT_TRUE(r.run.complete) << toString(r.run.stopReason);
   expectLegal(shape, r.run);
   // The abandoned cells: unfilled target cells with a robot there for good.
@@ -297,8 +276,8 @@ TEST(StallSwarmTest, WithoutRescueItReportsExactlyTheCellsUnderDeadRobotsAndBuil
 
 TEST(StallSwarmTest, SameSeedSameLogWithStallsAndRescues) {
   const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
-  const StallRun a = runWithLog(shape, failingSwarm(60), 2, "a");
-  const StallRun b = runWithLog(shape, failingSwarm(60), 2, "b");
+  const LoggedSwarm a = runWithLog(shape, failingSwarm(60), 2);
+  const LoggedSwarm b = runWithLog(shape, failingSwarm(60), 2);
   EXPECT_EQ(a.bytes, b.bytes);
   int faults = 0;
   for (const LoggedEvent& e : a.events) faults += e.channel == channels::kFault ? 1 : 0;

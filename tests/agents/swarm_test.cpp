@@ -6,24 +6,19 @@
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
+#include "tests/support/expect_each.hpp"
+#include "tests/support/logged_swarm.hpp"
 #include "tests/support/reference_rules.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "world/bus/event_log.hpp"
-#include "world/bus/log_replay.hpp"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <algorithm>
 #include <string>
 #include <tuple>
-#include <utility>
 
 namespace swarmbuild {
 namespace {
-
-namespace fs = std::filesystem;
 
 ShapeMap builtin(const char* name) { return loadBuiltinShape(*findBuiltinShape(name)); }
 
@@ -40,13 +35,25 @@ void expectSafe(const ShapeMap& shape, const SwarmRun& run) {
       << toString(run.stopReason);
 }
 
+// runSwarm from nothing built, expected to complete the whole of `shape` and to stay safe.
+SwarmRun expectBuilds(const ShapeMap& shape, const SwarmConfig& c, uint64_t seed) {
+  SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, seed);
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
+  expectSafe(shape, run);
+  return run;
+}
+
+// The same deposits, in the same order, at the same times, by the same robots.
+void expectSamePlacements(const SwarmRun& a, const SwarmRun& b) {
+  support::expectEach(a.placements, b.placements,
+                      [](const auto& p) { return std::tie(p.cell, p.t, p.robot); });
+}
+
 TEST(SwarmTest, TenRobotsBuildTheWall) {
   const ShapeMap shape = builtin("wall");
   SwarmConfig c;
   c.robots = 10;
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 1);
-  EXPECT_TRUE(run.complete) << toString(run.stopReason);
-  expectSafe(shape, run);
+  const SwarmRun run = expectBuilds(shape, c, 1);
   EXPECT_EQ(run.placements.size(), shape.size());
   int deposits = 0;
   for (const SwarmRobotRecord& r : run.robots) deposits += r.deposits;
@@ -58,9 +65,7 @@ TEST(SwarmTest, OneRobotBuildsTheArchAlone) {
   const ShapeMap shape = builtin("arch");
   SwarmConfig c;
   c.robots = 1;
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 2);
-  EXPECT_TRUE(run.complete) << toString(run.stopReason);
-  expectSafe(shape, run);
+  expectBuilds(shape, c, 2);
 }
 
 TEST(SwarmTest, LossAndDelayOnEveryLink) {
@@ -71,9 +76,7 @@ TEST(SwarmTest, LossAndDelayOnEveryLink) {
   c.messageDelay = 10;
   c.reportLoss = 0.4;
   c.reportDelay = 5;
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 3);
-  EXPECT_TRUE(run.complete) << toString(run.stopReason);
-  expectSafe(shape, run);
+  const SwarmRun run = expectBuilds(shape, c, 3);
   EXPECT_GT(run.messagesLost, 0);
 }
 
@@ -97,9 +100,7 @@ TEST(SwarmTest, VanishedRobotsAreReplaced) {
   c.robotFailureRate = 6;
   c.failureMode = FailureMode::kVanish;
   c.replaceAfterSeconds = 30;
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 5);
-  EXPECT_TRUE(run.complete) << toString(run.stopReason);
-  expectSafe(shape, run);
+  const SwarmRun run = expectBuilds(shape, c, 5);
   EXPECT_GT(run.robots.size(), 4u);
 }
 
@@ -108,24 +109,17 @@ TEST(SwarmTest, WhenEveryRobotFailsItStopsLive) {
   SwarmConfig c;
   c.robots = 3;
   c.robotFailureRate = 30;  // two minutes each
-  const fs::path path = fs::temp_directory_path() / "swarmbuild_swarm_failures.lcm";
-  SwarmRun run;
-  {
-    EventLogWriter log(path.string());
-    run = runSwarm(AssemblyState(shape), planner(), c, 6, &log);
-    log.flush();
-  }
+  const support::LoggedSwarm logged =
+      support::runSwarmLogged(AssemblyState(shape), planner(), c, 6);
+  const SwarmRun& run = logged.run;
   EXPECT_FALSE(run.complete);
   EXPECT_EQ(run.stopReason, StopReason::kNoRobotLeft);
   EXPECT_TRUE(run.finalLive);
   expectSafe(shape, run);
   // Each failure is in the log, as a fault event.
   int faults = 0;
-  for (const LoggedEvent& e : readEventLog(path.string()).events) {
-    faults += e.channel == channels::kFault ? 1 : 0;
-  }
+  for (const LoggedEvent& e : logged.events) faults += e.channel == channels::kFault ? 1 : 0;
   EXPECT_EQ(faults, 3);
-  fs::remove(path);
 }
 
 TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
@@ -133,9 +127,7 @@ TEST(SwarmTest, CrowdsRePlanAroundEachOther) {
   SwarmConfig c;
   c.robots = 60;
   c.depots = 1;  // everyone through one door
-  const SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 7);
-  EXPECT_TRUE(run.complete) << toString(run.stopReason);
-  expectSafe(shape, run);
+  const SwarmRun run = expectBuilds(shape, c, 7);
   int replans = 0;
   for (const SwarmRobotRecord& r : run.robots) replans += r.replans;
   EXPECT_GT(replans, 0) << "a crowd at one depot should block routes";
@@ -147,12 +139,8 @@ TEST(SwarmTest, GlobalCachesAndLocalCachesBothFinish) {
   SwarmConfig local, global;
   local.robots = global.robots = 10;
   global.cacheRadius = -1;
-  const SwarmRun a = runSwarm(AssemblyState(shape), planner(), local, 8);
-  const SwarmRun b = runSwarm(AssemblyState(shape), planner(), global, 8);
-  EXPECT_TRUE(a.complete);
-  EXPECT_TRUE(b.complete);
-  expectSafe(shape, a);
-  expectSafe(shape, b);
+  expectBuilds(shape, local, 8);
+  expectBuilds(shape, global, 8);
 }
 
 TEST(SwarmTest, SameSeedSamePlacementsAndSameLog) {
@@ -160,36 +148,18 @@ TEST(SwarmTest, SameSeedSamePlacementsAndSameLog) {
   SwarmConfig c;
   c.robots = 15;
   c.messageLoss = 0.2;
-  const fs::path dir = fs::temp_directory_path() / "swarmbuild_swarm_test";
-  fs::create_directories(dir);
-  auto once = [&](const std::string& name, uint64_t seed) {
-    EventLogWriter log((dir / name).string());
-    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, seed, &log);
-    log.flush();
-    return run;
+  auto once = [&](uint64_t seed) {
+    return support::runSwarmLogged(AssemblyState(shape), planner(), c, seed);
   };
-  const SwarmRun a = once("a.lcm", 9), b = once("b.lcm", 9), other = once("c.lcm", 10);
-  ASSERT_EQ(a.placements.size(), b.placements.size());
+  const support::LoggedSwarm a = once(9), b = once(9), other = once(10);
+  expectSamePlacements(a.run, b.run);
   bool differs = false;
-  for (std::size_t i = 0; i < a.placements.size(); ++i) {
-    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
-    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
-    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
-    if (i < other.placements.size() && other.placements[i].t != a.placements[i].t) differs = true;
+  for (std::size_t i = 0; i < std::min(a.run.placements.size(), other.run.placements.size()); ++i) {
+    differs |= other.run.placements[i].t != a.run.placements[i].t;
   }
   EXPECT_TRUE(differs);
-  auto bytes = [&](const std::string& name) {
-    std::ifstream in(dir / name, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  EXPECT_EQ(bytes("a.lcm"), bytes("b.lcm"));
-  // The planner's log replays with every site set reproduced.
-  ReplayOptions options;
-  options.check = true;
-  const LogReplay replay = replayLogFile((dir / "a.lcm").string(), options);
-  EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
-  EXPECT_GT(replay.checkedSiteSets, 0u);
-  fs::remove_all(dir);
+  EXPECT_EQ(a.bytes, b.bytes);
+  support::expectReplaysExactly(a);
 }
 
 TEST(SwarmTest, ThePapersSitesCanKillTheSwarm) {
@@ -235,28 +205,15 @@ TEST_P(ControllerTest, BuildsLegallyLiveAndRepeatably) {
   SwarmConfig c;
   c.robots = 30;
   c.controller = controller;
-  const support::ScratchDir scratch(std::string("controller_") + controller + "_" + shapeName);
-  const fs::path& dir = scratch.path();
-  auto once = [&](const std::string& name) {
-    EventLogWriter log((dir / name).string());
-    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 4, &log);
-    log.flush();
-    std::ifstream in(dir / name, std::ios::binary);
-    return std::pair{run, std::string(std::istreambuf_iterator<char>(in), {})};
-  };
-  const auto [a, logA] = once(std::string(controller) + "_a.lcm");
-  const auto [b, logB] = once(std::string(controller) + "_b.lcm");
+  const support::LoggedSwarm logA = support::runSwarmLogged(AssemblyState(shape), planner(), c, 4);
+  const support::LoggedSwarm logB = support::runSwarmLogged(AssemblyState(shape), planner(), c, 4);
+  const SwarmRun& a = logA.run;
   EXPECT_TRUE(a.complete) << toString(a.stopReason);
   expectSafe(shape, a);
   EXPECT_TRUE(a.finalLive);
-  ASSERT_EQ(a.placements.size(), b.placements.size());
-  for (std::size_t i = 0; i < a.placements.size(); ++i) {
-    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
-    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
-    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
-  }
-  EXPECT_GT(logA.size(), 1000u);
-  EXPECT_EQ(logA, logB);
+  expectSamePlacements(a, logB.run);
+  EXPECT_GT(logA.bytes.size(), 1000u);
+  EXPECT_EQ(logA.bytes, logB.bytes);
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, ControllerTest,
@@ -293,16 +250,8 @@ TEST(WaitingTest, ManyMoreRobotsThanSitesWaitInTheirDepotsAndTheRunCompletes) {
   SwarmConfig c;
   c.robots = 200;
   ASSERT_EQ(c.controller, "waiting");  // the default
-  const support::ScratchDir scratch("waiting_wall");
-  const fs::path& dir = scratch.path();
-  auto once = [&](const std::string& name) {
-    EventLogWriter log((dir / name).string());
-    SwarmRun run = runSwarm(AssemblyState(shape), planner(), c, 11, &log);
-    log.flush();
-    std::ifstream in(dir / name, std::ios::binary);
-    return std::pair{run, std::string(std::istreambuf_iterator<char>(in), {})};
-  };
-  const auto [a, logA] = once("a.lcm");
+  const support::LoggedSwarm logA = support::runSwarmLogged(AssemblyState(shape), planner(), c, 11);
+  const SwarmRun& a = logA.run;
   EXPECT_TRUE(a.complete) << toString(a.stopReason);
   EXPECT_TRUE(a.finalLive);
   expectSafe(shape, a);
@@ -319,20 +268,11 @@ TEST(WaitingTest, ManyMoreRobotsThanSitesWaitInTheirDepotsAndTheRunCompletes) {
   EXPECT_EQ(nearest.depotWaits, 0);
   EXPECT_LT(a.maxRobotsOnLattice, nearest.maxRobotsOnLattice);
 
-  const auto [b, logB] = once("b.lcm");
-  ASSERT_EQ(a.placements.size(), b.placements.size());
-  for (std::size_t i = 0; i < a.placements.size(); ++i) {
-    EXPECT_EQ(a.placements[i].cell, b.placements[i].cell);
-    EXPECT_EQ(a.placements[i].t, b.placements[i].t);
-    EXPECT_EQ(a.placements[i].robot, b.placements[i].robot);
-  }
-  EXPECT_EQ(a.depotWaits, b.depotWaits);
-  EXPECT_EQ(logA, logB);
-  ReplayOptions options;
-  options.check = true;
-  const LogReplay replay = replayLogFile((dir / "a.lcm").string(), options);
-  EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
-  EXPECT_GT(replay.checkedSiteSets, 0u);
+  const support::LoggedSwarm logB = support::runSwarmLogged(AssemblyState(shape), planner(), c, 11);
+  expectSamePlacements(a, logB.run);
+  EXPECT_EQ(a.depotWaits, logB.run.depotWaits);
+  EXPECT_EQ(logA.bytes, logB.bytes);
+  support::expectReplaysExactly(logA);
 }
 
 TEST(WaitingTest, TheAutomaticMarginStopsGrowingWithTheWaitingController) {

@@ -4,6 +4,8 @@
 
 #include "maps/builtin_shapes.hpp"
 #include "maps/error.hpp"
+#include "tests/support/expect_each.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "world/arrival_model.hpp"
 #include "world/bus/event_log.hpp"
 #include "world/bus/message_codec.hpp"
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace swarmbuild {
@@ -72,33 +75,22 @@ std::string replayError(const std::vector<LoggedEvent>& events) {
   return "(no error)";
 }
 
+// The same placements, stages and target changes, field by field, and the same outcome.
 void expectSameRun(const AssemblyRun& got, const AssemblyRun& expected) {
-  ASSERT_EQ(got.placements.size(), expected.placements.size());
-  for (std::size_t i = 0; i < got.placements.size(); ++i) {
-    EXPECT_EQ(got.placements[i].step, expected.placements[i].step);
-    EXPECT_EQ(got.placements[i].t, expected.placements[i].t);
-    EXPECT_EQ(got.placements[i].cell, expected.placements[i].cell);
-    EXPECT_EQ(got.placements[i].configuration, expected.placements[i].configuration);
-    EXPECT_EQ(got.placements[i].stage, expected.placements[i].stage);
-  }
-  ASSERT_EQ(got.stages.size(), expected.stages.size());
-  for (std::size_t i = 0; i < got.stages.size(); ++i) {
-    EXPECT_EQ(got.stages[i].t, expected.stages[i].t);
-    EXPECT_EQ(got.stages[i].sitesFound, expected.stages[i].sitesFound);
-    EXPECT_EQ(got.stages[i].estimate.expected, expected.stages[i].estimate.expected);
-  }
+  support::expectEach(got.placements, expected.placements, [](const auto& p) {
+    return std::tie(p.step, p.t, p.cell, p.configuration, p.stage);
+  });
+  support::expectEach(got.stages, expected.stages, [](const auto& s) {
+    return std::tie(s.t, s.sitesFound, s.estimate.expected);
+  });
   EXPECT_EQ(got.complete, expected.complete);
   EXPECT_EQ(got.stuck, expected.stuck);
   EXPECT_EQ(got.totalTime, expected.totalTime);
   EXPECT_EQ(got.configurationCounts, expected.configurationCounts);
   EXPECT_EQ(got.finalTarget, expected.finalTarget);
-  ASSERT_EQ(got.changes.size(), expected.changes.size());
-  for (std::size_t i = 0; i < got.changes.size(); ++i) {
-    EXPECT_EQ(got.changes[i].accepted, expected.changes[i].accepted);
-    EXPECT_EQ(got.changes[i].kind, expected.changes[i].kind);
-    EXPECT_EQ(got.changes[i].atPlacement, expected.changes[i].atPlacement);
-    EXPECT_EQ(got.changes[i].t, expected.changes[i].t);
-  }
+  support::expectEach(got.changes, expected.changes, [](const auto& c) {
+    return std::tie(c.accepted, c.kind, c.atPlacement, c.t);
+  });
 }
 
 TEST(LogReplayTest, AnAssembleLogReplaysWithEverySiteSetReproduced) {
@@ -188,9 +180,8 @@ TEST(LogReplayTest, ADeadStateIsLoggedAndReplayed) {
 }
 
 TEST(LogReplayTest, SameSeedSameLogBytes) {
-  const fs::path dir = fs::temp_directory_path() / "swarmbuild_replay_bytes";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const support::ScratchDir scratch("replay_bytes");
+  const fs::path& dir = scratch.path();
   const auto write = [&](uint64_t seed, const std::string& name) {
     EventLogWriter log((dir / name).string());
     GillespieArrivals arrivals;
@@ -206,7 +197,6 @@ TEST(LogReplayTest, SameSeedSameLogBytes) {
   EXPECT_GT(a.size(), 10000u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-  fs::remove_all(dir);
 }
 
 TEST(LogReplayTest, UntilStopsAtASimulatedTime) {
