@@ -38,6 +38,28 @@ CLI::App* addRunCommand(CLI::App& app, const char* name, const char* description
   return cmd;
 }
 
+// A command that plans in one world only: no --world to choose another, no --preset to imply one.
+void removeWorldChoice(CLI::App& cmd) {
+  cmd.remove_option(cmd.get_option("--world"));
+  cmd.remove_option(cmd.get_option("--preset"));
+}
+
+// A command whose flags are those of one options struct.
+template <class Options>
+CLI::App* addFlagsCommand(CLI::App& app, const char* name, const char* description, Options& o) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  swarmbuild::addFlags(*cmd, o);
+  return cmd;
+}
+
+// A command that reads a run from its event log: the positional RUN, into `o.run`.
+template <class Options>
+CLI::App* addLogCommand(CLI::App& app, const char* name, const char* description, Options& o) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  cmd->add_option("run", o.run, "The run's directory or its events.lcm")->required();
+  return cmd;
+}
+
 // The program; main() below only keeps any exception from escaping it.
 int runProgram(int argc, char** argv) {
   CLI::App app{
@@ -71,9 +93,7 @@ int runProgram(int argc, char** argv) {
       "Climbing robots carry cubes from depots along OMPL routes, read promotion sites from the "
       "structure's caches and deposit them; reports and site sets go over LCM",
       swarm);
-  // The climbing robots need the 3-D world.
-  swarmCmd->remove_option(swarmCmd->get_option("--world"));
-  swarmCmd->remove_option(swarmCmd->get_option("--preset"));
+  removeWorldChoice(*swarmCmd);  // the climbing robots need the 3-D world
   swarmCmd->add_option("--lcm-url", swarm.lcmUrl,
                        "Also publish every robot's states and routes on this LCM bus, live (as "
                        "for `planner`; \"\": none)");
@@ -84,9 +104,7 @@ int runProgram(int argc, char** argv) {
       "A planar assembly by physics: the planner's sites open as sinks in the simulated tank "
       "(Box2D), each captured module is a placement, then the planner re-plans",
       fluidic);
-  // The tank has one layer: the planar world, always.
-  fluidicCmd->remove_option(fluidicCmd->get_option("--world"));
-  fluidicCmd->remove_option(fluidicCmd->get_option("--preset"));
+  removeWorldChoice(*fluidicCmd);  // the tank has one layer: the planar world, always
 
   PlanningOptions plan;
   CLI::App* planCmd = app.add_subcommand(
@@ -113,8 +131,7 @@ int runProgram(int argc, char** argv) {
       "promotion sites, logs everything to OUT/events.lcm");
   addPlanningFlags(*plannerCmd, planner.planning);
   // A planner service plans in the 3-D world (its logs carry no world record).
-  plannerCmd->remove_option(plannerCmd->get_option("--world"));
-  plannerCmd->remove_option(plannerCmd->get_option("--preset"));
+  removeWorldChoice(*plannerCmd);
   swarmbuild::addFlags(*plannerCmd, planner);
   CLI::Option* resumeOpt = plannerCmd->get_option("--resume");
   for (const char* flag : {"--shape", "--assembled", "--samples", "--sites", "--heuristic",
@@ -123,11 +140,11 @@ int runProgram(int argc, char** argv) {
   }
 
   swarmbuild::ReportOptions report;
-  CLI::App* reportCmd = app.add_subcommand(
-      "report",
+  CLI::App* reportCmd = addFlagsCommand(
+      app, "report",
       "A reporter for tests and demos: answers each site set on the bus with one placement, "
-      "drawn by the paper's arrival process (Gillespie) in simulated time");
-  swarmbuild::addFlags(*reportCmd, report);
+      "drawn by the paper's arrival process (Gillespie) in simulated time",
+      report);
 
   swarmbuild::ReplayCommandOptions replay;
   CLI::App* replayCmd = app.add_subcommand(
@@ -147,22 +164,22 @@ int runProgram(int argc, char** argv) {
       ->capture_default_str();
 
   swarmbuild::TankOptions tank;
-  CLI::App* tankCmd = app.add_subcommand(
-      "tank",
+  CLI::App* tankCmd = addFlagsCommand(
+      app, "tank",
       "The paper's Fig. 8 in a simulated tank (Box2D): the time a sink takes to attract an "
-      "agitated module, per outlet configuration; writes the rates for --rates");
-  swarmbuild::addFlags(*tankCmd, tank);
+      "agitated module, per outlet configuration; writes the rates for --rates",
+      tank);
 
   bool shapesJson = false;
   CLI::App* shapesCmd = app.add_subcommand("shapes", "List the built-in shapes");
   shapesCmd->add_flag("--json", shapesJson, "Print the list as JSON");
 
   swarmbuild::RenderOptions render;
-  CLI::App* renderCmd = app.add_subcommand(
-      "render",
+  CLI::App* renderCmd = addLogCommand(
+      app, "render",
       "A picture of one moment of a run, from its event log: cubes coloured by placement time, "
-      "the missing cells as ghosts, the promoted sites, robots; rendered offscreen with MRPT");
-  renderCmd->add_option("run", render.run, "The run's directory or its events.lcm")->required();
+      "the missing cells as ghosts, the promoted sites, robots; rendered offscreen with MRPT",
+      render);
   renderCmd->add_option_function<double>(
       "--at", [&render](double t) { render.at = t; },
       "Simulated time of the picture, seconds (default: the end of the run)");
@@ -172,11 +189,11 @@ int runProgram(int argc, char** argv) {
   swarmbuild::addFlags(*renderCmd, render.view);
 
   swarmbuild::AnimateOptions animate;
-  CLI::App* animateCmd = app.add_subcommand(
-      "animate",
+  CLI::App* animateCmd = addLogCommand(
+      app, "animate",
       "A video of a run from its event log: frames of `render`, evenly spaced in simulated time, "
-      "encoded by ffmpeg");
-  animateCmd->add_option("run", animate.run, "The run's directory or its events.lcm")->required();
+      "encoded by ffmpeg",
+      animate);
   animateCmd->add_option("--out", animate.out, "The video to write: FILE.mp4 or FILE.gif")
       ->required();
   swarmbuild::addFlags(*animateCmd, animate.config);
@@ -184,12 +201,11 @@ int runProgram(int argc, char** argv) {
   animateCmd->add_flag("--quiet,-q", animate.quiet, "No progress bar");
 
   swarmbuild::ExportOptions exportOptions;
-  CLI::App* exportCmd = app.add_subcommand(
-      "export",
+  CLI::App* exportCmd = addLogCommand(
+      app, "export",
       "A run's event log as tables for pandas: one per channel (a row per message, a column per "
-      "field) and the time series (cubes built, sites outstanding, robots by mode)");
-  exportCmd->add_option("run", exportOptions.run, "The run's directory or its events.lcm")
-      ->required();
+      "field) and the time series (cubes built, sites outstanding, robots by mode)",
+      exportOptions);
   exportCmd->add_option("--format", exportOptions.format, "csv or jsonl")->capture_default_str();
   exportCmd->add_option("--out", exportOptions.out,
                         "The directory to write (default: export/ in the run's directory)");
