@@ -60,6 +60,12 @@ CLI::App* addLogCommand(CLI::App& app, const char* name, const char* description
   return cmd;
 }
 
+// A user error: its one line on stderr, "swarmbuild: error: WHAT", and exit code 2.
+int userError(const std::string& what) {
+  std::fprintf(stderr, "swarmbuild: error: %s\n", what.c_str());
+  return 2;
+}
+
 // The program; main() below only keeps any exception from escaping it.
 int runProgram(int argc, char** argv) {
   CLI::App app{
@@ -227,9 +233,8 @@ int runProgram(int argc, char** argv) {
     if (std::find(names.begin(), names.end(), argv[1]) != names.end()) names.clear();
   }
   if (!names.empty()) {
-    std::fprintf(stderr, "swarmbuild: error: unknown command %s: expected one of %s (see --help)\n",
-                 argv[1], fmt::format("{}", fmt::join(names, ", ")).c_str());
-    return 2;
+    return userError(fmt::format("unknown command {}: expected one of {} (see --help)", argv[1],
+                                 fmt::join(names, ", ")));
   }
   try {
     app.parse(argc, argv);
@@ -245,11 +250,9 @@ int runProgram(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "swarmbuild: error: %s (see --help)\n", e.what());
-    return 2;
+    return userError(std::string(e.what()) + " (see --help)");
   } catch (const swarmbuild::Error& e) {
-    std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
-    return 2;
+    return userError(e.what());
   }
 
   try {
@@ -272,8 +275,7 @@ int runProgram(int argc, char** argv) {
     fmt::print("swarmbuild {}: valid (--validate-only: nothing was run)\n", v.command);
     return 0;
   } catch (const swarmbuild::Error& e) {
-    std::fprintf(stderr, "swarmbuild: error: %s\n", e.what());
-    return 2;
+    return userError(e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmbuild: internal error: %s\n", e.what());
     return 70;
