@@ -118,7 +118,7 @@ void Tank::addCube(const Cell& cell) {
   f.restitution = static_cast<float>(config_.restitution);
   body->CreateFixture(&f);
   physics_->cubes.emplace_back(cell, body);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::openSink(const Cell& cell) {
@@ -131,13 +131,13 @@ void Tank::openSink(const Cell& cell) {
   }
   if (sinkOpen(cell)) return;
   sinks_.push_back(cell);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::closeSink(const Cell& cell) {
   if (!sinkOpen(cell)) return;
   std::erase(sinks_, cell);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::setSinks(const std::vector<Cell>& cells) {
@@ -157,21 +157,31 @@ void Tank::setSinks(const std::vector<Cell>& cells) {
   }
   if (sinks == sinks_) return;
   sinks_ = std::move(sinks);
-  solveFlow();
+  flowChanged();
 }
 
 bool Tank::sinkOpen(const Cell& cell) const {
   return std::find(sinks_.begin(), sinks_.end(), cell) != sinks_.end();
 }
 
-void Tank::solveFlow() {
+void Tank::flowChanged() { flowStale_ = true; }
+
+void Tank::updateFlow() const {
+  if (!flowStale_) return;
+  flowStale_ = false;
   std::vector<Sink> sinks;
   sinks.reserve(sinks_.size());
   for (const Cell& c : sinks_) sinks.push_back({c, config_.sinkStrength});
   flow_.solve(cubes_, sinks);
 }
 
+const FlowField& Tank::flow() const {
+  updateFlow();
+  return flow_;
+}
+
 Vec2 Tank::fluidVelocity(const Vec2& p) const {
+  updateFlow();
   Vec2 u = flow_.velocity(p);
   if (config_.circulation > 0) {
     // The jet's mean circulation: a Rankine vortex round the tank's centre (solid rotation

@@ -91,7 +91,7 @@ class Tank {
   Vec2 inlet() const { return inlet_; }
   /// The fluid velocity at p: the sinks' potential flow plus the jet's mean swirl, cm/s.
   Vec2 fluidVelocity(const Vec2& p) const;
-  const FlowField& flow() const { return flow_; }
+  const FlowField& flow() const;
   /// Box2D steps taken so far.
   int64_t substepsTaken() const { return substeps_; }
 
@@ -99,7 +99,10 @@ class Tank {
   struct Module;
   struct Physics;
 
-  void solveFlow();
+  /// The cubes or the sinks changed: the flow is stale. The solve happens at the next
+  /// use (updateFlow), so that a change of cubes and then of sinks costs one solve.
+  void flowChanged();
+  void updateFlow() const;
   /// One Box2D step with its forcing and captures, appended to `captures`; with `firstOnly`
   /// it stops at the first capture.
   void substep(std::vector<CaptureEvent>& captures, bool firstOnly);
@@ -111,7 +114,8 @@ class Tank {
   TankBounds bounds_;
   Vec2 inlet_;
   double swirlCore_;
-  FlowField flow_;
+  mutable FlowField flow_;       ///< Solved for cubes_ and sinks_ unless flowStale_.
+  mutable bool flowStale_ = false;
   std::vector<Cell> cubes_;
   std::vector<Cell> sinks_;
   std::vector<Module> modules_;
