@@ -101,7 +101,11 @@ INSTANTIATE_TEST_SUITE_P(
                              "78ebad2c77c78fa82bf950f1aa2cf4e9280a495303577c8ccc28dcfb03716927"},
                       Golden{"swarm_hand_waiting", "swarm --shape hand --robots 100 --seed 1",
                              "cbd94877fec49f1842f74471b31b760fda0360d3e2e44a34067d4e4ff6c713ce",
-                             "f97ab6bb2b7494fb6c1c790c680e0ec2e5979fc2344a56d716323bb9a8da4873"}),
+                             "f97ab6bb2b7494fb6c1c790c680e0ec2e5979fc2344a56d716323bb9a8da4873"},
+                      // The Box2D tank with its flow field: chaotic, so the last bit of phi shows.
+                      Golden{"fluidic_frame_post", "fluidic --shape frame_post --seed 1",
+                             "d8f8aa10fed0d85f17460544876d9adc40dcd5c0b66117a8d24e5e96f0603819",
+                             "3b54d0a28cc1db6ecb87dbd39df038bffbc48a34df5af1ac65a335bd068b04ee"}),
     [](const ::testing::TestParamInfo<Golden>& run) { return std::string(run.param.name); });
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "world/tank/flow_field.hpp"
 
 #include "maps/error.hpp"
+#include "world/tank/symmetric_amd.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -27,7 +28,9 @@ struct FlowField::Factor {
   std::vector<std::vector<std::size_t>> pockets;  ///< Each pocket's cells, in search order.
   std::vector<int32_t> unknown;                   ///< Row of each grid cell, or -1.
   int32_t count = 0;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  // The flow matrix is stored whole and symmetric: its ordering needs no A^T + A (the same
+  // permutation as Eigen's default AMDOrdering, so the same numbers).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, SymmetricAmdOrdering<int>> ldlt;
 };
 
 FlowField::~FlowField() = default;

@@ -1,10 +1,14 @@
 // The sinks' potential flow against the analytic case: one sink far from the walls.
 #include "world/tank/flow_field.hpp"
+#include "world/tank/symmetric_amd.hpp"
+
+#include <Eigen/SparseCholesky>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace {
 
@@ -79,6 +83,64 @@ TEST(FlowFieldTest, NoSinkNoFlow) {
   FlowField dut(TankBounds{0, 0, 10, 10}, 2);
   dut.solve({Cell{3, 3, 0}}, {});
   EXPECT_EQ(dut.velocity(Vec2(5.2, 1.7)), Vec2::Zero());
+}
+
+// A five-point Laplacian on an n x n grid with solid cells left out and its first fluid cell
+// held, stored whole: the kind of matrix the flow field factorises.
+Eigen::SparseMatrix<double> laplacianWithHoles(int n, int holeEvery) {
+  std::vector<int> row(static_cast<std::size_t>(n) * n, -1);
+  const auto solid = [&](int i, int j) { return (i * 7 + j * 3) % holeEvery == 0; };
+  const auto inside = [&](int i, int j) { return i >= 0 && j >= 0 && i < n && j < n; };
+  int count = 0;
+  bool held = false;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if (solid(i, j)) continue;
+      if (!held) {
+        held = true;
+        continue;
+      }
+      row[static_cast<std::size_t>(j) * n + i] = count++;
+    }
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int r = row[static_cast<std::size_t>(j) * n + i];
+      if (r == -1) continue;
+      double diagonal = 0;
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int d = 0; d < 4; ++d) {
+        const int a = i + di[d], b = j + dj[d];
+        if (!inside(a, b) || solid(a, b)) continue;
+        diagonal += 1;
+        const int c = row[static_cast<std::size_t>(b) * n + a];
+        if (c != -1) triplets.emplace_back(r, c, -1.0);
+      }
+      triplets.emplace_back(r, r, diagonal);
+    }
+  }
+  Eigen::SparseMatrix<double> a(count, count);
+  a.setFromTriplets(triplets.begin(), triplets.end());
+  return a;
+}
+
+TEST(SymmetricAmdOrderingTest, SameOrderingAndSameBitsAsEigensAmd) {
+  for (const int holeEvery : {5, 11, 1000}) {
+    const Eigen::SparseMatrix<double> a = laplacianWithHoles(30, holeEvery);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> stock(a);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                          swarmbuild::tank::SymmetricAmdOrdering<int>>
+        dut(a);
+    ASSERT_EQ(stock.info(), Eigen::Success);
+    ASSERT_EQ(dut.info(), Eigen::Success);
+    EXPECT_EQ(dut.permutationP().indices(), stock.permutationP().indices()) << holeEvery;
+    Eigen::VectorXd rhs(a.rows());
+    for (Eigen::Index k = 0; k < rhs.size(); ++k) rhs[k] = std::sin(0.37 * static_cast<double>(k));
+    const Eigen::VectorXd x = dut.solve(rhs), expected = stock.solve(rhs);
+    // Bit for bit, not within a tolerance: the tank's physics is chaotic.
+    for (Eigen::Index k = 0; k < x.size(); ++k) ASSERT_EQ(x[k], expected[k]) << holeEvery;
+  }
 }
 
 }  // namespace
