@@ -147,25 +147,27 @@ void FlowField::factorise(const std::vector<Cell>& cubes) {
   if (f->count > 0) {
     // Finite volumes: the flux out of a cell through a face is (phi_j - phi_i) (the face's
     // velocity (phi_j - phi_i) / h times its length h), and the fluxes out sum to its source.
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(static_cast<std::size_t>(f->count) * 5);
+    // Filled column by column in compressed storage (what setFromTriplets would make, without
+    // its sort): the matrix is symmetric, so column `row` holds row `row`'s entries, and the
+    // unknowns run in grid order, so the neighbours below, left, right and above come sorted.
+    Eigen::SparseMatrix<double> a(f->count, f->count);
+    a.reserve(Eigen::VectorXi::Constant(f->count, 5));
+    const int di[4] = {0, -1, 1, 0}, dj[4] = {-1, 0, 0, 1};
     for (int j = 0; j < ny_; ++j) {
       for (int i = 0; i < nx_; ++i) {
         const int32_t row = f->unknown[index(i, j)];
         if (row == kNone) continue;
         double diagonal = 0;
-        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+        for (int d = 0; d < 4; ++d) diagonal += fluid(i + di[d], j + dj[d]) ? 1 : 0;
         for (int d = 0; d < 4; ++d) {
+          if (d == 2) a.insert(row, row) = diagonal;
           if (!fluid(i + di[d], j + dj[d])) continue;
-          diagonal += 1;
           const int32_t col = f->unknown[index(i + di[d], j + dj[d])];
-          if (col != kNone) triplets.emplace_back(row, col, -1.0);
+          if (col != kNone) a.insert(col, row) = -1.0;
         }
-        triplets.emplace_back(row, row, diagonal);
       }
     }
-    Eigen::SparseMatrix<double> a(f->count, f->count);
-    a.setFromTriplets(triplets.begin(), triplets.end());
+    a.makeCompressed();
     f->ldlt.compute(a);
     SWARMBUILD_DEMAND(f->ldlt.info() == Eigen::Success, "the flow matrix must factorise");
   }
