@@ -151,23 +151,24 @@ void FlowField::factorise(const std::vector<Cell>& cubes) {
     // its sort): the matrix is symmetric, so column `row` holds row `row`'s entries, and the
     // unknowns run in grid order, so the neighbours below, left, right and above come sorted.
     Eigen::SparseMatrix<double> a(f->count, f->count);
-    a.reserve(Eigen::VectorXi::Constant(f->count, 5));
+    a.reserve(static_cast<Eigen::Index>(f->count) * 5);
     const int di[4] = {0, -1, 1, 0}, dj[4] = {-1, 0, 0, 1};
     for (int j = 0; j < ny_; ++j) {
       for (int i = 0; i < nx_; ++i) {
         const int32_t row = f->unknown[index(i, j)];
         if (row == kNone) continue;
+        a.startVec(row);
         double diagonal = 0;
         for (int d = 0; d < 4; ++d) diagonal += fluid(i + di[d], j + dj[d]) ? 1 : 0;
         for (int d = 0; d < 4; ++d) {
-          if (d == 2) a.insert(row, row) = diagonal;
+          if (d == 2) a.insertBack(row, row) = diagonal;
           if (!fluid(i + di[d], j + dj[d])) continue;
           const int32_t col = f->unknown[index(i + di[d], j + dj[d])];
-          if (col != kNone) a.insert(col, row) = -1.0;
+          if (col != kNone) a.insertBack(col, row) = -1.0;
         }
       }
     }
-    a.makeCompressed();
+    a.finalize();
     f->ldlt.compute(a);
     SWARMBUILD_DEMAND(f->ldlt.info() == Eigen::Success, "the flow matrix must factorise");
   }
