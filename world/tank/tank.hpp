@@ -114,7 +114,7 @@ class Tank {
   TankBounds bounds_;
   Vec2 inlet_;
   double swirlCore_;
-  mutable FlowField flow_;       ///< Solved for cubes_ and sinks_ unless flowStale_.
+  mutable FlowField flow_;  ///< Solved for cubes_ and sinks_ unless flowStale_.
   mutable bool flowStale_ = false;
   std::vector<Cell> cubes_;
   std::vector<Cell> sinks_;
