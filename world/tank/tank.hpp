@@ -90,7 +90,9 @@ class Tank {
   /// Where new modules enter (the jet's inlet), cm.
   Vec2 inlet() const { return inlet_; }
   /// The fluid velocity at p: the sinks' potential flow plus the jet's mean swirl, cm/s.
+  /// (The flow is solved here, at its first use after the cubes or the sinks changed.)
   Vec2 fluidVelocity(const Vec2& p) const;
+  /// The flow field of the current cubes and sinks (solved first if they changed).
   const FlowField& flow() const;
   /// Box2D steps taken so far.
   int64_t substepsTaken() const { return substeps_; }
