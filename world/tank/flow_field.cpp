@@ -1,6 +1,7 @@
 #include "world/tank/flow_field.hpp"
 
 #include "maps/error.hpp"
+#include "world/tank/symmetric_amd.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -27,7 +28,9 @@ struct FlowField::Factor {
   std::vector<std::vector<std::size_t>> pockets;  ///< Each pocket's cells, in search order.
   std::vector<int32_t> unknown;                   ///< Row of each grid cell, or -1.
   int32_t count = 0;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  // The flow matrix is stored whole and symmetric: its ordering needs no A^T + A (the same
+  // permutation as Eigen's default AMDOrdering, so the same numbers).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, SymmetricAmdOrdering<int>> ldlt;
 };
 
 FlowField::~FlowField() = default;
@@ -144,25 +147,28 @@ void FlowField::factorise(const std::vector<Cell>& cubes) {
   if (f->count > 0) {
     // Finite volumes: the flux out of a cell through a face is (phi_j - phi_i) (the face's
     // velocity (phi_j - phi_i) / h times its length h), and the fluxes out sum to its source.
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(static_cast<std::size_t>(f->count) * 5);
+    // Filled column by column in compressed storage (what setFromTriplets would make, without
+    // its sort): the matrix is symmetric, so column `row` holds row `row`'s entries, and the
+    // unknowns run in grid order, so the neighbours below, left, right and above come sorted.
+    Eigen::SparseMatrix<double> a(f->count, f->count);
+    a.reserve(static_cast<Eigen::Index>(f->count) * 5);
+    const int di[4] = {0, -1, 1, 0}, dj[4] = {-1, 0, 0, 1};
     for (int j = 0; j < ny_; ++j) {
       for (int i = 0; i < nx_; ++i) {
         const int32_t row = f->unknown[index(i, j)];
         if (row == kNone) continue;
+        a.startVec(row);
         double diagonal = 0;
-        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+        for (int d = 0; d < 4; ++d) diagonal += fluid(i + di[d], j + dj[d]) ? 1 : 0;
         for (int d = 0; d < 4; ++d) {
+          if (d == 2) a.insertBack(row, row) = diagonal;
           if (!fluid(i + di[d], j + dj[d])) continue;
-          diagonal += 1;
           const int32_t col = f->unknown[index(i + di[d], j + dj[d])];
-          if (col != kNone) triplets.emplace_back(row, col, -1.0);
+          if (col != kNone) a.insertBack(col, row) = -1.0;
         }
-        triplets.emplace_back(row, row, diagonal);
       }
     }
-    Eigen::SparseMatrix<double> a(f->count, f->count);
-    a.setFromTriplets(triplets.begin(), triplets.end());
+    a.finalize();
     f->ldlt.compute(a);
     SWARMBUILD_DEMAND(f->ldlt.info() == Eigen::Success, "the flow matrix must factorise");
   }

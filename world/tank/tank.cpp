@@ -9,6 +9,14 @@
 #include <cmath>
 #include <numbers>
 
+// Box2D's step times its phases for b2World::GetProfile with b2Timer, two clock reads a phase,
+// about 7 % of a fluidic run; nothing here reads the profile. These definitions take the place
+// of Box2D's own (the library calls them through its PLT): the timer reads zero, the physics
+// is the same.
+b2Timer::b2Timer() = default;
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0; }
+
 namespace swarmbuild::tank {
 
 namespace {
@@ -118,7 +126,7 @@ void Tank::addCube(const Cell& cell) {
   f.restitution = static_cast<float>(config_.restitution);
   body->CreateFixture(&f);
   physics_->cubes.emplace_back(cell, body);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::openSink(const Cell& cell) {
@@ -131,13 +139,13 @@ void Tank::openSink(const Cell& cell) {
   }
   if (sinkOpen(cell)) return;
   sinks_.push_back(cell);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::closeSink(const Cell& cell) {
   if (!sinkOpen(cell)) return;
   std::erase(sinks_, cell);
-  solveFlow();
+  flowChanged();
 }
 
 void Tank::setSinks(const std::vector<Cell>& cells) {
@@ -157,21 +165,31 @@ void Tank::setSinks(const std::vector<Cell>& cells) {
   }
   if (sinks == sinks_) return;
   sinks_ = std::move(sinks);
-  solveFlow();
+  flowChanged();
 }
 
 bool Tank::sinkOpen(const Cell& cell) const {
   return std::find(sinks_.begin(), sinks_.end(), cell) != sinks_.end();
 }
 
-void Tank::solveFlow() {
+void Tank::flowChanged() { flowStale_ = true; }
+
+void Tank::updateFlow() const {
+  if (!flowStale_) return;
+  flowStale_ = false;
   std::vector<Sink> sinks;
   sinks.reserve(sinks_.size());
   for (const Cell& c : sinks_) sinks.push_back({c, config_.sinkStrength});
   flow_.solve(cubes_, sinks);
 }
 
+const FlowField& Tank::flow() const {
+  updateFlow();
+  return flow_;
+}
+
 Vec2 Tank::fluidVelocity(const Vec2& p) const {
+  updateFlow();
   Vec2 u = flow_.velocity(p);
   if (config_.circulation > 0) {
     // The jet's mean circulation: a Rankine vortex round the tank's centre (solid rotation

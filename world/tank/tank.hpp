@@ -90,8 +90,10 @@ class Tank {
   /// Where new modules enter (the jet's inlet), cm.
   Vec2 inlet() const { return inlet_; }
   /// The fluid velocity at p: the sinks' potential flow plus the jet's mean swirl, cm/s.
+  /// (The flow is solved here, at its first use after the cubes or the sinks changed.)
   Vec2 fluidVelocity(const Vec2& p) const;
-  const FlowField& flow() const { return flow_; }
+  /// The flow field of the current cubes and sinks (solved first if they changed).
+  const FlowField& flow() const;
   /// Box2D steps taken so far.
   int64_t substepsTaken() const { return substeps_; }
 
@@ -99,7 +101,10 @@ class Tank {
   struct Module;
   struct Physics;
 
-  void solveFlow();
+  /// The cubes or the sinks changed: the flow is stale. The solve happens at the next
+  /// use (updateFlow), so that a change of cubes and then of sinks costs one solve.
+  void flowChanged();
+  void updateFlow() const;
   /// One Box2D step with its forcing and captures, appended to `captures`; with `firstOnly`
   /// it stops at the first capture.
   void substep(std::vector<CaptureEvent>& captures, bool firstOnly);
@@ -111,7 +116,8 @@ class Tank {
   TankBounds bounds_;
   Vec2 inlet_;
   double swirlCore_;
-  FlowField flow_;
+  mutable FlowField flow_;  ///< Solved for cubes_ and sinks_ unless flowStale_.
+  mutable bool flowStale_ = false;
   std::vector<Cell> cubes_;
   std::vector<Cell> sinks_;
   std::vector<Module> modules_;
