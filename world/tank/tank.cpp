@@ -9,14 +9,6 @@
 #include <cmath>
 #include <numbers>
 
-// Box2D's step times its phases for b2World::GetProfile with b2Timer, two clock reads a phase,
-// about 7 % of a fluidic run; nothing here reads the profile. These definitions take the place
-// of Box2D's own (the library calls them through its PLT): the timer reads zero, the physics
-// is the same.
-b2Timer::b2Timer() = default;
-void b2Timer::Reset() {}
-float b2Timer::GetMilliseconds() const { return 0; }
-
 namespace swarmbuild::tank {
 
 namespace {
