@@ -13,8 +13,19 @@
 # The block is the fenced block right after the comment, or, if no fence follows, the lines up to
 # the next blank line (a Markdown table). Its lines must equal the command's output lines, in
 # order, after masking wall-clock figures (a number next to "wall" or "ms", and "<n> s wall"
-# forms) on both sides. `check-slow:` marks a block whose command takes minutes: it is rerun only
-# with --all.
+# forms) on both sides; blank lines are not compared. `check-slow:` marks a block whose command
+# takes minutes: it is rerun only with --all.
+#
+# A page that a script writes whole (docs/paper-results.md, docs/swarm-results.md) carries a
+# file marker instead, anywhere in it (the script writes it into the page):
+#
+#   <!-- check-file-slow: scripts/swarm_results.sh --doc {out} -->
+#
+# The command must name `{out}`: it is replaced by a temporary file, which the command writes,
+# and that file must equal the page as committed, line by line, masked as above. In such a page
+# a comment `<!-- wall-clock -->` marks the block after it (as for a check marker) as timings of
+# the machine that ran it: that block is left out on both sides. `check-file:` is the quick
+# form, `check-file-slow:` the one rerun only with --all.
 #
 #   scripts/check_docs.sh [--all] [--list] [FILE.md ...]
 # Exit 0 if every checked block matches, 1 if some block is stale (each mismatch printed with its
@@ -25,13 +36,15 @@ exec python3 - "$@" <<'EOF'
 import re
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
-MARK = re.compile(r"^<!--\s*check(-slow)?:\s*(.*?)\s*-->\s*$")
+MARK = re.compile(r"^<!--\s*check(-file)?(-slow)?:\s*(.*?)\s*-->\s*$")
+WALL_CLOCK = re.compile(r"^<!--\s*wall-clock\s*-->\s*$")
 # Wall-clock figures: "0.31 s wall", "wall 0.31 s", "wall_seconds": 0.3, "12 ms", "(0.3 s)" after
-# the word wall, and durations in a progress line.
+# the word wall, "24.6 min of wall time", and durations in a progress line.
 WALL = [
-    (re.compile(r"\d+(\.\d+)?(e[-+]?\d+)?\s*(s|ms|min)\s+wall"), "<wall>"),
+    (re.compile(r"\d+(\.\d+)?(e[-+]?\d+)?\s*(s|ms|min)\s+(of\s+)?wall"), "<wall>"),
     (re.compile(r"wall(\s+time)?[:=]?\s*\d+(\.\d+)?(e[-+]?\d+)?\s*(s|ms|min)?"), "<wall>"),
     (re.compile(r'"wall_seconds":\s*[0-9.e+-]+'), '"wall_seconds": <wall>'),
     (re.compile(r"\d+(\.\d+)?\s*ms\b"), "<ms>"),
@@ -46,36 +59,133 @@ def mask(line):
     return line
 
 
-def blocks(path):
-    lines = path.read_text().splitlines()
-    for i, line in enumerate(lines):
-        m = MARK.match(line.strip())
-        if not m:
-            continue
-        slow, command = bool(m.group(1)), m.group(2)
-        if not command:
-            sys.exit(f"check_docs: {path}:{i + 1}: a check marker without a command")
-        j = i + 1
-        body = []
-        if j < len(lines) and lines[j].startswith("```"):
+def block_after(lines, i, where):
+    """The figure block after line i (0-based): (its lines, the index just past it)."""
+    j = i + 1
+    body = []
+    if j < len(lines) and lines[j].startswith("```"):
+        j += 1
+        while j < len(lines) and not lines[j].startswith("```"):
+            body.append(lines[j])
             j += 1
-            while j < len(lines) and not lines[j].startswith("```"):
-                body.append(lines[j])
-                j += 1
-            if j == len(lines):
-                sys.exit(f"check_docs: {path}:{i + 1}: the fenced block after the marker never ends")
-        else:
-            while j < len(lines) and lines[j].strip():
-                body.append(lines[j])
-                j += 1
-        if not body:
-            sys.exit(f"check_docs: {path}:{i + 1}: no figure block after the marker")
-        yield i + 1, slow, command, [b for b in body if not b.startswith("$ ")]
+        if j == len(lines):
+            sys.exit(f"check_docs: {where}: the fenced block after the marker never ends")
+        j += 1
+    else:
+        while j < len(lines) and lines[j].strip():
+            body.append(lines[j])
+            j += 1
+    if not body:
+        sys.exit(f"check_docs: {where}: no figure block after the marker")
+    return body, j
+
+
+def blocks(path):
+    """Each marker of a file: (line, whole file?, slow?, command, the lines to compare)."""
+    lines = path.read_text().splitlines()
+    fence = 0  # the backticks of the open code fence: a marker shown inside one is an example
+    for i, line in enumerate(lines):
+        ticks = len(line) - len(line.lstrip("`"))
+        if ticks >= 3:
+            if not fence:
+                fence = ticks
+            elif ticks >= fence and not line.strip("`").strip():
+                fence = 0
+            continue
+        m = MARK.match(line.strip())
+        if fence or not m:
+            continue
+        whole, slow, command = bool(m.group(1)), bool(m.group(2)), m.group(3)
+        where = f"{path}:{i + 1}"
+        if not command:
+            sys.exit(f"check_docs: {where}: a check marker without a command")
+        if whole:
+            if "{out}" not in command:
+                sys.exit(f"check_docs: {where}: a check-file command must name {{out}}, the file "
+                         "it writes")
+            yield i + 1, whole, slow, command, None
+            continue
+        body, _ = block_after(lines, i, where)
+        yield i + 1, whole, slow, command, [b for b in body if not b.startswith("$ ")]
+
+
+def page_lines(text, where):
+    """A whole page's lines to compare, numbered, less its wall-clock blocks and blank lines."""
+    lines = text.splitlines()
+    kept = []
+    i = 0
+    while i < len(lines):
+        if WALL_CLOCK.match(lines[i].strip()):
+            _, i = block_after(lines, i, f"{where}:{i + 1}")
+            continue
+        if lines[i].strip():
+            kept.append((i + 1, mask(lines[i])))
+        i += 1
+    return kept
+
+
+def run(command, where):
+    proc = subprocess.run(["bash", "-c", command], capture_output=True, text=True)
+    if proc.returncode != 0:
+        last = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+        print(f"check_docs: {where}: `{command}` exited {proc.returncode}: {last}",
+              file=sys.stderr)
+        return None
+    return proc.stdout
+
+
+def first_difference(got, exp):
+    return next((k for k in range(max(len(got), len(exp)))
+                 if k >= len(got) or k >= len(exp) or got[k] != exp[k]), 0)
+
+
+def check_block(path, line_no, command, want):
+    """None if the command failed, else True when its output is the block."""
+    out = run(command, f"{path}:{line_no}")
+    if out is None:
+        return None
+    got = [mask(g) for g in out.splitlines() if g.strip()]
+    exp = [mask(w) for w in want if w.strip()]
+    if got == exp:
+        return True
+    k = first_difference(got, exp)
+    print(f"{path}:{line_no}: stale: `{command}`")
+    print(f"  doc:  {exp[k] if k < len(exp) else '(no more lines)'}")
+    print(f"  now:  {got[k] if k < len(got) else '(no more lines)'}")
+    return False
+
+
+def check_file(path, line_no, command):
+    """As check_block, for a marker whose command writes the whole page to {out}."""
+    with tempfile.TemporaryDirectory(prefix="check_docs.") as tmp:
+        written = Path(tmp) / path.name
+        cmd = command.replace("{out}", str(written))
+        if run(cmd, f"{path}:{line_no}") is None:
+            return None
+        if not written.exists():
+            print(f"check_docs: {path}:{line_no}: `{command}` wrote no file at {{out}}",
+                  file=sys.stderr)
+            return None
+        got = page_lines(written.read_text(), written)
+    exp = page_lines(path.read_text(), path)
+    if [g for _, g in got] == [e for _, e in exp]:
+        return True
+    k = first_difference([g for _, g in got], [e for _, e in exp])
+    at = f"{path}:{exp[k][0]}" if k < len(exp) else f"{path}: after its last line"
+    print(f"{path}:{line_no}: stale page: `{command}`")
+    print(f"  doc ({at}):  {exp[k][1] if k < len(exp) else '(no more lines)'}")
+    print(f"  now:  {got[k][1] if k < len(got) else '(no more lines)'}")
+    return False
 
 
 def main(argv):
     run_all = "--all" in argv
     list_only = "--list" in argv
+    for a in argv:
+        if a.startswith("--") and a not in ("--all", "--list"):
+            print(f"check_docs: unknown option {a}: expected --all, --list or FILE.md",
+                  file=sys.stderr)
+            return 2
     files = [Path(a) for a in argv if not a.startswith("--")]
     if not files:
         files = [Path("README.md")] + sorted(Path("docs").glob("*.md"))
@@ -84,30 +194,20 @@ def main(argv):
         if not path.exists():
             print(f"check_docs: {path}: no such file", file=sys.stderr)
             return 2
-        for line_no, slow, command, want in blocks(path):
+        for line_no, whole, slow, command, want in blocks(path):
             if list_only:
-                print(f"{path}:{line_no}: {'slow ' if slow else ''}{command}")
+                kind = ("slow " if slow else "") + ("file " if whole else "")
+                print(f"{path}:{line_no}: {kind}{command}")
                 continue
             if slow and not run_all:
                 skipped += 1
                 continue
-            proc = subprocess.run(["bash", "-c", command], capture_output=True, text=True)
-            if proc.returncode != 0:
-                last = (proc.stderr.strip().splitlines() or ["no message"])[-1]
-                print(f"check_docs: {path}:{line_no}: `{command}` exited {proc.returncode}: {last}",
-                      file=sys.stderr)
+            ok = (check_file(path, line_no, command) if whole
+                  else check_block(path, line_no, command, want))
+            if ok is None:
                 return 2
-            got = [mask(g) for g in proc.stdout.splitlines() if g.strip()]
-            exp = [mask(w) for w in want if w.strip()]
             checked += 1
-            if got == exp:
-                continue
-            stale += 1
-            k = next((k for k in range(max(len(got), len(exp)))
-                      if k >= len(got) or k >= len(exp) or got[k] != exp[k]), 0)
-            print(f"{path}:{line_no}: stale: `{command}`")
-            print(f"  doc:  {exp[k] if k < len(exp) else '(no more lines)'}")
-            print(f"  now:  {got[k] if k < len(got) else '(no more lines)'}")
+            stale += 0 if ok else 1
     if not list_only:
         print(f"check_docs: {checked} figure blocks checked, {stale} stale"
               + (f", {skipped} slow ones skipped (--all runs them)" if skipped else ""))

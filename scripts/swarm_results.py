@@ -112,6 +112,7 @@ def main():
         "```sh",
         "scripts/swarm_results.sh      # runs the four sweeps (only what is missing), then writes this page",
         "```",
+        "<!-- check-file-slow: scripts/swarm_results.sh --doc {out} -->",
         "",
         "Robot utilisation is the share of the robots' time spent out on the work area rather",
         "than in a depot. The default controller (`waiting`, `docs/swarm.md`) keeps robots that",

@@ -488,7 +488,7 @@ def part_fig12(doc, res, cmdline, out, plots):
     fig.tight_layout()
     fig.savefig(first, dpi=110)
     plt.close(fig)
-    doc(f"![Fig. 12]({first.name if plots.name == 'docs' else first})", "")
+    doc(f"![Fig. 12]({first.name})", "")  # the plots lie beside the page
 
     def inside(lo, hi):
         return ((st["truth"] >= st[lo]) & (st["truth"] <= st[hi])).to_numpy()
@@ -562,12 +562,14 @@ def part_scaling(doc, a, out, plots):
         "samples (the start and the shape's load cancel). Measured on this project's shared "
         "2-core machine with other work running (its process start alone takes about a "
         "second).", "")
+    doc("<!-- wall-clock -->")  # timings of this machine: scripts/check_docs.sh skips them
     doc.table(["shape", "cubes", "plan S = 40, s", "plan S = 1, s", "large S", "plan large S, s",
                "40 samples, ms", "ns per cube removed"], rows)
     if len(data) >= 2:
         x = np.log([d[0] for d in data])
         y = np.log([d[1] for d in data])
         slope = float(np.polyfit(x[-3:], y[-3:], 1)[0])
+        doc("<!-- wall-clock -->")
         doc(f"Log-log slope of the sampling time over the three largest shapes: {slope:.2f} "
             "(1 is linear in the cubes).", "")
         import matplotlib
@@ -582,10 +584,23 @@ def part_scaling(doc, a, out, plots):
         png = plots / "paper-scaling.png"
         fig.savefig(png, dpi=110)
         plt.close(fig)
-        doc(f"![scaling]({png.name if plots.name == 'docs' else png})", "")
+        doc(f"![scaling]({png.name})", "")
 
 
 # --------------------------------------------------------------------------------------- main
+
+def argv_without_doc():
+    """This call's arguments less --doc FILE: the page names the command that regenerates it."""
+    args, skip = [], False
+    for arg in sys.argv[1:]:
+        if skip:
+            skip = False
+        elif arg == "--doc":
+            skip = True
+        elif not arg.startswith("--doc="):
+            args.append(arg)
+    return args
+
 
 def main():
     p = argparse.ArgumentParser(description=__doc__,
@@ -638,11 +653,13 @@ def main():
                 res[name] = run_sweep(path, out, a)
 
     doc = Doc()
-    invocation = "scripts/reproduce_paper.sh " + " ".join(shlex.quote(s) for s in sys.argv[1:])
+    invocation = "scripts/reproduce_paper.sh " + " ".join(shlex.quote(s) for s in argv_without_doc())
     doc("# The paper's section 6, reproduced", "",
         "Tolley & Lipson (IJRR 2011), section 6: each claim in the paper's words, our figure "
         "with its 95 % interval, and whether they agree, by a statistical test at 5 %. Made by",
-        "", "```sh", invocation.strip(), "```", "",
+        "", "```sh", invocation.strip(), "```",
+        # scripts/check_docs.sh --all reruns this into a file of its own and compares the pages.
+        f"<!-- check-file-slow: {invocation.strip()} --doc {{out}} -->", "",
         f"from the experiment files in `experiments/paper/`, run by `scripts/sweep.sh` into "
         f"`{a.out}/sweeps/` (each sweep's runs.csv, summary.csv and report.md are there). "
         f"Runs per condition: the paper's counts (150, 150, 50, 120) times "
