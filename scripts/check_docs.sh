@@ -27,6 +27,11 @@
 # the machine that ran it: that block is left out on both sides. `check-file:` is the quick
 # form, `check-file-slow:` the one rerun only with --all.
 #
+# A block of timings elsewhere (a benchmark's table) names its command with
+# `<!-- wall-clock: CMD -->`: the marker and its block are checked for form and listed, never
+# compared, since no two runs give the same times. Any other comment that starts with `check` or
+# `wall-clock` is a bad marker.
+#
 #   scripts/check_docs.sh [--all] [--list] [FILE.md ...]
 # Exit 0 if every checked block matches, 1 if some block is stale (each mismatch printed with its
 # file, line and the first line that differs), 2 for a bad marker or a command that failed.
@@ -39,7 +44,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-MARK = re.compile(r"^<!--\s*check(-file)?(-slow)?:\s*(.*?)\s*-->\s*$")
+MARK = re.compile(r"^<!--\s*(check(-file)?(-slow)?|wall-clock):\s*(.*?)\s*-->\s*$")
+# What looks meant as a marker: a misspelt one is an error, not a block silently left unchecked.
+MARKISH = re.compile(r"^<!--\s*(check|wall-clock)\b")
 WALL_CLOCK = re.compile(r"^<!--\s*wall-clock\s*-->\s*$")
 # Wall-clock figures: "0.31 s wall", "wall 0.31 s", "wall_seconds": 0.3, "12 ms", "(0.3 s)" after
 # the word wall, "24.6 min of wall time", and durations in a progress line.
@@ -59,6 +66,12 @@ def mask(line):
     return line
 
 
+def bad_marker(text):
+    """A marker or block that cannot be checked: one line on stderr, exit 2."""
+    print(f"check_docs: {text}", file=sys.stderr)
+    sys.exit(2)
+
+
 def block_after(lines, i, where):
     """The figure block after line i (0-based): (its lines, the index just past it)."""
     j = i + 1
@@ -69,19 +82,21 @@ def block_after(lines, i, where):
             body.append(lines[j])
             j += 1
         if j == len(lines):
-            sys.exit(f"check_docs: {where}: the fenced block after the marker never ends")
+            bad_marker(f"{where}: the fenced block after the marker never ends")
         j += 1
     else:
         while j < len(lines) and lines[j].strip():
             body.append(lines[j])
             j += 1
     if not body:
-        sys.exit(f"check_docs: {where}: no figure block after the marker")
+        bad_marker(f"{where}: no figure block after the marker")
     return body, j
 
 
 def blocks(path):
-    """Each marker of a file: (line, whole file?, slow?, command, the lines to compare)."""
+    """Each marker of a file: (line, kind, slow?, command, the block's lines).
+
+    kind is "block" (compared), "file" (a whole page, compared) or "wall-clock" (never run)."""
     lines = path.read_text().splitlines()
     fence = 0  # the backticks of the open code fence: a marker shown inside one is an example
     for i, line in enumerate(lines):
@@ -92,21 +107,29 @@ def blocks(path):
             elif ticks >= fence and not line.strip("`").strip():
                 fence = 0
             continue
-        m = MARK.match(line.strip())
-        if fence or not m:
+        if fence:
             continue
-        whole, slow, command = bool(m.group(1)), bool(m.group(2)), m.group(3)
         where = f"{path}:{i + 1}"
+        m = MARK.match(line.strip())
+        if not m:
+            if MARKISH.match(line.strip()) and not WALL_CLOCK.match(line.strip()):
+                bad_marker(f"{where}: a bad marker: {line.strip()} (expected "
+                         "<!-- check: CMD -->, check-slow:, check-file:, check-file-slow: or "
+                         "wall-clock:)")
+            continue
+        timing = m.group(1) == "wall-clock"
+        whole, slow, command = bool(m.group(2)), bool(m.group(3)), m.group(4)
         if not command:
-            sys.exit(f"check_docs: {where}: a check marker without a command")
+            bad_marker(f"{where}: a check marker without a command")
         if whole:
             if "{out}" not in command:
-                sys.exit(f"check_docs: {where}: a check-file command must name {{out}}, the file "
+                bad_marker(f"{where}: a check-file command must name {{out}}, the file "
                          "it writes")
-            yield i + 1, whole, slow, command, None
+            yield i + 1, "file", slow, command, None
             continue
         body, _ = block_after(lines, i, where)
-        yield i + 1, whole, slow, command, [b for b in body if not b.startswith("$ ")]
+        yield (i + 1, "wall-clock" if timing else "block", slow, command,
+               [b for b in body if not b.startswith("$ ")])
 
 
 def page_lines(text, where):
@@ -157,6 +180,7 @@ def check_block(path, line_no, command, want):
 
 def check_file(path, line_no, command):
     """As check_block, for a marker whose command writes the whole page to {out}."""
+    exp = page_lines(path.read_text(), path)  # a bad wall-clock marker fails before the run
     with tempfile.TemporaryDirectory(prefix="check_docs.") as tmp:
         written = Path(tmp) / path.name
         cmd = command.replace("{out}", str(written))
@@ -167,7 +191,6 @@ def check_file(path, line_no, command):
                   file=sys.stderr)
             return None
         got = page_lines(written.read_text(), written)
-    exp = page_lines(path.read_text(), path)
     if [g for _, g in got] == [e for _, e in exp]:
         return True
     k = first_difference([g for _, g in got], [e for _, e in exp])
@@ -189,20 +212,23 @@ def main(argv):
     files = [Path(a) for a in argv if not a.startswith("--")]
     if not files:
         files = [Path("README.md")] + sorted(Path("docs").glob("*.md"))
-    stale = checked = skipped = 0
+    stale = checked = skipped = timings = 0
     for path in files:
         if not path.exists():
             print(f"check_docs: {path}: no such file", file=sys.stderr)
             return 2
-        for line_no, whole, slow, command, want in blocks(path):
+        for line_no, kind, slow, command, want in blocks(path):
             if list_only:
-                kind = ("slow " if slow else "") + ("file " if whole else "")
-                print(f"{path}:{line_no}: {kind}{command}")
+                tag = ("slow " if slow else "") + ("" if kind == "block" else kind + " ")
+                print(f"{path}:{line_no}: {tag}{command}")
+                continue
+            if kind == "wall-clock":
+                timings += 1
                 continue
             if slow and not run_all:
                 skipped += 1
                 continue
-            ok = (check_file(path, line_no, command) if whole
+            ok = (check_file(path, line_no, command) if kind == "file"
                   else check_block(path, line_no, command, want))
             if ok is None:
                 return 2
@@ -210,7 +236,8 @@ def main(argv):
             stale += 0 if ok else 1
     if not list_only:
         print(f"check_docs: {checked} figure blocks checked, {stale} stale"
-              + (f", {skipped} slow ones skipped (--all runs them)" if skipped else ""))
+              + (f", {skipped} slow ones skipped (--all runs them)" if skipped else "")
+              + (f", {timings} wall-clock blocks not compared" if timings else ""))
     return 1 if stale else 0
 
 

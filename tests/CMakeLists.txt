@@ -137,6 +137,10 @@ set_tests_properties(sweep_workflow PROPERTIES LABELS "scenario;slow")
 add_test(NAME paper_tiny
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/paper/test_reproduce.sh $<TARGET_FILE:swarmbuild>)
 set_tests_properties(paper_tiny PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS "scenario;slow")
+# scripts/check_docs.sh on temporary Markdown files (scripts/test_check_docs.sh; no build needed):
+# matching, stale and whole-page blocks, and each bad marker.
+add_test(NAME check_docs COMMAND ${PROJECT_SOURCE_DIR}/scripts/test_check_docs.sh)
+set_tests_properties(check_docs PROPERTIES TIMEOUT 300 LABELS unit)
 # The physical tank (Box2D): the sinks' flow, captures, the Fig. 8 fit and the `tank` command.
 swarmbuild_test(flow_field_test world/tank/flow_field_test.cpp unit swarmbuild::tank)
 swarmbuild_test(tank_test world/tank/tank_test.cpp unit swarmbuild::tank)
