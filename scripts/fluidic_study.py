@@ -121,8 +121,12 @@ def main():
     cmd = (f"scripts/fluidic_study.sh --shape {ARGS.shape} --seeds {ARGS.seeds} "
            f"--trials {ARGS.trials} --samples {ARGS.samples} --sites {ARGS.sites} "
            f"--max-time {ARGS.max_time:g}")
+    args = cmd.split(" ", 1)[1]
     text = "\n".join([
         BEGIN,
+        # scripts/check_docs.sh --all reruns the study into a copy of the page and compares them.
+        f"<!-- check-file-slow: cp docs/fluidic.md {{out}} && /usr/bin/python3 "
+        f"scripts/fluidic_study.py {args} --doc {{out}} >/dev/null -->",
         f"Made by `{cmd}` (seeds 1 to {ARGS.seeds}; tank trials seed 1). Means ± standard error "
         "for attraction times; means ± 95 % t half-width over seeds for whole assemblies. A "
         f"fluidic run still incomplete at {ARGS.max_time:g} simulated seconds stops there and "
@@ -145,6 +149,7 @@ def main():
         "",
         "(3) Heuristics under physics:",
         "",
+        "<!-- wall-clock -->",  # the speed-up column: scripts/check_docs.sh leaves the table out
         markdown_table(rows3, list(rows3[0].keys())),
         END,
     ])
