@@ -12,9 +12,9 @@
 #
 # The block is the fenced block right after the comment, or, if no fence follows, the lines up to
 # the next blank line (a Markdown table). Its lines must equal the command's output lines, in
-# order, after masking wall-clock figures (a number next to "wall" or "ms", and "<n> s wall"
-# forms) on both sides; blank lines are not compared. `check-slow:` marks a block whose command
-# takes minutes: it is rerun only with --all.
+# order, after masking wall-clock figures (a number next to "wall" or "ms", "<n> s wall" forms,
+# and the cells of a table column whose header names "wall") on both sides; blank lines are not
+# compared. `check-slow:` marks a block whose command takes minutes: it is rerun only with --all.
 #
 # A page that a script writes whole (docs/paper-results.md, docs/swarm-results.md) carries a
 # file marker instead, anywhere in it (the script writes it into the page):
@@ -64,6 +64,23 @@ def mask(line):
     for pattern, repl in WALL:
         line = pattern.sub(repl, line)
     return line
+
+
+def mask_tables(lines):
+    """Lines with the cells of every table column whose header names "wall" masked."""
+    out, wall_columns = [], None
+    for line in lines:
+        row = line.strip()
+        if not row.startswith("|"):
+            wall_columns = None
+        elif wall_columns is None:  # a table's header
+            wall_columns = {i for i, c in enumerate(row.strip("|").split("|")) if "wall" in c.lower()}
+        elif wall_columns:
+            cells = row.strip("|").split("|")
+            line = "|" + "|".join("<wall>" if i in wall_columns else c
+                                  for i, c in enumerate(cells)) + "|"
+        out.append(line)
+    return out
 
 
 def bad_marker(text):
@@ -134,7 +151,7 @@ def blocks(path):
 
 def page_lines(text, where):
     """A whole page's lines to compare, numbered, less its wall-clock blocks and blank lines."""
-    lines = text.splitlines()
+    lines = mask_tables(text.splitlines())
     kept = []
     i = 0
     while i < len(lines):
@@ -167,8 +184,8 @@ def check_block(path, line_no, command, want):
     out = run(command, f"{path}:{line_no}")
     if out is None:
         return None
-    got = [mask(g) for g in out.splitlines() if g.strip()]
-    exp = [mask(w) for w in want if w.strip()]
+    got = [mask(g) for g in mask_tables(out.splitlines()) if g.strip()]
+    exp = [mask(w) for w in mask_tables(want) if w.strip()]
     if got == exp:
         return True
     k = first_difference(got, exp)

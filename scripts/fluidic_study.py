@@ -149,7 +149,6 @@ def main():
         "",
         "(3) Heuristics under physics:",
         "",
-        "<!-- wall-clock -->",  # the speed-up column: scripts/check_docs.sh leaves the table out
         markdown_table(rows3, list(rows3[0].keys())),
         END,
     ])

@@ -26,7 +26,7 @@ expect() {
 }
 
 # A matching block: a fence with a "$ " line (not compared), a wall-clock figure masked, and a
-# table. A marker shown inside a four-backtick fence is an example, not a marker.
+# table whose "wall" column is masked. A marker shown inside a four-backtick fence is an example, not a marker.
 cat >"$tmp/match.md" <<'MD'
 # A page
 
@@ -37,10 +37,10 @@ result 42
 complete in 9.99 s wall
 ```
 
-<!-- check: printf '| a | b |\n|---|---|\n| 1 | 2 |\n' -->
-| a | b |
-|---|---|
-| 1 | 2 |
+<!-- check: printf '| a | b | wall s |\n|---|---|---|\n| 1 | 2 | 0.4 |\n' -->
+| a | b | wall s |
+|---|---|---|
+| 1 | 2 | 3.7 |
 
 ````text
 <!-- check: false -->
