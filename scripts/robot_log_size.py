@@ -46,7 +46,7 @@ def main():
     for n in args.robots:
         out = os.path.join(args.out, f"robots{n}")
         subprocess.run([args.binary, "swarm", "--shape", args.shape, "--robots", str(n), "--seed",
-                        args.seed, "--out", out, "--quiet"], check=True,
+                        args.seed, "--out", out, "--quiet", "--force"], check=True,
                        stdout=subprocess.DEVNULL)
         sizes, total = channel_sizes(os.path.join(out, "events.lcm"))
         states = sizes["SWARMBUILD_ROBOT_STATE"]
