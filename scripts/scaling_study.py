@@ -36,7 +36,7 @@ def run_one(a, controller, n, seed, out):
     run_dir = out / "runs" / f"{a.shape}-{controller}-r{n}-s{seed}"
     cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(n), "--controller", controller,
            "--seed", str(seed), "--max-time", str(a.max_time), "--out", str(run_dir),
-           "--quiet"] + a.extra.split()
+           "--force", "--quiet"] + a.extra.split()
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode not in (0, 3):
         sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
