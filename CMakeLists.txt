@@ -48,8 +48,10 @@ message(STATUS "swarmbuild stands on: Eigen ${Eigen3_VERSION}, Box2D ${box2d_VER
 add_subdirectory(lcmtypes)
 
 if(SWARMBUILD_SANITIZE)
+  # -O1 -g1 (line tables only: enough for the reports' file:line) after the build type's flags:
+  # the instrumented code compiles in half the time of -O2 -g, and runs fast enough.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=undefined -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
