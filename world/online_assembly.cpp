@@ -108,11 +108,13 @@ class GillespieModel final : public TransportModel {
     SWARMBUILD_DEMAND(world_->deposit(cell, 0, epoch),
                       fmt::format("the rules refused the promoted site {}", toString(cell)));
     const PlacementReport report{world_->now(), kReporter, ++reports_, cell, epoch};
-    send(report);
     const ReportOutcome outcome = node_->onPlacement(report);
     SWARMBUILD_DEMAND(outcome == ReportOutcome::kApplied,
                       fmt::format("the planner node found the placement at {} {}", toString(cell),
                                   toString(outcome)));
+    // Logged once the node has taken it, so that the node's clock, which stamps the log, is
+    // that of the arrival (not of the stage before), as in the node's own log.
+    send(report);
     nextStage();
   }
 

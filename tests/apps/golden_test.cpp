@@ -83,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(
     Runs, GoldenTest,
     ::testing::Values(Golden{"assemble_hand", "assemble --shape hand --seed 1",
                              "a199b24472b3b89b5ddf126dc1e25403e928bda394e78af6708dd46a3105b4e1",
-                             "f71c31adcdf40e65ea712e7d0d9e8016577cf25b4568720d984fe11b8a5c9cd8"},
+                             "631eb72fd0271251488412c1f3e8a8832aef150d859f0453796646812142e5b4"},
                       Golden{"async_wall",
                              "async --shape wall --robots 50 --message-loss 0.2 --message-delay 2 "
                              "--duplication 0.1 --seed 1",
