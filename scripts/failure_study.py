@@ -8,13 +8,16 @@ lattice), `stall` (it stays where it died, an obstacle, until a rescuer carries 
 and reported in summary.json's unbuildable_cells, the rest is built). Each run is checked
 independently (scripts/verify_run.py on placements.csv). Writes OUT/failures.csv (one row per
 run) and OUT/failures.md: per setting, the runs complete (every target cell built), the cubes
-built and the completion time, means with 95 % t intervals over the seeds. docs/swarm.md's
-failure table is this script's output with the defaults.
+built and the completion time, means with 95 % t intervals over the seeds, and the runs that
+ended with a dead robot standing on every depot's door (read from the run's log through
+`swarmbuild export`: the depots are the cells where robots pick up, the dead robots the
+faults' cells). docs/swarm.md's failure table is this script's output with the defaults.
 """
 import csv
 import json
 import subprocess
 import sys
+import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -29,6 +32,22 @@ MODES = {
     "stall": ["--failure-mode", "stall", "--rescue-after", None],
     "stall-stays": ["--failure-mode", "stall", "--rescue-after", "-1"],
 }
+
+
+def doors_held(binary, run_dir):
+    """(depots, depots whose door a robot that stalled for good stands on at the end)."""
+    with tempfile.TemporaryDirectory() as tables:
+        proc = subprocess.run([binary, "export", str(run_dir), "--out", tables],
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            sys.exit(f"failure_study.py: swarmbuild export {run_dir} failed: {proc.stderr}")
+        with open(Path(tables) / "robot_state.csv", newline="") as f:
+            depots = {(r["position_x"], r["position_y"], r["position_z"])
+                      for r in csv.DictReader(f) if r["mode"] == "picking up"}
+        with open(Path(tables) / "fault.csv", newline="") as f:
+            dead = {(r["x"], r["y"], r["z"]) for r in csv.DictReader(f)
+                    if r["detail"].endswith("it stays for good")}
+    return len(depots), len(depots & dead)
 
 
 def main():
@@ -66,6 +85,7 @@ def main():
         s = json.loads((run_dir / "summary.json").read_text())
         problems, _, _, _ = verify_run.verify(run_dir)
         built = s["initially_assembled"] + s["placed"]
+        depots, held = doors_held(a.binary, run_dir)
         row = {
             "shape": a.shape, "robots": a.robots, "failure_rate": float(rate), "mode": mode,
             "seed": seed, "complete": s["complete"] and built == s["cubes"],
@@ -73,6 +93,7 @@ def main():
             "unbuildable": len(s["unbuildable_cells"]), "total_time": round(s["total_time"], 3),
             "robots_failed": s["robots_failed"], "robots_rescued": s["robots_rescued"],
             "dead_states": s["dead_states"], "verify_problems": len(problems),
+            "depots": depots, "doors_held": held,
         }
         print(f"rate {rate:4s} {mode:11s} seed {seed:2d}: {s['stop_reason']}, {built} of "
               f"{s['cubes']} cubes in {s['total_time']:.0f} s", flush=True)
@@ -100,17 +121,19 @@ def main():
         return f"{fmt.format(mean)} ± {fmt.format(half)}"
 
     lines = ["| failures per robot-hour | mode | every cell built | the rest built | "
-             "cubes built | time (s) | unbuildable cells | dead states | verify problems |",
-             "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "cubes built | time (s) | unbuildable cells | every door held | dead states | "
+             "verify problems |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for rate in rates:
         for mode in modes:
             sel = [r for r in rows if r["failure_rate"] == float(rate) and r["mode"] == mode]
             complete = sum(1 for r in sel if r["complete"])
             rest = sum(1 for r in sel if r["stop_reason"] == "complete")
+            shut = sum(1 for r in sel if r["depots"] > 0 and r["doors_held"] == r["depots"])
             lines.append(
                 f"| {rate} | {mode} | {complete} of {len(sel)} | {rest} of {len(sel)} | "
                 f"{cell([r['built'] for r in sel])} | {cell([r['total_time'] for r in sel])} | "
-                f"{cell([r['unbuildable'] for r in sel], '{:.1f}')} | "
+                f"{cell([r['unbuildable'] for r in sel], '{:.1f}')} | {shut} of {len(sel)} | "
                 f"{sum(r['dead_states'] for r in sel)} | "
                 f"{sum(r['verify_problems'] for r in sel)} |")
     table = "\n".join(lines)
