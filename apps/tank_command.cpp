@@ -6,6 +6,7 @@
 #include "apps/progress_bar.hpp"
 #include "apps/run_outputs.hpp"
 #include "maps/error.hpp"
+#include "world/view/renderer.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -36,7 +37,7 @@ namespace {
 // A JSON number, or null where it is not finite (no fit without an event).
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json fitJson(const AttractionResult& r) {
+Json fitJson(const tank::AttractionResult& r) {
   const tank::ExponentialFit& f = r.fit;
   Json j;
   j["configuration"] = r.configuration;
@@ -72,9 +73,9 @@ int runTank(const TankOptions& options) {
   std::size_t done = 0;
   tank::AttractionCost cost;
   const auto wallStart = std::chrono::steady_clock::now();
-  std::vector<AttractionResult> results;
+  std::vector<tank::AttractionResult> results;
   for (const int k : configurations) {
-    AttractionResult r;
+    tank::AttractionResult r;
     r.configuration = k;
     r.trials = tank::runAttractionTrials(config, k, options.seed, &cost,
                                          [&bar, &done] { bar.update(++done); });
@@ -94,7 +95,7 @@ int runTank(const TankOptions& options) {
   bar.finish();
 
   std::string csv = "configuration,trial,time,censored\n";
-  for (const AttractionResult& r : results) {
+  for (const tank::AttractionResult& r : results) {
     for (const tank::AttractionTrial& t : r.trials) {
       csv += fmt::format("{},{},{},{}\n", t.configuration, t.trial, formatTime(fromSeconds(t.time)),
                          t.censored ? 1 : 0);
@@ -106,7 +107,7 @@ int runTank(const TankOptions& options) {
   summary["version"] = SWARMBUILD_VERSION;
   summary["command"] = "tank";
   summary["configurations"] = Json::array();
-  for (const AttractionResult& r : results) summary["configurations"].push_back(fitJson(r));
+  for (const tank::AttractionResult& r : results) summary["configurations"].push_back(fitJson(r));
   summary["simulated_seconds"] = cost.simulatedSeconds;
   summary["box2d_steps"] = cost.substeps;
   summary["wall_seconds"] = wall;
@@ -116,13 +117,13 @@ int runTank(const TankOptions& options) {
   std::vector<std::string> outputs = {"trials.csv", "summary.json", "attraction_times.png"};
 
   bool allFitted = true;
-  for (const AttractionResult& r : results) allFitted = allFitted && r.fit.events > 0;
+  for (const tank::AttractionResult& r : results) allFitted = allFitted && r.fit.events > 0;
   if (results.size() == 3 && allFitted) {
     Json rates;
-    for (const AttractionResult& r : results) {
+    for (const tank::AttractionResult& r : results) {
       rates[fmt::format("E{}", r.configuration)] = r.fit.mean;
     }
-    for (const AttractionResult& r : results) {
+    for (const tank::AttractionResult& r : results) {
       rates[fmt::format("E{}_se", r.configuration)] = r.fit.standardError;
     }
     rates["source"] =
@@ -132,11 +133,11 @@ int runTank(const TankOptions& options) {
   }
   summary["outputs"] = outputs;
   writeFile(out / "summary.json", summary.dump(2) + "\n");
-  writeAttractionFigure((out / "attraction_times.png").string(), results, config.cap);
+  renderer().writeAttractionFigure((out / "attraction_times.png").string(), results, config.cap);
 
   fmt::print("swarmbuild tank: {} trials per configuration, {} modules, seed {}\n", config.trials,
              config.tank.modules, options.seed);
-  for (const AttractionResult& r : results) {
+  for (const tank::AttractionResult& r : results) {
     const tank::ExponentialFit& f = r.fit;
     if (f.events == 0) {
       fmt::print("k={}: no capture in {} trials (all censored at {:g} s)\n", r.configuration,

@@ -33,19 +33,6 @@ struct TankOptions {
   static std::string showConfiguration(const int& k);
 };
 
-/// One configuration's trials and their fit, for the figure.
-struct AttractionResult {
-  int configuration = 1;
-  std::vector<tank::AttractionTrial> trials;
-  tank::ExponentialFit fit;
-};
-
-/// Writes Fig. 8(c) (a histogram of attraction times per configuration, 1 s bins, with the
-/// fitted exponential's expected counts) and Fig. 8(d) (the means with their standard errors)
-/// side by side as a PNG (MRPT's CImage). Throws Error naming the path if it cannot be written.
-void writeAttractionFigure(const std::string& path, const std::vector<AttractionResult>& results,
-                           double cap);
-
 int runTank(const TankOptions& options);
 
 }  // namespace swarmbuild

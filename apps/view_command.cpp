@@ -2,8 +2,8 @@
 
 #include "apps/progress_bar.hpp"
 #include "maps/error.hpp"
+#include "world/view/renderer.hpp"
 #include "world/view/run_snapshot.hpp"
-#include "world/view/video_writer.hpp"
 
 #include <fmt/format.h>
 
@@ -41,23 +41,17 @@ int runRender(const RenderOptions& options) {
   if (!options.scene.empty()) requireExtension("--scene", options.scene, ".3Dscene");
 
   const RunSnapshot snapshot = snapshotAt(options.run, options.at);
+  const Renderer& draw = renderer();
   const auto start = std::chrono::steady_clock::now();  // a figure only
-  const mrpt::opengl::COpenGLScene::Ptr scene = buildScene(snapshot, options.view);
-  const mrpt::img::CImage image = renderPicture(*scene, snapshot, options.view);
+  const std::array<int, 2> size =
+      draw.writePicture(snapshot, options.view, out.string(), options.scene);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!image.saveToFile(out.string())) {
-    throw Error(fmt::format("--out {}: cannot write the picture", out.string()));
-  }
-  if (!options.scene.empty() && !scene->saveToFile(options.scene)) {
-    throw Error(fmt::format("--scene {}: cannot write the scene", options.scene));
-  }
   fmt::print("swarmbuild render: {} at {:.1f} s of {:.1f} s: {} of {} cubes, {} sites, {} robots\n",
              snapshot.log, toSeconds(snapshot.at), toSeconds(snapshot.end), snapshot.built.size(),
              snapshot.targetCubes(), snapshot.sites.size(), snapshot.robots.size());
-  fmt::print("wrote {} ({}x{}, {:.2f} s to build and render){}\n", out.string(), image.getWidth(),
-             image.getHeight(), seconds,
-             options.scene.empty() ? "" : fmt::format(" and {}", options.scene));
+  fmt::print("wrote {} ({}x{}, {:.2f} s to build and render){}\n", out.string(), size[0], size[1],
+             seconds, options.scene.empty() ? "" : fmt::format(" and {}", options.scene));
   return 0;
 }
 
@@ -72,30 +66,25 @@ int runAnimate(const AnimateOptions& options) {
   std::vector<SimTime> times;
   for (int i = 0; i < frames; ++i) times.push_back(log.end() * i / (frames - 1));
 
-  VideoWriter video(options.out, size[0], size[1], options.config.fps);
+  const std::unique_ptr<VideoOutput> video =
+      renderer().openVideo(options.out, options.view, options.config.fps);
   const auto start = std::chrono::steady_clock::now();  // a figure only
   const std::vector<RunSnapshot> moments = log.at(times);
-  PictureRenderer renderer(options.view);
   ProgressBar bar("animating " + moments.front().shape, moments.size(), !options.quiet);
   for (std::size_t i = 0; i < moments.size(); ++i) {
-    const mrpt::opengl::COpenGLScene::Ptr scene = buildScene(moments[i], options.view);
-    if (options.config.orbit) {
-      mrpt::opengl::CCamera& camera = scene->getViewport("main")->getCamera();
-      camera.setAzimuthDegrees(camera.getAzimuthDegrees() +
-                               360.0f * static_cast<float>(i) / static_cast<float>(frames));
-    }
-    video.add(renderer.render(*scene, moments[i]));
+    const double turn = options.config.orbit ? 360.0 * static_cast<double>(i) / frames : 0.0;
+    video->add(moments[i], turn);
     bar.update(i + 1);
   }
   bar.finish();
-  video.finish();
+  video->finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("swarmbuild animate: {}: {} frames of {}x{} at {:g} fps, 0 to {:.1f} s simulated\n",
-             log.path(), video.frames(), size[0], size[1], options.config.fps,
+             log.path(), video->frames(), size[0], size[1], options.config.fps,
              toSeconds(log.end()));
   fmt::print("wrote {} ({:.1f} s of video, {:.2f} s to make, {:.3f} s per frame)\n", options.out,
-             video.frames() / options.config.fps, seconds, seconds / video.frames());
+             video->frames() / options.config.fps, seconds, seconds / video->frames());
   return 0;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "world/view/scene_builder.hpp"
+#include "world/view/view_config.hpp"
 
 #include <optional>
 #include <string>

@@ -59,8 +59,14 @@ swarmbuild_test(online_assembly_test world/online_assembly_test.cpp scenario
 swarmbuild_test(calibrated_estimate_test world/calibrated_estimate_test.cpp scenario
                 swarmbuild::world Boost::headers
                 SLOW CalibratedEstimateTest.IntervalHoldsTheTruthNinetyFivePercentOfTheTime)
-swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swarmbuild::world)
+swarmbuild_test(view_test world/view/view_test.cpp scenario swarmbuild::view swarmbuild::render_core
+                swarmbuild::world)
 add_dependencies(view_test swarmbuild)
+# The program itself links no MRPT (only its renderer plugin does): its start stays short.
+add_test(NAME ProgramTest.LinksNoMrptOnlyItsRendererPluginDoes
+         COMMAND sh -c "ldd \"$1\" | grep -q libmrpt && exit 1; ldd \"$2\" | grep -q libmrpt-opengl"
+                 sh $<TARGET_FILE:swarmbuild> $<TARGET_FILE:swarmbuild_render>)
+set_tests_properties(ProgramTest.LinksNoMrptOnlyItsRendererPluginDoes PROPERTIES LABELS unit)
 # `swarmbuild export` (world/view/log_export) and scripts/plot_run.py on real runs.
 swarmbuild_test(export_test apps/export_test.cpp scenario swarmbuild::view swarmbuild::world
                 nlohmann_json::nlohmann_json)

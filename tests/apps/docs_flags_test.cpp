@@ -7,7 +7,7 @@
 #include "tests/support/scratch_dir.hpp"
 #include "world/async_assembly.hpp"
 #include "world/tank/attraction_trials.hpp"
-#include "world/view/scene_builder.hpp"
+#include "world/view/view_config.hpp"
 
 #include <gtest/gtest.h>
 

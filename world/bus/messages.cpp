@@ -53,11 +53,6 @@ const char* robotModeName(RobotMode mode) {
   return "unknown";
 }
 
-bool onLattice(RobotMode mode) {
-  return mode == RobotMode::kToDepot || mode == RobotMode::kCarrying ||
-         mode == RobotMode::kDepositing || mode == RobotMode::kFailed;
-}
-
 const char* routeReasonName(RobotRoute::Reason reason) {
   switch (reason) {
     case RobotRoute::Reason::kToSite:

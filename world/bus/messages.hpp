@@ -207,7 +207,10 @@ enum class RobotMode : int8_t {
 /// "waiting", "gone", "replaced".
 const char* robotModeName(RobotMode mode);
 /// Whether a robot in `mode` stands on the lattice (takes a cell there).
-bool onLattice(RobotMode mode);
+inline bool onLattice(RobotMode mode) {
+  return mode == RobotMode::kToDepot || mode == RobotMode::kCarrying ||
+         mode == RobotMode::kDepositing || mode == RobotMode::kFailed;
+}
 
 /// "idle", "to depot", "carrying", "depositing", "failed"; "unknown" for a value that names no
 /// mode (the modes are 0, 1, 2, ... up to the first "unknown").

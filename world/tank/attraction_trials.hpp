@@ -4,6 +4,7 @@
 // module, in each of the three outlet configurations.
 
 #include "planner/config_fields.hpp"
+#include "world/tank/attraction_result.hpp"
 #include "world/tank/tank.hpp"
 #include "world/tank/tank_config.hpp"
 
@@ -44,15 +45,6 @@ struct AttractionConfig {
 /// k = 1 has no cube, k = 2 one cube beside it, k = 3 an L of three cubes with the sink in
 /// its corner (two occupied neighbours).
 std::vector<Cell> fixedStructure(int k);
-
-/// One trial's outcome.
-struct AttractionTrial {
-  int configuration = 1;
-  int trial = 0;    ///< 0, 1, ... within the configuration.
-  double time = 0;  ///< Seconds from the sink opening to the capture (cap if censored).
-  bool censored = false;
-  double warmup = 0;  ///< The warm-up it had, seconds.
-};
 
 /// What the trials cost: simulated seconds and Box2D steps, summed over trials.
 struct AttractionCost {

@@ -33,13 +33,6 @@ std::string commandFromSummary(const fs::path& dir) {
 
 }  // namespace
 
-std::size_t RunSnapshot::activeRobots() const {
-  return static_cast<std::size_t>(std::count_if(robots.begin(), robots.end(), [](const auto& r) {
-    return r.mode != RobotMode::kFailed && r.mode != RobotMode::kGone &&
-           r.mode != RobotMode::kReplaced;
-  }));
-}
-
 RunLog::RunLog(const std::string& run) {
   const fs::path path(run);
   const bool isDir = fs::is_directory(path);

@@ -6,6 +6,7 @@
 #include "world/bus/messages.hpp"
 #include "world/bus/robot_traffic.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -36,7 +37,12 @@ struct RunSnapshot {
 
   std::size_t targetCubes() const { return target.size(); }
   /// Robots whose latest state is not failed (nor gone, nor replaced).
-  std::size_t activeRobots() const;
+  std::size_t activeRobots() const {
+    return static_cast<std::size_t>(std::count_if(robots.begin(), robots.end(), [](const auto& r) {
+      return r.mode != RobotMode::kFailed && r.mode != RobotMode::kGone &&
+             r.mode != RobotMode::kReplaced;
+    }));
+  }
 };
 
 /// A run's event log, read once, from which any moments are rebuilt. `run` is a run's output

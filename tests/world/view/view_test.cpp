@@ -306,6 +306,33 @@ TEST(PictureTest, ATinyKnownSceneShowsTheCubeAndALighterGhostWhereTheyAre) {
   EXPECT_TRUE(differing(withGhost, again).empty());
 }
 
+// MRPT reaches the program only through the renderer plugin (world/view/renderer.hpp): a
+// plugin that cannot be loaded, or a library that is not one, is one clear error naming it,
+// and the commands that draw nothing run without it.
+TEST(RenderPluginTest, APluginThatCannotBeLoadedIsOneClearErrorAndOnlyDrawingNeedsIt) {
+  ScratchDir dir("plugin");
+  const fs::path run = dir.path() / "run";
+  const std::string missing = (dir.path() / "nowhere.so").string();
+  const std::vector<std::pair<std::string, std::string>> plugins{
+      {missing, "the renderer plugin " + missing + ": "},
+      {"libm.so.6", "the renderer plugin libm.so.6: no swarmbuild_renderer in it"}};
+  for (const auto& [plugin, message] : plugins) {
+    ASSERT_EQ(setenv("SWARMBUILD_RENDER_PLUGIN", plugin.c_str(), 1), 0);
+    const support::ProgramResult made = support::runProgram(
+        "assemble --shape wall --seed 2 -q --force --out " + run.string(), dir.path());
+    const support::ProgramResult drawn =
+        support::runProgram("render " + run.string() + " --size 64x48", dir.path());
+    unsetenv("SWARMBUILD_RENDER_PLUGIN");
+    EXPECT_EQ(made.code, 0) << made.err;
+    EXPECT_EQ(drawn.code, 2) << plugin;
+    EXPECT_EQ(drawn.err.rfind("swarmbuild: error: " + message, 0), 0u) << drawn.err;
+    EXPECT_EQ(std::count(drawn.err.begin(), drawn.err.end(), '\n'), 1) << drawn.err;
+  }
+  const support::ProgramResult drawn =
+      support::runProgram("render " + run.string() + " --size 64x48", dir.path());
+  EXPECT_EQ(drawn.code, 0) << drawn.err;
+}
+
 TEST(RenderCommandTest, WritesThePictureAndTheSceneAndRefusesBadInput) {
   ScratchDir dir("view");
   const fs::path run = dir.path() / "run";

@@ -1,6 +1,5 @@
-// attraction_times.png: the paper's Fig. 8(c) and 8(d) for the simulated tank, drawn with
-// MRPT's CImage (the project's one seam for pictures of runs).
-#include "apps/tank_command.hpp"
+#include "world/view/attraction_figure.hpp"
+
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
@@ -41,8 +40,8 @@ void axes(mrpt::img::CImage& img, int x0, int y0) {
 
 }  // namespace
 
-void writeAttractionFigure(const std::string& path, const std::vector<AttractionResult>& results,
-                           double cap) {
+void writeAttractionFigure(const std::string& path,
+                           const std::vector<tank::AttractionResult>& results, double cap) {
   const int width = kPanel * static_cast<int>(results.size() + 1) + 20;
   mrpt::img::CImage img(width, kHeight, mrpt::img::CH_RGB);
   img.filledRectangle(0, 0, width - 1, kHeight - 1, kWhite);
@@ -51,7 +50,7 @@ void writeAttractionFigure(const std::string& path, const std::vector<Attraction
   // One count scale for the three histograms, so that their shapes compare.
   std::vector<std::vector<int>> counts;
   double top = 1;
-  for (const AttractionResult& r : results) {
+  for (const tank::AttractionResult& r : results) {
     std::vector<int> c(kBins + 1, 0);
     for (const tank::AttractionTrial& t : r.trials) {
       ++c[static_cast<std::size_t>(std::min<double>(std::floor(t.time), kBins))];
@@ -66,7 +65,7 @@ void writeAttractionFigure(const std::string& path, const std::vector<Attraction
 
   const double binWidth = static_cast<double>(kBox) / (kBins + 1);
   for (std::size_t p = 0; p < results.size(); ++p) {
-    const AttractionResult& r = results[p];
+    const tank::AttractionResult& r = results[p];
     const int x0 = kLeft + static_cast<int>(p) * kPanel, y0 = kTop + kBox;
     img.textOut(x0, 12,
                 fmt::format("(c) k = {}: {}", r.configuration, configurationName(r.configuration)),
@@ -114,7 +113,7 @@ void writeAttractionFigure(const std::string& path, const std::vector<Attraction
   // (d): the means with their standard errors.
   const int x0 = kLeft + static_cast<int>(results.size()) * kPanel, y0 = kTop + kBox;
   double high = 1;
-  for (const AttractionResult& r : results) {
+  for (const tank::AttractionResult& r : results) {
     if (r.fit.events > 0) high = std::max(high, r.fit.mean + r.fit.standardError);
   }
   high = std::ceil(high * 1.2);
@@ -122,7 +121,7 @@ void writeAttractionFigure(const std::string& path, const std::vector<Attraction
   img.textOut(x0, 28, "bars: MLE mean; whiskers: +- 1 SE", kBlack);
   const int slot = kBox / static_cast<int>(results.size());
   for (std::size_t p = 0; p < results.size(); ++p) {
-    const AttractionResult& r = results[p];
+    const tank::AttractionResult& r = results[p];
     const int xa = x0 + static_cast<int>(p) * slot + slot / 4;
     const int xb = x0 + static_cast<int>(p + 1) * slot - slot / 4;
     img.textOut((xa + xb) / 2 - 18, y0 + 8, fmt::format("k = {}", r.configuration), kBlack);
