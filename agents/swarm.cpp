@@ -128,6 +128,13 @@ void Swarm::finish() {
   run_.counters = node_.counters();
   run_.unbuildableCells = node_.unbuildable();
   run_.robotsRescued = stalls_.rescued();
+  run_.depots = static_cast<int>(depots_.size());
+  for (const Cell& door : depots_) {
+    const bool held = std::any_of(robots_.begin(), robots_.end(), [&](const Robot& r) {
+      return !population_.alive(r.id) && r.onLattice && r.cell == door;
+    });
+    if (held) ++run_.depotDoorsHeld;
+  }
 }
 
 int Swarm::stalledInTarget() const {

@@ -207,6 +207,10 @@ struct SwarmRun : TransportRun {
   /// that depended on them (PlannerNode::unbuildable): the run builds the rest.
   std::vector<Cell> unbuildableCells;
   int robotsRescued = 0;  ///< Stalled robots carried off the lattice (rescueAfterSeconds).
+  int depots = 0;         ///< Depots laid out on the rim.
+  /// Depots whose door a failed robot stands on when the run ends: no robot leaves or enters
+  /// them any more. With every door held (and no rescue) the build can only stop.
+  int depotDoorsHeld = 0;
   /// Every robot's cell just after the 1st, 2nd, 4th, 8th, ... deposit: a check of the
   /// positions rebuilt from the log (RobotTraffic).
   std::vector<RobotPositionCheck> positionChecks;

@@ -84,6 +84,8 @@ int runSwarmCommand(const SwarmOptions& options) {
   summary["trips"] = trips;
   summary["give_ups"] = giveUps;
   summary["robots_rescued"] = run.robotsRescued;
+  summary["depots"] = run.depots;
+  summary["depot_doors_held"] = run.depotDoorsHeld;
   summary["unbuildable_cells"] = Json::array();
   for (const Cell& c : run.unbuildableCells) {
     summary["unbuildable_cells"].push_back(Json::array({c.x, c.y, c.z}));

@@ -9,15 +9,13 @@ and reported in summary.json's unbuildable_cells, the rest is built). Each run i
 independently (scripts/verify_run.py on placements.csv). Writes OUT/failures.csv (one row per
 run) and OUT/failures.md: per setting, the runs complete (every target cell built), the cubes
 built and the completion time, means with 95 % t intervals over the seeds, and the runs that
-ended with a dead robot standing on every depot's door (read from the run's log through
-`swarmbuild export`: the depots are the cells where robots pick up, the dead robots the
-faults' cells). docs/swarm.md's failure table is this script's output with the defaults.
+ended with a failed robot standing on every depot's door (summary.json's `depots` and
+`depot_doors_held`). docs/swarm.md's failure table is this script's output with the defaults.
 """
 import csv
 import json
 import subprocess
 import sys
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -32,22 +30,6 @@ MODES = {
     "stall": ["--failure-mode", "stall", "--rescue-after", None],
     "stall-stays": ["--failure-mode", "stall", "--rescue-after", "-1"],
 }
-
-
-def doors_held(binary, run_dir):
-    """(depots, depots whose door a robot that stalled for good stands on at the end)."""
-    with tempfile.TemporaryDirectory() as tables:
-        proc = subprocess.run([binary, "export", str(run_dir), "--out", tables],
-                              capture_output=True, text=True)
-        if proc.returncode != 0:
-            sys.exit(f"failure_study.py: swarmbuild export {run_dir} failed: {proc.stderr}")
-        with open(Path(tables) / "robot_state.csv", newline="") as f:
-            depots = {(r["position_x"], r["position_y"], r["position_z"])
-                      for r in csv.DictReader(f) if r["mode"] == "picking up"}
-        with open(Path(tables) / "fault.csv", newline="") as f:
-            dead = {(r["x"], r["y"], r["z"]) for r in csv.DictReader(f)
-                    if r["detail"].endswith("it stays for good")}
-    return len(depots), len(depots & dead)
 
 
 def main():
@@ -85,7 +67,6 @@ def main():
         s = json.loads((run_dir / "summary.json").read_text())
         problems, _, _, _ = verify_run.verify(run_dir)
         built = s["initially_assembled"] + s["placed"]
-        depots, held = doors_held(a.binary, run_dir)
         row = {
             "shape": a.shape, "robots": a.robots, "failure_rate": float(rate), "mode": mode,
             "seed": seed, "complete": s["complete"] and built == s["cubes"],
@@ -93,7 +74,7 @@ def main():
             "unbuildable": len(s["unbuildable_cells"]), "total_time": round(s["total_time"], 3),
             "robots_failed": s["robots_failed"], "robots_rescued": s["robots_rescued"],
             "dead_states": s["dead_states"], "verify_problems": len(problems),
-            "depots": depots, "doors_held": held,
+            "depots": s["depots"], "doors_held": s["depot_doors_held"],
         }
         print(f"rate {rate:4s} {mode:11s} seed {seed:2d}: {s['stop_reason']}, {built} of "
               f"{s['cubes']} cubes in {s['total_time']:.0f} s", flush=True)

@@ -274,6 +274,34 @@ TEST(StallSwarmTest, WithoutRescueItReportsExactlyTheCellsUnderDeadRobotsAndBuil
   EXPECT_EQ(r.run.robotsRescued, 0);
 }
 
+// The depots' doors held at the end, against the log: the doors (where robots pick up), and
+// the cells where a robot stays for good.
+TEST(StallSwarmTest, TheDoorsHeldByDeadRobotsAreCountedAsTheLogShowsThem) {
+  const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
+  int held = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    SwarmConfig c = failingSwarm(-1);
+    c.depots = 2;
+    const LoggedSwarm r = runWithLog(shape, c, seed);
+    std::set<Cell> doors, dead;
+    for (const LoggedEvent& e : r.events) {
+      const Message m = decodeMessage(e.channel, e.data);
+      if (const auto* f = std::get_if<FaultEvent>(&m)) {
+        if (f->kind == FaultKind::kRobotAbandoned) dead.insert(f->cell);
+      } else if (const auto* s = std::get_if<RobotState>(&m)) {
+        if (s->mode == RobotMode::kPickingUp) doors.insert(s->position);
+      }
+    }
+    EXPECT_EQ(r.run.depots, 2);
+    EXPECT_EQ(doors.size(), 2u) << "seed " << seed;
+    int expected = 0;
+    for (const Cell& d : doors) expected += static_cast<int>(dead.count(d));
+    EXPECT_EQ(r.run.depotDoorsHeld, expected) << "seed " << seed;
+    held += r.run.depotDoorsHeld;
+  }
+  EXPECT_GT(held, 0) << "no door was held in any run: the test shows nothing";
+}
+
 TEST(StallSwarmTest, SameSeedSameLogWithStallsAndRescues) {
   const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
   const LoggedSwarm a = runWithLog(shape, failingSwarm(60), 2);
