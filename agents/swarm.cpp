@@ -151,6 +151,25 @@ int Swarm::stalledInTarget() const {
 void Swarm::processBus() {
   node_.tick(world_.now());
   bus_.drain();
+  if (config_.replanWindowSeconds > 0 && node_.needsPlan()) {
+    // Joint site safety holds for any subset of the outstanding sites filled in any order, so
+    // the reports that arrive in the window are safe together; one plan then answers them all.
+    if (!replanScheduled_) {
+      replanScheduled_ = true;
+      world_.queue().after(fromSeconds(config_.replanWindowSeconds), [this] {
+        replanScheduled_ = false;
+        node_.tick(world_.now());
+        bus_.drain();
+        plan();
+      });
+    }
+    bus_.drain();  // the acknowledgements reach their subscribers
+    return;
+  }
+  plan();
+}
+
+void Swarm::plan() {
   const auto start = std::chrono::steady_clock::now();  // a figure only
   const bool planned = service_.update();
   if (planned) {

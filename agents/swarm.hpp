@@ -43,9 +43,12 @@ struct SwarmConfig {
   double reportLoss = 0;         ///< Probability a report or acknowledgement is lost, [0, 1).
   double retrySeconds = 5;       ///< A report is sent again this often until acknowledged.
   double republishSeconds = 60;  ///< The planner re-plans (renewing leases) after this quiet.
-  double pickupSeconds = 2;      ///< Loading a cube at a depot.
-  double depositSeconds = 2;     ///< Placing a cube.
-  double patienceSeconds = 8;    ///< Waiting for a robot in the way before re-planning.
+  /// 0: the planner re-plans at once after each report (or other input). More: a re-plan the
+  /// planner needs waits this long, so that everything arriving meanwhile is planned for once.
+  double replanWindowSeconds = 0;
+  double pickupSeconds = 2;    ///< Loading a cube at a depot.
+  double depositSeconds = 2;   ///< Placing a cube.
+  double patienceSeconds = 8;  ///< Waiting for a robot in the way before re-planning.
   /// A robot blocked by another looks again after this; at a busy depot exit, or with no free
   /// neighbour to step to, after this plus a uniform draw in [0, 1) s.
   double waitStepSeconds = 0.5;
@@ -113,6 +116,10 @@ struct SwarmConfig {
     v.field("republish", self.republishSeconds,
             "Seconds without a plan after which the planner plans again, renewing the leases",
             checks::kPositiveSeconds);
+    v.field("replan-window", self.replanWindowSeconds,
+            "Seconds a needed re-plan waits, so that the reports arriving meanwhile are planned "
+            "for at once (0: a re-plan after each report)",
+            checks::kSecondsAtLeastZero);
     v.field("pickup-time", self.pickupSeconds, "Seconds to load a cube at a depot",
             checks::kSecondsAtLeastZero);
     v.field("deposit-time", self.depositSeconds, "Seconds to place a cube",

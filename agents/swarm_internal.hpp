@@ -99,7 +99,10 @@ class Swarm final : public TransportModel {
   // Stalled robots standing in unfilled target cells: those cells can never be filled.
   int stalledInTarget() const;
   // Messages between the structure and the planner (over LCM, delayed and lossy).
+  // Delivers the bus's messages to the planner, and lets it plan now, or, with a re-plan
+  // window, at the window's end.
   void processBus();
+  void plan();  // the planner plans if it needs to; the new site set reaches its subscribers
   // The planner gave cells up (a robot stays in one for good): the world's target follows, so
   // that the run completes with the rest (the caches' sites there are refused as off-target).
   void followTarget();
@@ -187,6 +190,7 @@ class Swarm final : public TransportModel {
   std::vector<Robot> robots_;
   std::unordered_map<std::string, ReportSender::Handle> pending_;
   SimTime lastDeposit_ = 0;
+  bool replanScheduled_ = false;    // a re-plan waits for the end of its window
   int32_t worldTargetVersion_ = 0;  // the planner's target version the world holds
   SimTime lastPublication_ = 0;
   int64_t cacheMessages_ = 0;  // site-set deliveries to caches

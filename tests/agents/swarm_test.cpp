@@ -275,6 +275,44 @@ TEST(WaitingTest, ManyMoreRobotsThanSitesWaitInTheirDepotsAndTheRunCompletes) {
   support::expectReplaysExactly(logA);
 }
 
+// With a re-plan window the planner answers the reports that arrive in it with one plan:
+// fewer plans than placements, site sets at least a window apart, some plans after several
+// reports; the run stays complete, legal and live, and the log replays exactly.
+TEST(ReplanWindowTest, TheReportsOfAWindowArePlannedForOnceAndTheRunStaysSafe) {
+  const ShapeMap shape = builtin("wall");
+  SwarmConfig c;
+  c.robots = 200;
+  c.replanWindowSeconds = 5;
+  const support::LoggedSwarm logged =
+      support::runSwarmLogged(AssemblyState(shape), planner(), c, 11);
+  const SwarmRun& run = logged.run;
+  EXPECT_TRUE(run.complete) << toString(run.stopReason);
+  EXPECT_TRUE(run.finalLive);
+  expectSafe(shape, run);
+  support::expectReplaysExactly(logged);
+
+  SimTime previous = -1;
+  int reportsSince = 0, mostReportsPerPlan = 0, siteSets = 0;
+  for (const LoggedEvent& e : logged.events) {
+    if (e.channel == channels::kPlacement) ++reportsSince;
+    if (e.channel != channels::kSites) continue;
+    if (previous >= 0) {
+      EXPECT_GE(e.timestamp - previous, fromSeconds(5)) << "site set " << siteSets;
+    }
+    previous = e.timestamp;
+    mostReportsPerPlan = std::max(mostReportsPerPlan, reportsSince);
+    reportsSince = 0;
+    ++siteSets;
+  }
+  EXPECT_GT(mostReportsPerPlan, 1) << "no plan answered two reports: the test shows nothing";
+  EXPECT_LT(siteSets, static_cast<int>(run.placements.size()));
+
+  SwarmConfig eachReport = c;
+  eachReport.replanWindowSeconds = 0;
+  const SwarmRun once = runSwarm(AssemblyState(shape), planner(), eachReport, 11);
+  EXPECT_LT(run.plans, once.plans);
+}
+
 TEST(WaitingTest, TheAutomaticMarginStopsGrowingWithTheWaitingController) {
   SwarmConfig c;
   c.robots = 1000;
