@@ -1,6 +1,7 @@
 #include "planner/calibrated_estimate.hpp"
 
 #include "planner/random.hpp"
+#include "planner/sequence_generator.hpp"
 
 #include <boost/math/special_functions/gamma.hpp>
 
@@ -93,6 +94,10 @@ class SiteCounter {
   }
   /// Target cells not built yet.
   int remaining() const { return remaining_; }
+  /// k of cell i if it is a site now, else 0 (built, not a target cell, or not a site).
+  /// Whether target cell i is not built yet.
+  bool isEmpty(int32_t i) const { return empty_[static_cast<std::size_t>(i)] != 0; }
+  int siteConfigurationOf(int32_t i) const { return k_[static_cast<std::size_t>(i)]; }
 
  private:
   void update(int32_t i) {
@@ -147,57 +152,47 @@ class SiteCounter {
   int remaining_ = 0;
 };
 
-// One stage of the simulated process: which sites the planner promotes (by configuration: how
-// many of each k), the summed rate, and which k the arrival fills.
+// One stage of the simulated process: the summed rate of the promoted sites and the cell the
+// arrival fills (-1 if no site exists).
 struct SimulatedStage {
   double rate = 0;
-  int filled = 0;  // k of the site the arrival fills, 0 if no site exists
+  int32_t filled = -1;
 };
 
-// The planner promotes min(N, sites) sites, drawn without replacement with weight `weight[k]`
-// for a site of configuration k: the heuristic's preference, learnt from the stages so far.
-// Each of the min(N, sites) places is kept with probability `keep` (at least one): the share of
-// them the planner has filled so far (joint safety and the candidates sampling finds promote
-// fewer).
-SimulatedStage simulateStage(const SiteCounter& sites, const std::array<double, 3>& weight,
-                             double keep, const PlannerConfig& planner,
-                             const AttachmentRates& rates, Rng& rng) {
-  const std::array<int, 3> counts{sites.count(1), sites.count(2), sites.count(3)};
-  const int total = counts[0] + counts[1] + counts[2];
+// The planner promotes min(N, sites) sites; each of those places is kept with probability
+// `keep` (at least one): the share of them the planner has filled so far (joint safety and the
+// candidates that sampling finds promote fewer). The promoted sites are the first sites, in
+// order, of the path's sampled assembly order `order` that are not built yet (from `head` on,
+// which moves past the built ones): the cells that a sampled sequence of the planner's own
+// sampler would place next. The arrival fills one in proportion to its rate.
+SimulatedStage simulateStage(const SiteCounter& sites, const std::vector<int32_t>& order,
+                             std::size_t& head, double keep, const PlannerConfig& planner,
+                             const AttachmentRates& rates, std::vector<int32_t>& promoted,
+                             Rng& rng) {
+  const int total = sites.count(1) + sites.count(2) + sites.count(3);
   SimulatedStage out;
-  std::array<int, 3> promoted{0, 0, 0};
   int places = std::min(planner.sites, total);
   if (keep < 1) {
     int kept = 0;
     for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
     places = std::max(std::min(places, 1), kept);
   }
-  for (int m = places; m > 0; --m) {
-    double w = 0;
-    for (std::size_t k = 0; k < 3; ++k) w += weight[k] * (counts[k] - promoted[k]);
-    double u = rng.uniform01() * w;
-    std::size_t k = 0;
-    while (k < 2 && (counts[k] == promoted[k] || u >= weight[k] * (counts[k] - promoted[k]))) {
-      u -= weight[k] * (counts[k] - promoted[k]);
-      ++k;
-    }
-    while (counts[k] == promoted[k]) --k;  // rounding at the end of the range
-    ++promoted[k];
+  promoted.clear();
+  while (head < order.size() && !sites.isEmpty(order[head])) ++head;
+  for (std::size_t a = head; a < order.size() && static_cast<int>(promoted.size()) < places; ++a) {
+    if (sites.siteConfigurationOf(order[a]) != 0) promoted.push_back(order[a]);
   }
-  for (int k = 1; k <= 3; ++k)
-    out.rate += promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
+  for (int32_t c : promoted) out.rate += rates.rate(sites.siteConfigurationOf(c));
   if (out.rate <= 0) return out;
   double u = rng.uniform01() * out.rate;
-  out.filled = 3;
-  for (int k = 1; k <= 3; ++k) {
-    const double r = promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
-    if (r > 0 && u < r) {
-      out.filled = k;
+  out.filled = promoted.back();
+  for (int32_t c : promoted) {
+    u -= rates.rate(sites.siteConfigurationOf(c));
+    if (u < 0) {
+      out.filled = c;
       break;
     }
-    u -= r;
   }
-  while (promoted[static_cast<std::size_t>(out.filled - 1)] == 0) --out.filled;  // rounding
   return out;
 }
 
@@ -228,14 +223,13 @@ double mixtureQuantile(const std::vector<double>& shape, const std::vector<doubl
 
 struct CalibratedEstimator::Workspace {
   const GridLayout* layout = nullptr;
-  // Over the stages seen so far: sites of each k that the state offered, and that the planner
-  // promoted. Their ratio is how strongly the heuristic favours a configuration.
-  std::array<double, 3> offered{};
-  std::array<double, 3> promoted{};
   std::vector<std::pair<int32_t, int>> loose;  // scratch of the fallback
+  std::vector<int32_t> order;                  // a path's sampled assembly order, cell indices
+  std::vector<int32_t> promoted;               // scratch of a simulated stage
   double places = 0;                           // min(N, sites offered), summed over the stages seen
   double promotions = 0;                       // sites promoted, summed
   SiteCounter counter;
+  std::unique_ptr<SequenceGenerator> generator;
 };
 
 CalibratedEstimator::CalibratedEstimator(CalibratedEstimateConfig config)
@@ -265,16 +259,17 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
   // its mean and variance are exact for that path, and its law is matched by a gamma of the
   // same moments.
   ws.counter.reset(state);
-  for (int k = 1; k <= 3; ++k) ws.offered[static_cast<std::size_t>(k - 1)] += ws.counter.count(k);
-  for (const Candidate& c : sites)
-    ws.promoted[static_cast<std::size_t>(std::clamp(c.configuration, 1, 3) - 1)] += 1;
   ws.places +=
       std::min<int>(planner.sites, ws.counter.count(1) + ws.counter.count(2) + ws.counter.count(3));
   ws.promotions += static_cast<double>(sites.size());
   const double keep = std::min(1.0, (ws.promotions + 1) / (ws.places + 1));
-  std::array<double, 3> weight{};
-  for (std::size_t k = 0; k < 3; ++k) weight[k] = (ws.promoted[k] + 1) / (ws.offered[k] + 1);
 
+  const StageSnapshot snapshot(state);
+  if (!ws.generator) {
+    ws.generator = std::make_unique<SequenceGenerator>(snapshot);
+  } else {
+    ws.generator->reset(snapshot);
+  }
   std::vector<double> shape, scale;
   double meanSum = 0;
   for (int j = 0; j < config_.paths; ++j) {
@@ -291,9 +286,18 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       ++first;
     }
     ws.counter.place(state.layout().index(sites[first].cell));
+    // The path's assembly order: one sample of the planner's sampler, from its own stream.
+    Rng orderRng(deriveSeed(deriveSeed(seed, "order"), static_cast<uint64_t>(j)));
+    const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
+    ws.order.clear();
+    if (sample.status == PlanStatus::kOk) {
+      for (const Cell& c : sample.order) ws.order.push_back(state.layout().index(c));
+    }
+    std::size_t head = 0;
     while (ws.counter.remaining() > 0) {
-      const SimulatedStage stage = simulateStage(ws.counter, weight, keep, planner, rates, rng);
-      if (stage.filled == 0) {
+      const SimulatedStage stage =
+          simulateStage(ws.counter, ws.order, head, keep, planner, rates, ws.promoted, rng);
+      if (stage.filled < 0) {
         // Every site left would block another cell: the planner's sampling still finds an
         // order among them; take the legal cells, the first N of a random order.
         ws.counter.legalCells(ws.loose);
@@ -315,8 +319,7 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       }
       mean += 1.0 / stage.rate;
       variance += 1.0 / (stage.rate * stage.rate);
-      const std::vector<int32_t>& of = ws.counter.sites(stage.filled);
-      ws.counter.place(of[rng.uniformBelow(of.size())]);
+      ws.counter.place(stage.filled);
     }
     meanSum += mean;
     shape.push_back(mean * mean / variance);
