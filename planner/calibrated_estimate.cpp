@@ -67,6 +67,11 @@ class SiteCounter {
       const int32_t i = c + o;
       if (i >= 0 && i < layout_->size()) update(i);
     }
+    // The cells whose runs of empty target cells the cube now ends.
+    for (int d = 0; d < 6; ++d) {
+      const int32_t step = layout_->faceStride(d);
+      for (int32_t j = c + step; empty_[static_cast<std::size_t>(j)] != 0; j += step) update(j);
+    }
   }
 
   /// Sites of configuration k (1..3), in no particular order.
@@ -94,9 +99,9 @@ class SiteCounter {
   }
   /// Target cells not built yet.
   int remaining() const { return remaining_; }
-  /// k of cell i if it is a site now, else 0 (built, not a target cell, or not a site).
   /// Whether target cell i is not built yet.
   bool isEmpty(int32_t i) const { return empty_[static_cast<std::size_t>(i)] != 0; }
+  /// k of cell i if it is a site now, else 0 (built, not a target cell, or not a site).
   int siteConfigurationOf(int32_t i) const { return k_[static_cast<std::size_t>(i)]; }
 
  private:
@@ -133,10 +138,13 @@ class SiteCounter {
     }
     if (k == 0) return 0;  // touches nothing
     for (int d = 0; d < 6; ++d) {
-      const int32_t j = i + layout_->faceStride(d);
+      // The run of empty target cells from i's neighbour on: a cube at i would close it if a
+      // cube ends it, and its last cell could never be filled.
+      const int32_t step = layout_->faceStride(d);
+      int32_t j = i + step;
       if (empty_[static_cast<std::size_t>(j)] == 0) continue;
-      // j would lie between i and the cell beyond it.
-      if (occupied_[static_cast<std::size_t>(j + layout_->faceStride(d))] != 0) return 0;
+      while (empty_[static_cast<std::size_t>(j)] != 0) j += step;
+      if (occupied_[static_cast<std::size_t>(j)] != 0) return 0;
     }
     return k;
   }
@@ -152,6 +160,19 @@ class SiteCounter {
   int remaining_ = 0;
 };
 
+// One sampled assembly order of a path: the cells of the rest of the assembly in the order a
+// sample of the planner's sampler builds them, each with E[k] for the k it has there.
+struct SampledOrder {
+  std::vector<int32_t> cells;
+  std::vector<double> costOfRank;  // E[k] of each remaining target cell (by its rank) here
+  std::size_t head = 0;            // cells before it are built
+  double remaining = 0;            // the summed E[k] of the cells not built yet
+};
+
+// Sampled assembly orders per simulated path: the coverage barely changes from 4 to 16
+// (docs/estimator.md), and each costs one sample of the planner's sampler per path and stage.
+constexpr std::size_t kOrdersPerPath = 4;
+
 // One stage of the simulated process: the summed rate of the promoted sites and the cell the
 // arrival fills (-1 if no site exists).
 struct SimulatedStage {
@@ -159,16 +180,20 @@ struct SimulatedStage {
   int32_t filled = -1;
 };
 
-// The planner promotes min(N, sites) sites; each of those places is kept with probability
-// `keep` (at least one): the share of them the planner has filled so far (joint safety and the
-// candidates that sampling finds promote fewer). The promoted sites are the first sites, in
-// order, of the path's sampled assembly order `order` that are not built yet (from `head` on,
-// which moves past the built ones): the cells that a sampled sequence of the planner's own
-// sampler would place next. The arrival fills one in proportion to its rate.
-SimulatedStage simulateStage(const SiteCounter& sites, const std::vector<int32_t>& order,
-                             std::size_t& head, double keep, const PlannerConfig& planner,
-                             const AttachmentRates& rates, std::vector<int32_t>& promoted,
-                             Rng& rng) {
+// The planner's stage, mimicked on a path's sampled orders. Its candidates are the first cells
+// of its samples, ranked (the quickest heuristic) by their samples' serial cost: here the
+// candidates are the first sites of the path's orders not built yet, ranked by the summed E[k]
+// of what each order has left, and the planner promotes min(N, sites) of them, each place kept
+// with probability `keep` (at least one): the share of places the planner has filled so far
+// (joint safety and the few candidates that sampling finds promote fewer). When the orders
+// share their first sites, each order's next sites follow, best order first. The arrival fills
+// one promoted site in proportion to its rate.
+SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>& orders,
+                             std::vector<std::size_t>& ranking, int candidateCount,
+                             const std::vector<int32_t>& rank,
+                             std::vector<std::pair<double, int32_t>>& candidates, double keep,
+                             const PlannerConfig& planner, const AttachmentRates& rates,
+                             std::vector<int32_t>& promoted, Rng& rng) {
   const int total = sites.count(1) + sites.count(2) + sites.count(3);
   SimulatedStage out;
   int places = std::min(planner.sites, total);
@@ -177,10 +202,54 @@ SimulatedStage simulateStage(const SiteCounter& sites, const std::vector<int32_t
     for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
     places = std::max(std::min(places, 1), kept);
   }
+  ranking.resize(orders.size());
+  for (std::size_t o = 0; o < orders.size(); ++o) {
+    SampledOrder& order = orders[o];
+    while (order.head < order.cells.size() && !sites.isEmpty(order.cells[order.head])) {
+      ++order.head;
+    }
+    ranking[o] = o;
+  }
+  std::stable_sort(ranking.begin(), ranking.end(), [&](std::size_t a, std::size_t b) {
+    return orders[a].remaining < orders[b].remaining;
+  });
+  // Candidates: the orders' first sites, then their next ones, best order first, until there
+  // are as many as the planner found; each scored by the serial cost of the order it came
+  // from with it built first.
+  candidates.clear();
+  const auto wanted = static_cast<std::size_t>(std::max(places, candidateCount));
+  bool more = true;
+  for (std::size_t round = 0; more && candidates.size() < wanted; ++round) {
+    more = false;
+    for (std::size_t o : ranking) {
+      if (candidates.size() == wanted) break;
+      const SampledOrder& order = orders[o];
+      std::size_t seen = 0;
+      for (std::size_t a = order.head; a < order.cells.size(); ++a) {
+        const int32_t c = order.cells[a];
+        const int k = sites.siteConfigurationOf(c);
+        if (k == 0) continue;
+        if (seen++ < round) continue;
+        more = true;
+        if (std::find_if(candidates.begin(), candidates.end(),
+                         [&](const auto& x) { return x.second == c; }) != candidates.end()) {
+          break;
+        }
+        const double score =
+            order.remaining -
+            order.costOfRank[static_cast<std::size_t>(rank[static_cast<std::size_t>(c)])] +
+            rates.expectedTime(k);
+        candidates.emplace_back(score, c);
+        break;
+      }
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   promoted.clear();
-  while (head < order.size() && !sites.isEmpty(order[head])) ++head;
-  for (std::size_t a = head; a < order.size() && static_cast<int>(promoted.size()) < places; ++a) {
-    if (sites.siteConfigurationOf(order[a]) != 0) promoted.push_back(order[a]);
+  for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
+       ++a) {
+    promoted.push_back(candidates[a].second);
   }
   for (int32_t c : promoted) out.rate += rates.rate(sites.siteConfigurationOf(c));
   if (out.rate <= 0) return out;
@@ -223,11 +292,15 @@ double mixtureQuantile(const std::vector<double>& shape, const std::vector<doubl
 
 struct CalibratedEstimator::Workspace {
   const GridLayout* layout = nullptr;
-  std::vector<std::pair<int32_t, int>> loose;  // scratch of the fallback
-  std::vector<int32_t> order;                  // a path's sampled assembly order, cell indices
-  std::vector<int32_t> promoted;               // scratch of a simulated stage
-  double places = 0;                           // min(N, sites offered), summed over the stages seen
-  double promotions = 0;                       // sites promoted, summed
+  std::vector<std::pair<int32_t, int>> loose;          // scratch of the fallback
+  std::vector<SampledOrder> orders;                    // a path's sampled orders
+  std::vector<std::size_t> ranking;                    // scratch of a simulated stage
+  std::vector<int32_t> promoted;                       // scratch of a simulated stage
+  std::vector<std::pair<double, int32_t>> candidates;  // scratch of a simulated stage
+  std::vector<int32_t> rank;                           // of each remaining target cell, else -1
+  std::vector<uint8_t> occupied;                       // the state's cubes and ground
+  double places = 0;      // min(N, sites offered), summed over the stages seen
+  double promotions = 0;  // sites promoted, summed
   SiteCounter counter;
   std::unique_ptr<SequenceGenerator> generator;
 };
@@ -243,7 +316,7 @@ CalibratedEstimator& CalibratedEstimator::operator=(CalibratedEstimator&&) noexc
 
 CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
                                                  std::span<const Candidate> sites,
-                                                 const PlannerConfig& planner,
+                                                 int candidateCount, const PlannerConfig& planner,
                                                  const AttachmentRates& rates, uint64_t seed) {
   CalibratedEstimate e;
   if (sites.empty() || state.complete()) return e;
@@ -270,6 +343,20 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
   } else {
     ws.generator->reset(snapshot);
   }
+  const GridLayout& layout = state.layout();
+  {
+    const std::vector<CellState>& s = state.states();
+    ws.rank.assign(s.size(), -1);
+    ws.occupied.assign(s.size(), 0);
+    int32_t n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s[i] == CellState::kRemaining) ws.rank[i] = n++;
+      ws.occupied[i] = (s[i] == CellState::kGround || s[i] == CellState::kFixed) ? 1 : 0;
+    }
+  }
+  const std::size_t remainingCount = state.remainingCount();
+  ws.orders.resize(kOrdersPerPath);
+
   std::vector<double> shape, scale;
   double meanSum = 0;
   for (int j = 0; j < config_.paths; ++j) {
@@ -285,18 +372,41 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       if (u < 0) break;
       ++first;
     }
-    ws.counter.place(state.layout().index(sites[first].cell));
-    // The path's assembly order: one sample of the planner's sampler, from its own stream.
-    Rng orderRng(deriveSeed(deriveSeed(seed, "order"), static_cast<uint64_t>(j)));
-    const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
-    ws.order.clear();
-    if (sample.status == PlanStatus::kOk) {
-      for (const Cell& c : sample.order) ws.order.push_back(state.layout().index(c));
+    // The path's orders: samples of the planner's sampler, from the path's own streams, with
+    // the E[k] each cell has in each.
+    const uint64_t orderSeed = deriveSeed(deriveSeed(seed, "orders"), static_cast<uint64_t>(j));
+    for (std::size_t o = 0; o < ws.orders.size(); ++o) {
+      SampledOrder& order = ws.orders[o];
+      Rng orderRng(deriveSeed(orderSeed, static_cast<uint64_t>(o)));
+      const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
+      order.cells.clear();
+      order.costOfRank.assign(remainingCount, 0);
+      order.head = 0;
+      order.remaining = 0;
+      if (sample.status != PlanStatus::kOk) continue;
+      for (const Cell& cell : sample.order) {
+        const int32_t c = layout.index(cell);
+        int k = 0;
+        for (int d = 0; d < 6; ++d)
+          k += ws.occupied[static_cast<std::size_t>(c + layout.faceStride(d))];
+        const double cost = rates.expectedTime(std::clamp(k, 1, 3));
+        order.cells.push_back(c);
+        order.costOfRank[static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)])] = cost;
+        order.remaining += cost;
+        ws.occupied[static_cast<std::size_t>(c)] = 1;
+      }
+      for (int32_t c : order.cells) ws.occupied[static_cast<std::size_t>(c)] = 0;
     }
-    std::size_t head = 0;
+    const auto place = [&](int32_t c) {
+      ws.counter.place(c);
+      const auto r = static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)]);
+      for (SampledOrder& order : ws.orders) order.remaining -= order.costOfRank[r];
+    };
+    place(layout.index(sites[first].cell));
     while (ws.counter.remaining() > 0) {
       const SimulatedStage stage =
-          simulateStage(ws.counter, ws.order, head, keep, planner, rates, ws.promoted, rng);
+          simulateStage(ws.counter, ws.orders, ws.ranking, candidateCount, ws.rank, ws.candidates,
+                        keep, planner, rates, ws.promoted, rng);
       if (stage.filled < 0) {
         // Every site left would block another cell: the planner's sampling still finds an
         // order among them; take the legal cells, the first N of a random order.
@@ -314,12 +424,12 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
         while (chosen + 1 < m && (pick -= rates.rate(ws.loose[chosen].second)) >= 0) ++chosen;
         mean += 1.0 / rate;
         variance += 1.0 / (rate * rate);
-        ws.counter.place(ws.loose[chosen].first);
+        place(ws.loose[chosen].first);
         continue;
       }
       mean += 1.0 / stage.rate;
       variance += 1.0 / (stage.rate * stage.rate);
-      ws.counter.place(stage.filled);
+      place(stage.filled);
     }
     meanSum += mean;
     shape.push_back(mean * mean / variance);

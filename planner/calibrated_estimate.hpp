@@ -65,8 +65,8 @@ class CalibratedEstimator {
   /// rate, over config().paths simulated paths drawn from `seed`. Invalid if `sites` is empty
   /// or `state` is complete.
   CalibratedEstimate estimate(const AssemblyState& state, std::span<const Candidate> sites,
-                              const PlannerConfig& planner, const AttachmentRates& rates,
-                              uint64_t seed);
+                              int candidateCount, const PlannerConfig& planner,
+                              const AttachmentRates& rates, uint64_t seed);
 
  private:
   struct Workspace;

@@ -73,7 +73,8 @@ std::pair<int, int> band(int n) {
 TEST(CalibratedEstimateTest, IntervalHoldsTheTruthNinetyFivePercentOfTheTime) {
   const ShapeMap wall = builtin("wall");
   for (const AttachmentRates& rates :
-       {AttachmentRates::experimental(), AttachmentRates::testCase(1)}) {
+       {AttachmentRates::experimental(), AttachmentRates::testCase(1),
+        AttachmentRates::testCase(3)}) {
     const Hits h = coverage(wall, rates, 100);
     const auto [lo, hi] = band(h.trials);
     EXPECT_GE(h.calibrated, lo) << rates.name << ": " << h.calibrated << " of " << h.trials;
@@ -121,13 +122,14 @@ TEST(CalibratedEstimateTest, LastStageIsOneExponentialWait) {
   site.configuration = state.configuration(site.cell);
   const AttachmentRates rates = AttachmentRates::experimental();
   CalibratedEstimator dut;
-  const CalibratedEstimate e = dut.estimate(state, std::span(&site, 1), PlannerConfig{}, rates, 1);
+  const CalibratedEstimate e =
+      dut.estimate(state, std::span(&site, 1), 1, PlannerConfig{}, rates, 1);
   ASSERT_TRUE(e.valid);
   const double mean = rates.expectedTime(site.configuration);
   EXPECT_NEAR(e.expected, mean, 1e-9 * mean);
   EXPECT_NEAR(e.low, -std::log(0.975) * mean, 1e-6 * mean);
   EXPECT_NEAR(e.high, -std::log(0.025) * mean, 1e-6 * mean);
-  EXPECT_FALSE(dut.estimate(state, {}, PlannerConfig{}, rates, 1).valid);
+  EXPECT_FALSE(dut.estimate(state, {}, 0, PlannerConfig{}, rates, 1).valid);
 }
 
 TEST(CalibratedEstimateTest, RefusesASequenceCountOutOfRange) {

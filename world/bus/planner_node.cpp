@@ -477,7 +477,7 @@ void PlannerNode::record(const SiteSet& sites) {
                        sites.estimate, CalibratedEstimate{}});
     if (lease_ == 0 && calibrated_.config().enabled && sites.status == PlanStatus::kOk) {
       stages_.back().calibrated = calibrated_.estimate(
-          state_, sites.sites, planner_.config(), planner_.rates(),
+          state_, sites.sites, sites.candidates, planner_.config(), planner_.rates(),
           deriveSeed(deriveSeed(seed_, "calibrated"), static_cast<uint64_t>(sites.epoch)));
     }
   }
