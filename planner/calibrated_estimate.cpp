@@ -19,8 +19,9 @@ namespace swarmbuild {
 namespace {
 
 // The sites one state of a walk offers: every empty target cell that is insertable, touches a
-// cube or the ground, and whose cube would not leave a neighbouring empty target cell between
-// two occupied cells (a cell that could then never be filled), counted by configuration k.
+// cube or the ground, and whose cube would not close a run of empty target cells along an
+// axis against a cube (the run's last cell would lie between two cubes and could never be
+// filled), counted by configuration k.
 class SiteCounter {
  public:
   void reset(const AssemblyState& state) {
@@ -79,8 +80,8 @@ class SiteCounter {
     return members_[static_cast<std::size_t>(k - 1)];
   }
   int count(int k) const { return static_cast<int>(sites(k).size()); }
-  /// Every empty target cell that is insertable and touches something, blocking or not, with
-  /// its k (the fallback when no site blocks nothing).
+  /// Every empty target cell that is insertable and touches something, closing a run or not,
+  /// with its k (the fallback when every cell left would close one).
   void legalCells(std::vector<std::pair<int32_t, int>>& out) const {
     out.clear();
     for (int32_t i : targetCells_) {
@@ -180,14 +181,16 @@ struct SimulatedStage {
   int32_t filled = -1;
 };
 
-// The planner's stage, mimicked on a path's sampled orders. Its candidates are the first cells
-// of its samples, ranked (the quickest heuristic) by their samples' serial cost: here the
-// candidates are the first sites of the path's orders not built yet, ranked by the summed E[k]
-// of what each order has left, and the planner promotes min(N, sites) of them, each place kept
-// with probability `keep` (at least one): the share of places the planner has filled so far
-// (joint safety and the few candidates that sampling finds promote fewer). When the orders
-// share their first sites, each order's next sites follow, best order first. The arrival fills
-// one promoted site in proportion to its rate.
+// The planner's stage, mimicked on a path's sampled orders. The planner's candidates are the
+// first cells of its samples, and the quickest heuristic promotes those whose samples cost
+// least. Here the candidates are the first sites not built yet of the path's orders (the order
+// with the least E[k] left first), then their second ones, and so on, until there are as many
+// as the planner found at this stage (`candidateCount`); each is scored by the serial cost of
+// its order's cells not built yet with it built first at its present k. The planner promotes
+// min(N, sites) of the best (of random ones for the other heuristics), each place kept with
+// probability `keep` (at least one): the share of places the planner has filled so far (joint
+// safety and the few candidates that sampling finds promote fewer). The arrival fills one
+// promoted site in proportion to its rate.
 SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>& orders,
                              std::vector<std::size_t>& ranking, int candidateCount,
                              const std::vector<int32_t>& rank,
@@ -244,8 +247,15 @@ SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>
       }
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  if (planner.heuristic == SiteHeuristic::kQuickest) {
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+  } else {
+    // The other heuristics do not look at the cost: the places go to candidates at random.
+    for (std::size_t a = 0; a < candidates.size(); ++a) {
+      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
+    }
+  }
   promoted.clear();
   for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
        ++a) {
@@ -408,8 +418,8 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
           simulateStage(ws.counter, ws.orders, ws.ranking, candidateCount, ws.rank, ws.candidates,
                         keep, planner, rates, ws.promoted, rng);
       if (stage.filled < 0) {
-        // Every site left would block another cell: the planner's sampling still finds an
-        // order among them; take the legal cells, the first N of a random order.
+        // Every cell left would close a run (the orders led the walk where the planner's would
+        // not go): take the legal cells, the first N of a random order.
         ws.counter.legalCells(ws.loose);
         if (ws.loose.empty()) break;  // a dead end of the walk: nothing can be placed
         const std::size_t m =

@@ -1,9 +1,9 @@
 #pragma once
 
 // A calibrated estimate of the time left in the paper's Gillespie process (docs/estimator.md):
-// the rest of the assembly is simulated forward, stage by stage, from the sites each state will
-// offer and the arrival rates, and the sum of the stages' exponential waits is read as a
-// mixture, over the simulated paths, of moment-matched gamma laws.
+// the rest of the assembly is simulated forward, stage by stage, the planner's choices mimicked
+// on assembly orders drawn from its own sampler, and the sum of the stages' exponential waits is
+// read as a mixture, over the simulated paths, of moment-matched gamma laws.
 #include "planner/assembly_state.hpp"
 #include "planner/attachment_rates.hpp"
 #include "planner/config_fields.hpp"
@@ -58,12 +58,13 @@ class CalibratedEstimator {
   const CalibratedEstimateConfig& config() const { return config_; }
 
   /// The time left from `state`, whose promoted sites now are `sites` (their configurations
-  /// as published), for a planner with `planner`'s site count and heuristic and `rates` as
-  /// the arrival rates. The first stage's rate is that of `sites`; each later stage promotes
-  /// the N sites (or fewer, if fewer exist) that the heuristic would favour among the legal
-  /// sites that block no other target cell, and an arrival fills one in proportion to its
-  /// rate, over config().paths simulated paths drawn from `seed`. Invalid if `sites` is empty
-  /// or `state` is complete.
+  /// as published) out of `candidateCount` candidates that sampling found, for a planner with
+  /// `planner`'s site count and heuristic and `rates` as the arrival rates. The first stage's
+  /// rate is that of `sites`; over config().paths simulated paths drawn from `seed`, each
+  /// following four assembly orders sampled by the planner's own sampler, each later stage
+  /// promotes the N sites (or fewer, if fewer exist) that the heuristic would choose among the
+  /// orders' next sites, and an arrival fills one in proportion to its rate
+  /// (docs/estimator.md). Invalid if `sites` is empty or `state` is complete.
   CalibratedEstimate estimate(const AssemblyState& state, std::span<const Candidate> sites,
                               int candidateCount, const PlannerConfig& planner,
                               const AttachmentRates& rates, uint64_t seed);
