@@ -167,6 +167,7 @@ struct SampledOrder {
   std::vector<int32_t> cells;
   std::vector<double> costOfRank;  // E[k] of each remaining target cell (by its rank) here
   std::size_t head = 0;            // cells before it are built
+  std::size_t cursor = 0;          // where a simulated stage looks for its next site
   double remaining = 0;            // the summed E[k] of the cells not built yet
 };
 
@@ -221,18 +222,19 @@ SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>
   // from with it built first.
   candidates.clear();
   const auto wanted = static_cast<std::size_t>(std::max(places, candidateCount));
+  // Each order's next site is looked for from past the last one taken (its cursor).
+  for (SampledOrder& order : orders) order.cursor = order.head;
   bool more = true;
-  for (std::size_t round = 0; more && candidates.size() < wanted; ++round) {
+  while (more && candidates.size() < wanted) {
     more = false;
     for (std::size_t o : ranking) {
       if (candidates.size() == wanted) break;
-      const SampledOrder& order = orders[o];
-      std::size_t seen = 0;
-      for (std::size_t a = order.head; a < order.cells.size(); ++a) {
+      SampledOrder& order = orders[o];
+      for (std::size_t a = order.cursor; a < order.cells.size(); ++a) {
         const int32_t c = order.cells[a];
         const int k = sites.siteConfigurationOf(c);
         if (k == 0) continue;
-        if (seen++ < round) continue;
+        order.cursor = a + 1;
         more = true;
         if (std::find_if(candidates.begin(), candidates.end(),
                          [&](const auto& x) { return x.second == c; }) != candidates.end()) {
