@@ -1,6 +1,7 @@
 #include "planner/calibrated_estimate.hpp"
 
 #include "planner/random.hpp"
+#include "planner/sequence_generator.hpp"
 
 #include <boost/math/special_functions/gamma.hpp>
 
@@ -18,8 +19,9 @@ namespace swarmbuild {
 namespace {
 
 // The sites one state of a walk offers: every empty target cell that is insertable, touches a
-// cube or the ground, and whose cube would not leave a neighbouring empty target cell between
-// two occupied cells (a cell that could then never be filled), counted by configuration k.
+// cube or the ground, and whose cube would not close a run of empty target cells along an
+// axis against a cube (the run's last cell would lie between two cubes and could never be
+// filled), counted by configuration k.
 class SiteCounter {
  public:
   void reset(const AssemblyState& state) {
@@ -66,6 +68,11 @@ class SiteCounter {
       const int32_t i = c + o;
       if (i >= 0 && i < layout_->size()) update(i);
     }
+    // The cells whose runs of empty target cells the cube now ends.
+    for (int d = 0; d < 6; ++d) {
+      const int32_t step = layout_->faceStride(d);
+      for (int32_t j = c + step; empty_[static_cast<std::size_t>(j)] != 0; j += step) update(j);
+    }
   }
 
   /// Sites of configuration k (1..3), in no particular order.
@@ -73,8 +80,8 @@ class SiteCounter {
     return members_[static_cast<std::size_t>(k - 1)];
   }
   int count(int k) const { return static_cast<int>(sites(k).size()); }
-  /// Every empty target cell that is insertable and touches something, blocking or not, with
-  /// its k (the fallback when no site blocks nothing).
+  /// Every empty target cell that is insertable and touches something, closing a run or not,
+  /// with its k (the fallback when every cell left would close one).
   void legalCells(std::vector<std::pair<int32_t, int>>& out) const {
     out.clear();
     for (int32_t i : targetCells_) {
@@ -93,6 +100,10 @@ class SiteCounter {
   }
   /// Target cells not built yet.
   int remaining() const { return remaining_; }
+  /// Whether target cell i is not built yet.
+  bool isEmpty(int32_t i) const { return empty_[static_cast<std::size_t>(i)] != 0; }
+  /// k of cell i if it is a site now, else 0 (built, not a target cell, or not a site).
+  int siteConfigurationOf(int32_t i) const { return k_[static_cast<std::size_t>(i)]; }
 
  private:
   void update(int32_t i) {
@@ -128,10 +139,13 @@ class SiteCounter {
     }
     if (k == 0) return 0;  // touches nothing
     for (int d = 0; d < 6; ++d) {
-      const int32_t j = i + layout_->faceStride(d);
+      // The run of empty target cells from i's neighbour on: a cube at i would close it if a
+      // cube ends it, and its last cell could never be filled.
+      const int32_t step = layout_->faceStride(d);
+      int32_t j = i + step;
       if (empty_[static_cast<std::size_t>(j)] == 0) continue;
-      // j would lie between i and the cell beyond it.
-      if (occupied_[static_cast<std::size_t>(j + layout_->faceStride(d))] != 0) return 0;
+      while (empty_[static_cast<std::size_t>(j)] != 0) j += step;
+      if (occupied_[static_cast<std::size_t>(j)] != 0) return 0;
     }
     return k;
   }
@@ -147,57 +161,119 @@ class SiteCounter {
   int remaining_ = 0;
 };
 
-// One stage of the simulated process: which sites the planner promotes (by configuration: how
-// many of each k), the summed rate, and which k the arrival fills.
-struct SimulatedStage {
-  double rate = 0;
-  int filled = 0;  // k of the site the arrival fills, 0 if no site exists
+// One sampled assembly order of a path: the cells of the rest of the assembly in the order a
+// sample of the planner's sampler builds them, each with E[k] for the k it has there.
+struct SampledOrder {
+  std::vector<int32_t> cells;
+  std::vector<double> costOfRank;  // E[k] of each remaining target cell (by its rank) here
+  std::size_t head = 0;            // cells before it are built
+  std::size_t cursor = 0;          // where a simulated stage looks for its next site
+  double remaining = 0;            // the summed E[k] of the cells not built yet
 };
 
-// The planner promotes min(N, sites) sites, drawn without replacement with weight `weight[k]`
-// for a site of configuration k: the heuristic's preference, learnt from the stages so far.
-// Each of the min(N, sites) places is kept with probability `keep` (at least one): the share of
-// them the planner has filled so far (joint safety and the candidates sampling finds promote
-// fewer).
-SimulatedStage simulateStage(const SiteCounter& sites, const std::array<double, 3>& weight,
-                             double keep, const PlannerConfig& planner,
-                             const AttachmentRates& rates, Rng& rng) {
-  const std::array<int, 3> counts{sites.count(1), sites.count(2), sites.count(3)};
-  const int total = counts[0] + counts[1] + counts[2];
+// Sampled assembly orders per simulated path: the coverage barely changes from 4 to 16
+// (docs/estimator.md), and each costs one sample of the planner's sampler per path and stage.
+constexpr std::size_t kOrdersPerPath = 4;
+
+// One stage of the simulated process: the summed rate of the promoted sites and the cell the
+// arrival fills (-1 if no site exists).
+struct SimulatedStage {
+  double rate = 0;
+  int32_t filled = -1;
+};
+
+// The planner's stage, mimicked on a path's sampled orders. The planner's candidates are the
+// first cells of its samples, and the quickest heuristic promotes those whose samples cost
+// least. Here the candidates are the first sites not built yet of the path's orders (the order
+// with the least E[k] left first), then their second ones, and so on, until there are as many
+// as the planner found at this stage (`candidateCount`); each is scored by the serial cost of
+// its order's cells not built yet with it built first at its present k. The planner promotes
+// min(N, sites) of the best (of random ones for the other heuristics), each place kept with
+// probability `keep` (at least one): the share of places the planner has filled so far (joint
+// safety and the few candidates that sampling finds promote fewer). The arrival fills one
+// promoted site in proportion to its rate.
+SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>& orders,
+                             std::vector<std::size_t>& ranking, int candidateCount,
+                             const std::vector<int32_t>& rank,
+                             std::vector<std::pair<double, int32_t>>& candidates, double keep,
+                             const PlannerConfig& planner, const AttachmentRates& rates,
+                             std::vector<int32_t>& promoted, Rng& rng) {
+  const int total = sites.count(1) + sites.count(2) + sites.count(3);
   SimulatedStage out;
-  std::array<int, 3> promoted{0, 0, 0};
   int places = std::min(planner.sites, total);
   if (keep < 1) {
     int kept = 0;
     for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
     places = std::max(std::min(places, 1), kept);
   }
-  for (int m = places; m > 0; --m) {
-    double w = 0;
-    for (std::size_t k = 0; k < 3; ++k) w += weight[k] * (counts[k] - promoted[k]);
-    double u = rng.uniform01() * w;
-    std::size_t k = 0;
-    while (k < 2 && (counts[k] == promoted[k] || u >= weight[k] * (counts[k] - promoted[k]))) {
-      u -= weight[k] * (counts[k] - promoted[k]);
-      ++k;
+  ranking.resize(orders.size());
+  for (std::size_t o = 0; o < orders.size(); ++o) {
+    SampledOrder& order = orders[o];
+    while (order.head < order.cells.size() && !sites.isEmpty(order.cells[order.head])) {
+      ++order.head;
     }
-    while (counts[k] == promoted[k]) --k;  // rounding at the end of the range
-    ++promoted[k];
+    ranking[o] = o;
   }
-  for (int k = 1; k <= 3; ++k)
-    out.rate += promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
+  std::stable_sort(ranking.begin(), ranking.end(), [&](std::size_t a, std::size_t b) {
+    return orders[a].remaining < orders[b].remaining;
+  });
+  // Candidates: the orders' first sites, then their next ones, best order first, until there
+  // are as many as the planner found; each scored by the serial cost of the order it came
+  // from with it built first.
+  candidates.clear();
+  const auto wanted = static_cast<std::size_t>(std::max(places, candidateCount));
+  // Each order's next site is looked for from past the last one taken (its cursor).
+  for (SampledOrder& order : orders) order.cursor = order.head;
+  bool more = true;
+  while (more && candidates.size() < wanted) {
+    more = false;
+    for (std::size_t o : ranking) {
+      if (candidates.size() == wanted) break;
+      SampledOrder& order = orders[o];
+      for (std::size_t a = order.cursor; a < order.cells.size(); ++a) {
+        const int32_t c = order.cells[a];
+        const int k = sites.siteConfigurationOf(c);
+        if (k == 0) continue;
+        order.cursor = a + 1;
+        more = true;
+        if (std::find_if(candidates.begin(), candidates.end(),
+                         [&](const auto& x) { return x.second == c; }) != candidates.end()) {
+          break;
+        }
+        const double score =
+            order.remaining -
+            order.costOfRank[static_cast<std::size_t>(rank[static_cast<std::size_t>(c)])] +
+            rates.expectedTime(k);
+        candidates.emplace_back(score, c);
+        break;
+      }
+    }
+  }
+  if (planner.heuristic == SiteHeuristic::kQuickest) {
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+  } else {
+    // The other heuristics do not look at the cost: the places go to candidates at random.
+    for (std::size_t a = 0; a < candidates.size(); ++a) {
+      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
+    }
+  }
+  promoted.clear();
+  for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
+       ++a) {
+    promoted.push_back(candidates[a].second);
+  }
+  for (int32_t c : promoted) out.rate += rates.rate(sites.siteConfigurationOf(c));
   if (out.rate <= 0) return out;
   double u = rng.uniform01() * out.rate;
-  out.filled = 3;
-  for (int k = 1; k <= 3; ++k) {
-    const double r = promoted[static_cast<std::size_t>(k - 1)] * rates.rate(k);
-    if (r > 0 && u < r) {
-      out.filled = k;
+  out.filled = promoted.back();
+  for (int32_t c : promoted) {
+    u -= rates.rate(sites.siteConfigurationOf(c));
+    if (u < 0) {
+      out.filled = c;
       break;
     }
-    u -= r;
   }
-  while (promoted[static_cast<std::size_t>(out.filled - 1)] == 0) --out.filled;  // rounding
   return out;
 }
 
@@ -228,14 +304,17 @@ double mixtureQuantile(const std::vector<double>& shape, const std::vector<doubl
 
 struct CalibratedEstimator::Workspace {
   const GridLayout* layout = nullptr;
-  // Over the stages seen so far: sites of each k that the state offered, and that the planner
-  // promoted. Their ratio is how strongly the heuristic favours a configuration.
-  std::array<double, 3> offered{};
-  std::array<double, 3> promoted{};
-  std::vector<std::pair<int32_t, int>> loose;  // scratch of the fallback
-  double places = 0;                           // min(N, sites offered), summed over the stages seen
-  double promotions = 0;                       // sites promoted, summed
+  std::vector<std::pair<int32_t, int>> loose;          // scratch of the fallback
+  std::vector<SampledOrder> orders;                    // a path's sampled orders
+  std::vector<std::size_t> ranking;                    // scratch of a simulated stage
+  std::vector<int32_t> promoted;                       // scratch of a simulated stage
+  std::vector<std::pair<double, int32_t>> candidates;  // scratch of a simulated stage
+  std::vector<int32_t> rank;                           // of each remaining target cell, else -1
+  std::vector<uint8_t> occupied;                       // the state's cubes and ground
+  double places = 0;      // min(N, sites offered), summed over the stages seen
+  double promotions = 0;  // sites promoted, summed
   SiteCounter counter;
+  std::unique_ptr<SequenceGenerator> generator;
 };
 
 CalibratedEstimator::CalibratedEstimator(CalibratedEstimateConfig config)
@@ -249,7 +328,7 @@ CalibratedEstimator& CalibratedEstimator::operator=(CalibratedEstimator&&) noexc
 
 CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
                                                  std::span<const Candidate> sites,
-                                                 const PlannerConfig& planner,
+                                                 int candidateCount, const PlannerConfig& planner,
                                                  const AttachmentRates& rates, uint64_t seed) {
   CalibratedEstimate e;
   if (sites.empty() || state.complete()) return e;
@@ -265,15 +344,30 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
   // its mean and variance are exact for that path, and its law is matched by a gamma of the
   // same moments.
   ws.counter.reset(state);
-  for (int k = 1; k <= 3; ++k) ws.offered[static_cast<std::size_t>(k - 1)] += ws.counter.count(k);
-  for (const Candidate& c : sites)
-    ws.promoted[static_cast<std::size_t>(std::clamp(c.configuration, 1, 3) - 1)] += 1;
   ws.places +=
       std::min<int>(planner.sites, ws.counter.count(1) + ws.counter.count(2) + ws.counter.count(3));
   ws.promotions += static_cast<double>(sites.size());
   const double keep = std::min(1.0, (ws.promotions + 1) / (ws.places + 1));
-  std::array<double, 3> weight{};
-  for (std::size_t k = 0; k < 3; ++k) weight[k] = (ws.promoted[k] + 1) / (ws.offered[k] + 1);
+
+  const StageSnapshot snapshot(state);
+  if (!ws.generator) {
+    ws.generator = std::make_unique<SequenceGenerator>(snapshot);
+  } else {
+    ws.generator->reset(snapshot);
+  }
+  const GridLayout& layout = state.layout();
+  {
+    const std::vector<CellState>& s = state.states();
+    ws.rank.assign(s.size(), -1);
+    ws.occupied.assign(s.size(), 0);
+    int32_t n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s[i] == CellState::kRemaining) ws.rank[i] = n++;
+      ws.occupied[i] = (s[i] == CellState::kGround || s[i] == CellState::kFixed) ? 1 : 0;
+    }
+  }
+  const std::size_t remainingCount = state.remainingCount();
+  ws.orders.resize(kOrdersPerPath);
 
   std::vector<double> shape, scale;
   double meanSum = 0;
@@ -290,12 +384,44 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       if (u < 0) break;
       ++first;
     }
-    ws.counter.place(state.layout().index(sites[first].cell));
+    // The path's orders: samples of the planner's sampler, from the path's own streams, with
+    // the E[k] each cell has in each.
+    const uint64_t orderSeed = deriveSeed(deriveSeed(seed, "orders"), static_cast<uint64_t>(j));
+    for (std::size_t o = 0; o < ws.orders.size(); ++o) {
+      SampledOrder& order = ws.orders[o];
+      Rng orderRng(deriveSeed(orderSeed, static_cast<uint64_t>(o)));
+      const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
+      order.cells.clear();
+      order.costOfRank.assign(remainingCount, 0);
+      order.head = 0;
+      order.remaining = 0;
+      if (sample.status != PlanStatus::kOk) continue;
+      for (const Cell& cell : sample.order) {
+        const int32_t c = layout.index(cell);
+        int k = 0;
+        for (int d = 0; d < 6; ++d)
+          k += ws.occupied[static_cast<std::size_t>(c + layout.faceStride(d))];
+        const double cost = rates.expectedTime(std::clamp(k, 1, 3));
+        order.cells.push_back(c);
+        order.costOfRank[static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)])] = cost;
+        order.remaining += cost;
+        ws.occupied[static_cast<std::size_t>(c)] = 1;
+      }
+      for (int32_t c : order.cells) ws.occupied[static_cast<std::size_t>(c)] = 0;
+    }
+    const auto place = [&](int32_t c) {
+      ws.counter.place(c);
+      const auto r = static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)]);
+      for (SampledOrder& order : ws.orders) order.remaining -= order.costOfRank[r];
+    };
+    place(layout.index(sites[first].cell));
     while (ws.counter.remaining() > 0) {
-      const SimulatedStage stage = simulateStage(ws.counter, weight, keep, planner, rates, rng);
-      if (stage.filled == 0) {
-        // Every site left would block another cell: the planner's sampling still finds an
-        // order among them; take the legal cells, the first N of a random order.
+      const SimulatedStage stage =
+          simulateStage(ws.counter, ws.orders, ws.ranking, candidateCount, ws.rank, ws.candidates,
+                        keep, planner, rates, ws.promoted, rng);
+      if (stage.filled < 0) {
+        // Every cell left would close a run (the orders led the walk where the planner's would
+        // not go): take the legal cells, the first N of a random order.
         ws.counter.legalCells(ws.loose);
         if (ws.loose.empty()) break;  // a dead end of the walk: nothing can be placed
         const std::size_t m =
@@ -310,13 +436,12 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
         while (chosen + 1 < m && (pick -= rates.rate(ws.loose[chosen].second)) >= 0) ++chosen;
         mean += 1.0 / rate;
         variance += 1.0 / (rate * rate);
-        ws.counter.place(ws.loose[chosen].first);
+        place(ws.loose[chosen].first);
         continue;
       }
       mean += 1.0 / stage.rate;
       variance += 1.0 / (stage.rate * stage.rate);
-      const std::vector<int32_t>& of = ws.counter.sites(stage.filled);
-      ws.counter.place(of[rng.uniformBelow(of.size())]);
+      place(stage.filled);
     }
     meanSum += mean;
     shape.push_back(mean * mean / variance);
