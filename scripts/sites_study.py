@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""More sites for many robots: one swarm run per (sites N, re-plan window W), S = 10 N.
+
+Runs `swarmbuild swarm --shape SHAPE --robots R --sites N --samples 10N --replan-window W
+--threads 1 --seed K` under `/usr/bin/time -v` for every N of --sites, W of --windows and seed K
+of 1..--seeds, into OUT/n{N}-w{W}-s{K}/ (a run whose directory already holds summary.json and time.txt is kept: a second
+call resumes), and prints one Markdown table: what the run built (complete, simulated seconds,
+seconds per cube, plans, most robots on the lattice at once, give-ups) and what it cost (CPU
+seconds, user and system, and peak memory, the maximum resident set size). docs/swarm.md's
+sites table is this script's output with the defaults.
+"""
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import study_common  # noqa: E402  (the study scripts' common flags)
+
+
+def time_v(path):
+    """CPU seconds (user + system) and peak memory in MiB from a `/usr/bin/time -v` report."""
+    text = path.read_text()
+
+    def field(name):
+        m = re.search(rf"{re.escape(name)}: ([0-9.]+)", text)
+        if not m:
+            sys.exit(f"sites_study.py: {path}: no '{name}' in it")
+        return float(m.group(1))
+    cpu = field("User time (seconds)") + field("System time (seconds)")
+    return cpu, field("Maximum resident set size (kbytes)") / 1024
+
+
+def main():
+    p = study_common.parser(__doc__, shape="sponge:3", seeds=1, out="out/sites-study")
+    p.add_argument("--robots", type=int, default=1000)
+    p.add_argument("--sites", default="4,16,64", help="promotion sites N (S = 10 N)")
+    p.add_argument("--windows", default="0,2", help="re-plan windows, simulated seconds")
+    a = p.parse_args()
+    out = Path(a.out)
+    print("| sites N | samples S | re-plan window, s | seed | complete | simulated s | s per cube | "
+          "plans | most on the lattice | give-ups | CPU s | peak memory |")
+    print("|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+    grid = [(int(n), w, k) for n in a.sites.split(",") for w in a.windows.split(",")
+            for k in range(1, a.seeds + 1)]
+    for n, w, k in grid:
+        run = out / f"n{n}-w{w}-s{k}"
+        summary, timing = run / "summary.json", run / "time.txt"
+        if not (summary.exists() and timing.exists()):
+            run.mkdir(parents=True, exist_ok=True)
+            cmd = ["/usr/bin/time", "-v", "-o", str(timing), a.binary, "swarm",
+                   "--shape", a.shape, "--robots", str(a.robots), "--sites", str(n),
+                   "--samples", str(10 * n), "--replan-window", w, "--threads", "1",
+                   "--seed", str(k), "--quiet", "--force", "--out", str(run)]
+            done = subprocess.run(cmd, capture_output=True, text=True)
+            if done.returncode not in (0, 3):
+                timing.unlink(missing_ok=True)
+                sys.exit(f"sites_study.py: {' '.join(cmd)} exited {done.returncode}: "
+                         f"{done.stderr.strip()}")
+        s = json.loads(summary.read_text())
+        cpu, mib = time_v(timing)
+        print(f"| {n} | {10 * n} | {float(w):g} | {k} | {'yes' if s['complete'] else 'no'} | "
+              f"{s['total_time']:,.1f} | {s['total_time'] / max(1, s['placed']):.2f} | "
+              f"{s['plans']:,} | {s['max_robots_on_lattice']:,} | {s['give_ups']:,} | "
+              f"{cpu:.0f} | {mib:.0f} MiB |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
