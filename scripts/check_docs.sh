@@ -27,6 +27,16 @@
 # the machine that ran it: that block is left out on both sides. `check-file:` is the quick
 # form, `check-file-slow:` the one rerun only with --all.
 #
+# A number in prose is checked by a values marker before its paragraph (the lines up to the next
+# blank line, or the fenced block right after the marker):
+#
+#   <!-- check-values: scripts/some_figures.sh -->
+#   Without a lease, 38 of 40 runs reached a dead state.
+#
+# The command prints `name=value` lines (blank lines ignored), and every value must appear in the
+# paragraph as written, as a whole number: `38` is not found in `380` or `3.8`. Line breaks in the
+# paragraph count as spaces. `check-values-slow:` is the form rerun only with --all.
+#
 # A block of timings elsewhere (a benchmark's table) names its command with
 # `<!-- wall-clock: CMD -->`: the marker and its block are checked for form and listed, never
 # compared, since no two runs give the same times. Any other comment that starts with `check` or
@@ -44,7 +54,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-MARK = re.compile(r"^<!--\s*(check(-file)?(-slow)?|wall-clock):\s*(.*?)\s*-->\s*$")
+MARK = re.compile(r"^<!--\s*(check(-file|-values)?(-slow)?|wall-clock):\s*(.*?)\s*-->\s*$")
 # What looks meant as a marker: a misspelt one is an error, not a block silently left unchecked.
 MARKISH = re.compile(r"^<!--\s*(check|wall-clock)\b")
 WALL_CLOCK = re.compile(r"^<!--\s*wall-clock\s*-->\s*$")
@@ -113,7 +123,8 @@ def block_after(lines, i, where):
 def blocks(path):
     """Each marker of a file: (line, kind, slow?, command, the block's lines).
 
-    kind is "block" (compared), "file" (a whole page, compared) or "wall-clock" (never run)."""
+    kind is "block" (compared), "values" (a paragraph holding the values the command prints),
+    "file" (a whole page, compared) or "wall-clock" (never run)."""
     lines = path.read_text().splitlines()
     fence = 0  # the backticks of the open code fence: a marker shown inside one is an example
     for i, line in enumerate(lines):
@@ -131,11 +142,11 @@ def blocks(path):
         if not m:
             if MARKISH.match(line.strip()) and not WALL_CLOCK.match(line.strip()):
                 bad_marker(f"{where}: a bad marker: {line.strip()} (expected "
-                         "<!-- check: CMD -->, check-slow:, check-file:, check-file-slow: or "
-                         "wall-clock:)")
+                         "<!-- check: CMD -->, check-slow:, check-values:, check-values-slow:, "
+                         "check-file:, check-file-slow: or wall-clock:)")
             continue
         timing = m.group(1) == "wall-clock"
-        whole, slow, command = bool(m.group(2)), bool(m.group(3)), m.group(4)
+        whole, slow, command = m.group(2) == "-file", bool(m.group(3)), m.group(4)
         if not command:
             bad_marker(f"{where}: a check marker without a command")
         if whole:
@@ -145,6 +156,9 @@ def blocks(path):
             yield i + 1, "file", slow, command, None
             continue
         body, _ = block_after(lines, i, where)
+        if m.group(2) == "-values":
+            yield i + 1, "values", slow, command, body
+            continue
         yield (i + 1, "wall-clock" if timing else "block", slow, command,
                [b for b in body if not b.startswith("$ ")])
 
@@ -193,6 +207,34 @@ def check_block(path, line_no, command, want):
     print(f"  doc:  {exp[k] if k < len(exp) else '(no more lines)'}")
     print(f"  now:  {got[k] if k < len(got) else '(no more lines)'}")
     return False
+
+
+def check_values(path, line_no, command, paragraph):
+    """As check_block, for a values marker: every value the command prints is in the paragraph."""
+    out = run(command, f"{path}:{line_no}")
+    if out is None:
+        return None
+    text = " ".join(p.strip() for p in paragraph)
+    values = []
+    for row in out.splitlines():
+        if not row.strip():
+            continue
+        name, eq, value = row.partition("=")
+        if not eq or not name.strip() or not value.strip():
+            print(f"check_docs: {path}:{line_no}: `{command}` printed {row.strip()!r}, expected "
+                  "name=value", file=sys.stderr)
+            return None
+        values.append((name.strip(), value.strip()))
+    if not values:
+        print(f"check_docs: {path}:{line_no}: `{command}` printed no values", file=sys.stderr)
+        return None
+    # A whole number: no digit, decimal point or thousands comma of a longer one on either side.
+    missing = [(n, v) for n, v in values
+               if not re.search(r"(?<![0-9.,])" + re.escape(v) + r"(?![0-9]|[.,][0-9])", text)]
+    for name, value in missing:
+        print(f"{path}:{line_no}: stale value: `{command}`")
+        print(f"  now:  {name}={value}, not in the paragraph at {path}:{line_no + 1}")
+    return not missing
 
 
 def check_file(path, line_no, command):
@@ -245,8 +287,12 @@ def main(argv):
             if slow and not run_all:
                 skipped += 1
                 continue
-            ok = (check_file(path, line_no, command) if kind == "file"
-                  else check_block(path, line_no, command, want))
+            if kind == "file":
+                ok = check_file(path, line_no, command)
+            elif kind == "values":
+                ok = check_values(path, line_no, command, want)
+            else:
+                ok = check_block(path, line_no, command, want)
             if ok is None:
                 return 2
             checked += 1

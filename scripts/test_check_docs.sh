@@ -98,6 +98,36 @@ expect page 1 "$tmp/page.md:9):  ours 1"
 sed -i 's/ours OURS/ours 1/' "$tmp/page.md" # the command now writes the page less its timing
 expect page 0 "1 figure blocks checked, 0 stale"
 
+# Values in prose: each value the command prints is in the paragraph after the marker, as a whole
+# number (across its line breaks); a stale one names the file and line, and a longer number that
+# holds it does not count.
+cat >"$tmp/values.md" <<'MD'
+Intro.
+
+<!-- check-values: printf 'dead=38\nruns=40\nsize=264 KB\n' -->
+Without a lease, 38 of 40 runs reached a dead state; the log is 264
+KB.
+
+<!-- check-values: printf 'dead=38\n' -->
+Without a lease, 380 runs and 3.8 and 38.5 and 1,038.
+
+<!-- check-values-slow: printf 'x=1\n' -->
+Nothing: 2.
+MD
+expect values 1 "$tmp/values.md:7: stale value: \`printf 'dead=38\\n'\`"
+grep -qF "now:  dead=38, not in the paragraph at $tmp/values.md:8" "$tmp/values.out" ||
+  bad "values: the missing value is not named: $(cat "$tmp/values.out")"
+grep -qF "values.md:3: stale" "$tmp/values.out" && bad "values: a matching paragraph failed"
+sed -i '8d' "$tmp/values.md"
+sed -i '7a Without a lease, 38 of them.' "$tmp/values.md"
+expect values 0 "2 figure blocks checked, 0 stale, 1 slow ones skipped"
+expect values 1 "$tmp/values.md:10: stale value" --all
+expect values 0 "$tmp/values.md:3: values printf" --list
+printf '<!-- check-values: echo 38 -->\n38 runs.\n' >"$tmp/novalue.md"
+expect novalue 2 "$tmp/novalue.md:1: \`echo 38\` printed '38', expected name=value"
+printf '<!-- check-values: true -->\n38 runs.\n' >"$tmp/empty.md"
+expect empty 2 "$tmp/empty.md:1: \`true\` printed no values"
+
 # A command that fails is exit 2 with its last line of stderr.
 printf '<!-- check: echo broken >&2; exit 3 -->\n```text\nx\n```\n' >"$tmp/fails.md"
 expect fails 2 "$tmp/fails.md:1: \`echo broken >&2; exit 3\` exited 3: broken"
