@@ -73,7 +73,7 @@ def swarm_study(sweep, _):
     print(f"ok=All {runs_ok(runs)['ok']} were ok")
     print(f"dead_states={sum(int(float(r['dead_states'] or 0)) for r in runs)} dead states")
     by = {(int(r["robots"]), float(r["robot-failure-rate"])): r for r in summary}
-    print(f"robots_1={interval(by[(1, 0.0)], 'total_time', ',.0f')}")
+    print(f"robots_1={interval(by[(1, 0.0)], 'total_time', ',.0f').replace(' [', ' s [', 1)}")
     for robots in (10, 100, 300):
         print(f"robots_{robots}={float(by[(robots, 0.0)]['total_time_mean']):,.0f} s with {robots}")
     completed = {k: int(float(r["completion_rate"]) * float(r["n"]) + 0.5) for k, r in by.items()}

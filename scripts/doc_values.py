@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Figures that a page's prose quotes from a checked table of the same page, as `name=value`
+lines for a check-values marker.
+
+  scripts/doc_values.py FIGURES
+
+The table is read from the page as committed; its own marker checks it against the command that
+makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
+  estimator-coverage   docs/estimator.md, "What this says" (the coverage tables)
+"""
+import sys
+from pathlib import Path
+
+
+def table(page, header):
+    """The rows (dicts by header cell) of the first table in page whose header starts so."""
+    lines = Path(page).read_text().splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith(header):
+            names = [c.strip() for c in line.strip().strip("|").split("|")]
+            rows = []
+            for row in lines[i + 2:]:
+                if not row.startswith("|"):
+                    break
+                rows.append(dict(zip(names, (c.strip() for c in row.strip().strip("|").split("|")))))
+            return rows
+    sys.exit(f"doc_values: {page}: no table whose header starts {header!r}")
+
+
+def percent(x):
+    return f"{float(x) * 100:.0f}"
+
+
+def rate_names(names):
+    """experimental, case2 -> 'the experimental rates and case 2'; case1, case3 -> 'cases 1 and 3'."""
+    words = ["the experimental rates" if n == "experimental" else n for n in names]
+    cases = [n[4:] for n in names if n.startswith("case")]
+    if len(cases) == len(names) and len(cases) > 1:
+        return "cases " + ", ".join(cases[:-1]) + " and " + cases[-1]
+    words = [w if not w.startswith("case") else "case " + w[4:] for w in words]
+    return ", ".join(words[:-1]) + " and " + words[-1] if len(words) > 1 else words[0]
+
+
+def estimator_coverage():
+    page = "docs/estimator.md"
+    pooled = {r["rates"]: r for r in table(page, "| rates | runs |")}
+    shapes = table(page, "| rates | shape |")
+    good = ["experimental", "case1", "case2"]
+    cal = [float(pooled[r]["calibrated in 95 %"]) for r in good]
+    paper = [float(pooled[r]["paper in 95 %"]) for r in good]
+    print(f"calibrated={percent(min(cal))}-{percent(max(cal))} %")
+    print(f"paper={percent(min(paper))}-{percent(max(paper))} %")
+    print(f"runs={pooled['experimental']['runs']} runs per rate set")
+    c3 = pooled["case3"]
+    print(f"case3={percent(c3['calibrated in 95 %'])} % against {percent(c3['paper in 95 %'])} %")
+    worse = [r["shape"] for r in shapes if r["rates"] == "case3"
+             and float(r["calibrated in 95 %"]) < float(r["paper in 95 %"])]
+    print("case3_worse=" + " and ".join(f"the {w}" for w in worse))
+    lower = [r for r in pooled if float(pooled[r]["calibrated MRE"]) < float(pooled[r]["paper MRE"])]
+    higher = [r for r in pooled if r not in lower]
+    print(f"mre_lower=lower than the paper's with {rate_names(lower)}")
+    print(f"mre_higher=higher with {rate_names(higher)}")
+
+
+FIGURES = {"estimator-coverage": estimator_coverage}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:
+        print(f"doc_values: usage: doc_values.py {'|'.join(FIGURES)}", file=sys.stderr)
+        sys.exit(2)
+    FIGURES[sys.argv[1]]()
