@@ -7,6 +7,7 @@ lines for a check-values marker.
 The table is read from the page as committed; its own marker checks it against the command that
 makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
   estimator-coverage   docs/estimator.md, "What this says" (the coverage tables)
+  fluidic-study        docs/fluidic.md, "What the figures say" (the study's tables)
 """
 import sys
 from pathlib import Path
@@ -62,7 +63,42 @@ def estimator_coverage():
     print(f"mre_higher=higher with {rate_names(higher)}")
 
 
-FIGURES = {"estimator-coverage": estimator_coverage}
+WORDS = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}
+NUMBERS = {5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine", 10: "ten"}
+
+
+def fluidic_study():
+    page = "docs/fluidic.md"
+    models = {r["model"]: r for r in table(page, "| model | total time, s |")}
+    physics = models["physics (fluidic, quickest)"]
+    tank = models["Gillespie, tank's rates"]
+    print(f"insitu=ratio {models['Gillespie, in-situ rates']['physics / this']}")
+    print(f"physics={physics['total time, s'].split(' ±')[0]} s both")
+    print(f"insitu_total={models['Gillespie, in-situ rates']['total time, s'].split(' ±')[0]} s both")
+    too_long = round(1 / float(tank["physics / this"]))
+    print(f"too_long={WORDS.get(too_long, f'{too_long} times')} too long")
+    print(f"tank={tank['total time, s']} s against {physics['total time, s']} s")
+    print(f"physics_over=physics / Gillespie {tank['physics / this']}")
+    settings = models["Gillespie, tank's rates with fluidic's settings"]
+    print(f"settings={settings['physics / this']} with the trials")
+    insitu = {r["k"]: r for r in table(page, "| k | in situ (fluidic), s |")}
+    mean = {k: r["in situ (fluidic), s"].split(" ±")[0] for k, r in insitu.items()}
+    print(f"k3=({mean['3']} s at k = 3")
+    print(f"k2={mean['2']} s at k = 2)")
+    tank_k = {k: float(r["tank, s"].split(" ±")[0]) for k, r in insitu.items()}
+    print(f"trials=the trials' {min(tank_k['2'], tank_k['3']):.0f} to "
+          f"{max(tank_k['2'], tank_k['3']):.0f} s")
+    print(f"k1=k = 1 is {float(insitu['1']['in situ / tank']):.1f} of the trials' "
+          f"{tank_k['1']:.0f} s")
+    heuristics = {r["heuristic"]: r for r in table(page, "| heuristic | total time, s |")}
+    print(f"quickest_most={heuristics['quickest']['total time, s']} and "
+          f"{heuristics['most']['total time, s']} s")
+    print(f"random={heuristics['random']['total time, s']} s")
+    complete = int(heuristics["random"]["complete"])
+    print(f"random_complete=its {NUMBERS.get(complete, str(complete))} complete runs")
+
+
+FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:
