@@ -8,6 +8,7 @@ The table is read from the page as committed; its own marker checks it against t
 makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
   estimator-coverage   docs/estimator.md, "What this says" (the coverage tables)
   fluidic-study        docs/fluidic.md, "What the figures say" (the study's tables)
+  swarm-scaling        docs/swarm.md, Figures, "Scaling on the hand" (its table)
 """
 import sys
 from pathlib import Path
@@ -98,7 +99,35 @@ def fluidic_study():
     print(f"random_complete=its {NUMBERS.get(complete, str(complete))} complete runs")
 
 
-FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study}
+def swarm_scaling():
+    page = "docs/swarm.md"
+    rows = table(page, "| robots | controller | runs complete | mean completion time (s), 95 % CI "
+                 "| most on")
+
+    def number(cell):
+        return float(cell.split(" ±")[0].replace(",", ""))
+    for controller in ("waiting", "nearest"):
+        mine = {int(r["robots"]): r for r in rows if r["controller"] == controller}
+        best = min(mine, key=lambda n: number(mine[n]["mean completion time (s), 95 % CI"]))
+        t = number(mine[best]["mean completion time (s), 95 % CI"])
+        print(f"{controller}_best={best} robots ({t:,.0f} s)")
+        beyond = [n for n in sorted(mine) if n > best]
+        ratios = [f"{number(mine[n]['mean completion time (s), 95 % CI']) / t:.2f}"
+                  for n in beyond]
+        counts = [f"{n:,}" for n in beyond]
+        joined = ", ".join(ratios[:-1]) + " and " + ratios[-1] if len(ratios) > 1 else ratios[0]
+        names = ", ".join(counts[:-1]) + " and " + counts[-1] if len(counts) > 1 else counts[0]
+        print(f"{controller}_beyond={names} robots")
+        print(f"{controller}_ratios=take {joined} times as long")
+        most = max(float(mine[n]["most on the lattice (mean)"].replace(",", "")) for n in beyond)
+        if controller == "waiting":
+            print(f"waiting_lattice=fewer than {(int(most) // 10 + 1) * 10} are on the lattice")
+        else:
+            print(f"nearest_lattice=all {most:,.0f} on the lattice")
+
+
+FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study,
+           "swarm-scaling": swarm_scaling}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:

@@ -3,9 +3,10 @@
 
   scripts/summary_values.py RUN_DIR NAME=FORMAT ...
 
-FORMAT is a Python format string over the run's summary.json: `{total_time:,.1f}` is the
+FORMAT is a Python f-string over the run's summary.json keys: `{total_time:,.1f}` is the
 simulated time with thousands commas and one decimal, `{cubes}` the cube count,
-`{tank[steps]}` a nested value. The value printed is the formatted text, as the prose writes it.
+`{motion_plans / 1e6:.1f} million` an expression. The value printed is the formatted text, as
+the prose writes it.
 A key missing from summary.json, or a bad format, is one line on stderr and exit 2.
 """
 import json
@@ -29,8 +30,9 @@ def main(argv):
             print(f"summary_values: {arg!r}: expected NAME=FORMAT", file=sys.stderr)
             return 2
         try:
-            value = fmt.format(**summary)
-        except (KeyError, IndexError, ValueError, TypeError) as e:
+            value = eval("f" + repr(fmt), {"__builtins__": {"round": round, "int": int}},
+                         summary)
+        except (NameError, KeyError, IndexError, ValueError, TypeError, SyntaxError) as e:
             print(f"summary_values: {path}: {name}={fmt}: {type(e).__name__} {e}",
                   file=sys.stderr)
             return 2
