@@ -25,7 +25,10 @@ grid:
 results: [dead_states, time_per_cube, completion_rate]
 YAML
 rm out/site-safety-none.seeds
-scripts/sweep.sh out/site-safety-none.yaml "$@" >/dev/null
+# Exit 1 (a run failed its checks) still writes the results; 2 is a bad file or flag.
+code=0
+scripts/sweep.sh out/site-safety-none.yaml "$@" >/dev/null 2>&1 || code=$?
+[ "$code" -le 1 ] || exit "$code"
 python3 - out/sweeps/site-safety-none/runs.csv <<'PY'
 import csv, sys
 runs = list(csv.DictReader(open(sys.argv[1], newline="")))
