@@ -9,6 +9,7 @@ makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
   estimator-coverage   docs/estimator.md, "What this says" (the coverage tables)
   fluidic-study        docs/fluidic.md, "What the figures say" (the study's tables)
   swarm-scaling        docs/swarm.md, Figures, "Scaling on the hand" (its table)
+  robot-log            docs/viewing.md, the bytes of a route (the log-size table)
 """
 import sys
 from pathlib import Path
@@ -126,8 +127,18 @@ def swarm_scaling():
             print(f"nearest_lattice=all {most:,.0f} on the lattice")
 
 
+def robot_log():
+    rows = table("docs/viewing.md", "| robots | events.lcm |")
+    count = size = 0
+    for r in rows:
+        n, mb = r["robot routes"].split(" (")
+        count += int(n.replace(",", ""))
+        size += float(mb.split()[0]) * 1e6
+    print(f"route=about {round(size / count, -2):.0f} bytes")
+
+
 FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study,
-           "swarm-scaling": swarm_scaling}
+           "swarm-scaling": swarm_scaling, "robot-log": robot_log}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:

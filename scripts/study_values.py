@@ -4,7 +4,8 @@
   scripts/study_values.py STUDY SWEEP_DIR [--table]
 
 STUDY is site-safety-price, site-safety-stress or swarm-study (the files in experiments/; their
-sweeps write SWEEP_DIR, by default out/sweeps/STUDY). Prints `name=value` lines, as a
+sweeps write SWEEP_DIR, by default out/sweeps/STUDY), or failure-study (scripts/failure_study.py's
+folder, by default out/failure-study). Prints `name=value` lines, as a
 check-values marker of the docs reads them, or with --table the study's Markdown table
 (site-safety-price only). Nothing is run: the sweep must have been run first.
 """
@@ -83,6 +84,10 @@ def swarm_study(sweep, _):
             all(c == 0 for n, c, _ in half if n < least_all):
         print(f"half_rate=every run with {least_all} robots or more completed")
     print(f"rate_2_completed=only {sum(c for (n, rate), c in completed.items() if rate == 2.0)} run")
+    free = {n: float(r["total_time_mean"]) for (n, rate), r in by.items() if rate == 0.0}
+    best = min(free, key=free.get)
+    print(f"best=best near {best} ({free[best]:,.0f} s)")
+    print(f"most=at {max(free)} ({free[max(free)]:,.0f} s)")
 
 
 def site_safety_stress(sweep, _):
@@ -102,8 +107,33 @@ def site_safety_stress(sweep, _):
     print(f"outstanding=Up to {max(int(float(r['max_outstanding'])) for r in runs)} sites")
 
 
+def failure_study(out, _):
+    """docs/swarm.md's prose on failures, from scripts/failure_study.py's failures.csv."""
+    runs = rows(out / "failures.csv")
+    stays = [r for r in runs if float(r["failure_rate"]) == 2 and r["mode"] == "stall-stays"]
+    failed = sum(int(r["robots_failed"]) for r in stays) / len(stays)
+    print(f"failed=about {round(failed, -1):.0f} fail")
+    low = [r for r in runs if float(r["failure_rate"]) == 0.5 and r["mode"] == "stall-stays"]
+    print(f"unbuildable=everything but {sum(int(r['unbuildable']) for r in low) / len(low):.1f} cells")
+    rest = [r for r in stays if r["stop_reason"] == "complete"]
+    print(f"rest=only {len(rest)} of {len(stays)} do")
+    print(f"other=the other {len(stays) - len(rest)} stop")
+
+    def shut(r):
+        return int(r["depots"]) > 0 and int(r["doors_held"]) == int(r["depots"])
+    held = [r for r in runs if shut(r)]
+    print(f"each=Each of the {len(held)} ends")
+    print(f"depots=every one of the {'/'.join(sorted({r['depots'] for r in held}))} depots")
+    others = [r for r in runs if r not in held]
+    print(f"others=Among the {len(others)} other runs, "
+          f"{'none' if not any(map(shut, others)) else 'some'} ends")
+    counts = sorted({int(r["doors_held"]) for r in rest})
+    print(f"complete=the {len(rest)} that complete")
+    print("held=" + " or ".join(map(str, counts)) + " held")
+
+
 STUDIES = {"site-safety-price": site_safety_price, "site-safety-stress": site_safety_stress,
-           "swarm-study": swarm_study}
+           "swarm-study": swarm_study, "failure-study": failure_study}
 
 
 def main(argv):

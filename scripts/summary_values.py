@@ -30,7 +30,7 @@ def main(argv):
             print(f"summary_values: {arg!r}: expected NAME=FORMAT", file=sys.stderr)
             return 2
         try:
-            value = eval("f" + repr(fmt), {"__builtins__": {"round": round, "int": int}},
+            value = eval("f" + repr(fmt), {"__builtins__": {"round": round, "int": int, "len": len}},
                          summary)
         except (NameError, KeyError, IndexError, ValueError, TypeError, SyntaxError) as e:
             print(f"summary_values: {path}: {name}={fmt}: {type(e).__name__} {e}",
