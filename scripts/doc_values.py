@@ -10,6 +10,7 @@ makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
   fluidic-study        docs/fluidic.md, "What the figures say" (the study's tables)
   swarm-scaling        docs/swarm.md, Figures, "Scaling on the hand" (its table)
   robot-log            docs/viewing.md, the bytes of a route (the log-size table)
+  sponge-sites         docs/swarm.md, "More sites for 1,000 robots on the sponge" (its table)
 """
 import sys
 from pathlib import Path
@@ -137,8 +138,21 @@ def robot_log():
     print(f"route=about {round(size / count, -2):.0f} bytes")
 
 
+def sponge_sites():
+    rows = {int(r["sites N"]): r for r in table("docs/swarm.md", "| sites N | samples S |")}
+
+    def simulated(n):
+        return float(rows[n]["simulated s"].replace(",", ""))
+    print(f"n16=16 sites take {simulated(16) / simulated(4):.2f} times the time of 4")
+    print(f"n64=64 sites {simulated(64) / simulated(4):.2f} times")
+    least = min(int(r["most on the lattice"].replace(",", "")) for r in rows.values())
+    print(f"lattice=More than {least // 100 * 100} robots")
+    print("complete=Every run complete" if all(r["complete"] == "yes" for r in rows.values())
+          else "complete=not every run complete")
+
+
 FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study,
-           "swarm-scaling": swarm_scaling, "robot-log": robot_log}
+           "swarm-scaling": swarm_scaling, "robot-log": robot_log, "sponge-sites": sponge_sites}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:
