@@ -111,8 +111,10 @@ def failure_study(out, _):
     """docs/swarm.md's prose on failures, from scripts/failure_study.py's failures.csv."""
     runs = rows(out / "failures.csv")
     stays = [r for r in runs if float(r["failure_rate"]) == 2 and r["mode"] == "stall-stays"]
-    failed = sum(int(r["robots_failed"]) for r in stays) / len(stays)
-    print(f"failed=about {round(failed, -1):.0f} fail")
+    done = [int(r["robots_failed"]) for r in stays if r["stop_reason"] == "complete"]
+    stopped = [int(r["robots_failed"]) for r in stays if r["stop_reason"] != "complete"]
+    print(f"failed_complete={min(done)} to {max(done)} fail")
+    print(f"failed_stopped=over {min(stopped) // 100 * 100:,} in those that stop")
     low = [r for r in runs if float(r["failure_rate"]) == 0.5 and r["mode"] == "stall-stays"]
     print(f"unbuildable=everything but {sum(int(r['unbuildable']) for r in low) / len(low):.1f} cells")
     rest = [r for r in stays if r["stop_reason"] == "complete"]
