@@ -4,6 +4,7 @@
 #include "planner/random.hpp"
 #include "planner/rules.hpp"
 #include "world/bus/planner_node.hpp"
+#include "world/bus/planner_service.hpp"
 #include "world/event_queue.hpp"
 #include "world/lossy_link.hpp"
 #include "world/robot_population.hpp"
@@ -51,6 +52,9 @@ class AsyncModel final : public TransportModel {
   }
 
   void start() override {
+    if (onMessage_) {
+      for (const Message& record : startRecords(node_, "")) onMessage_(world_.now(), record);
+    }
     publish();
     scheduleRepublish();
   }

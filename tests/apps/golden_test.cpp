@@ -60,6 +60,11 @@ TEST_P(GoldenTest, OutputsKeepTheirHashes) {
   ASSERT_GT(events.size(), 1000u);
   EXPECT_EQ(sha256(placements), g.placements) << g.args;
   EXPECT_EQ(sha256(events), g.events) << g.args;
+  // Every run's log rebuilds its planner: replay reproduces each site set and status.
+  const auto replayed = runProgram(
+      "replay " + (out / "events.lcm").string() + " --check --out " + (dir_ / "replayed").string(),
+      dir_);
+  EXPECT_EQ(replayed.code, 0) << g.args << "\n" << replayed.out << replayed.err;
 }
 
 TEST(TankGoldenTest, TrialsKeepTheirHash) {
@@ -89,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
                              "--duplication 0.1 --seed 1",
 
                              "3e7e5b9161094c46573b4347ade5ed60c668c26330894e7b722e8b6cac495e02",
-                             "10b639db0167d26198be71fc2b28ce9a10255bc14b693d9a818be8bb98943235"},
+                             "8af409891584fa85da4e5b03a8f2735021314290208268c4db256f1f577fde48"},
                       Golden{"swarm_hand",
                              "swarm --shape hand --robots 100 --controller nearest --seed 1",
                              "2d6fedd1a1268fda876c5367e450ce36faccc3699a8b583e8e7107a117f0026f",

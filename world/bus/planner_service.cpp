@@ -53,18 +53,29 @@ void PlannerService::flush() {
   if (log_ != nullptr) log_->flush();
 }
 
-void PlannerService::announceStart(const std::string& startCensusSource) {
-  // Only a node outside the 3-D world says so, so that 3-D logs keep their bytes.
-  if (node_->state().world() != LatticeWorld::k3d) {
-    emit(WorldRecord{node_->now(), node_->state().world()});
+std::vector<Message> startRecords(const PlannerNode& node, const std::string& startCensusSource) {
+  std::vector<Message> records;
+  if (node.state().world() != LatticeWorld::k3d) {
+    records.emplace_back(WorldRecord{node.now(), node.state().world()});
   }
-  PlannerStatus status = node_->status();
+  PlannerStatus status = node.status();
   status.state = NodeState::kStarting;
-  emitStatus(status);
-  const AssemblyState& state = node_->state();
-  emit(TargetChange{node_->now(), TargetKind::kInForce, node_->targetVersion(),
-                    state.target().source(), state.target().cells()});
-  emit(Census{node_->now(), startCensusSource, state.assembled()});
+  records.emplace_back(status);
+  const AssemblyState& state = node.state();
+  records.emplace_back(TargetChange{node.now(), TargetKind::kInForce, node.targetVersion(),
+                                    state.target().source(), state.target().cells()});
+  records.emplace_back(Census{node.now(), startCensusSource, state.assembled()});
+  return records;
+}
+
+void PlannerService::announceStart(const std::string& startCensusSource) {
+  for (const Message& record : startRecords(*node_, startCensusSource)) {
+    if (const auto* status = std::get_if<PlannerStatus>(&record)) {
+      emitStatus(*status);
+    } else {
+      emit(record);
+    }
+  }
   flush();
 }
 

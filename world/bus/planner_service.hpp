@@ -6,8 +6,16 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace swarmbuild {
+
+/// The records a planner's log starts with, which replay needs first: the world (only outside
+/// the 3-D world, so that 3-D logs keep their bytes), the starting status (with the site-safety
+/// mode and the lease), the target in force, and the start census from `startCensusSource`
+/// ("" for none). PlannerService::announceStart emits them; a model that drives a node without
+/// the service (the async model) logs them itself.
+std::vector<Message> startRecords(const PlannerNode& node, const std::string& startCensusSource);
 
 /// A PlannerNode on a message bus, with its event log: it takes placement reports, target
 /// changes, rate updates, censuses and robot faults from the bus and publishes site sets and
