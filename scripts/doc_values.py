@@ -157,16 +157,27 @@ def robot_log():
 
 
 def sponge_sites():
-    rows = {int(r["sites N"]): r for r in table("docs/swarm.md", "| sites N | samples S |")}
+    rows = {(int(r["sites N"]), float(r["re-plan window, s"])): r
+            for r in table("docs/swarm.md", "| sites N | samples S | re-plan window, s |")}
 
-    def simulated(n):
-        return float(rows[n]["simulated s"].replace(",", ""))
-    print(f"n16=16 sites take {simulated(16) / simulated(4):.2f} times the time of 4")
-    print(f"n64=64 sites {simulated(64) / simulated(4):.2f} times")
+    def number(n, w, column):
+        return float(rows[n, w][column].replace(",", ""))
+    print(f"n16=16 sites take {number(16, 0, 'simulated s') / number(4, 0, 'simulated s'):.2f} "
+          "times the time of 4")
+    print(f"n64=64 sites {number(64, 0, 'simulated s') / number(4, 0, 'simulated s'):.2f} times")
     least = min(int(r["most on the lattice"].replace(",", "")) for r in rows.values())
     print(f"lattice=More than {least // 100 * 100} robots")
     print("complete=Every run complete" if all(r["complete"] == "yes" for r in rows.values())
           else "complete=not every run complete")
+    print("safe=0 dead states, 0 invalid placements"
+          if all(r["dead states"] == "0" and r["invalid placements"] == "0" for r in rows.values())
+          else "safe=dead states or invalid placements")
+    plans = [number(n, 2, "plans") for n in (4, 16, 64, 256)]
+    print(f"plans=from about {round(number(4, 0, 'plans'), -3):,.0f} to about "
+          f"{round(sum(plans) / len(plans), -3):,.0f}")
+    ratios = [f"{number(n, 2, 'simulated s') / number(n, 0, 'simulated s'):.2f}" for n in (4, 16, 64)]
+    print(f"window_time={', '.join(ratios[:-1])} and {ratios[-1]} times")
+    print(f"n256=N = 256 (S = 2,560) completes in {number(256, 2, 'simulated s'):,.1f} s")
 
 
 FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study,

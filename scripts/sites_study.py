@@ -2,12 +2,13 @@
 """More sites for many robots: one swarm run per (sites N, re-plan window W), S = 10 N.
 
 Runs `swarmbuild swarm --shape SHAPE --robots R --sites N --samples 10N --replan-window W
---threads 1 --seed K` under `/usr/bin/time -v` for every N of --sites, W of --windows and seed K
-of 1..--seeds, into OUT/n{N}-w{W}-s{K}/ (a run whose directory already holds summary.json and time.txt is kept: a second
-call resumes), and prints one Markdown table: what the run built (complete, simulated seconds,
-seconds per cube, plans, most robots on the lattice at once, give-ups) and what it cost (CPU
-seconds, user and system, and peak memory, the maximum resident set size). docs/swarm.md's
-sites table is this script's output with the defaults.
+--threads 1 --seed K` under `/usr/bin/time -v` for every N:W of --runs and seed K of 1..--seeds,
+into OUT/n{N}-w{W}-s{K}/ (a run whose directory already holds summary.json and time.txt is kept:
+a second call resumes). Prints a Markdown table of
+what each run built (complete, simulated seconds, seconds per cube, plans, most robots on the
+lattice at once, give-ups), or with --timings what it cost (CPU seconds, user and system, and
+peak memory, the maximum resident set size). docs/swarm.md's sites tables are this script's
+output with the defaults.
 """
 import json
 import re
@@ -35,14 +36,20 @@ def time_v(path):
 def main():
     p = study_common.parser(__doc__, shape="sponge:3", seeds=1, out="out/sites-study")
     p.add_argument("--robots", type=int, default=1000)
-    p.add_argument("--sites", default="4,16,64", help="promotion sites N (S = 10 N)")
-    p.add_argument("--windows", default="0,2", help="re-plan windows, simulated seconds")
+    p.add_argument("--runs", default="4:0,16:0,64:0,4:2,16:2,64:2,256:2",
+                   help="sites N (S = 10 N) and re-plan window W (simulated seconds), as N:W")
+    p.add_argument("--timings", action="store_true", help="the runs' CPU time and peak memory")
     a = p.parse_args()
     out = Path(a.out)
-    print("| sites N | samples S | re-plan window, s | seed | complete | simulated s | s per cube | "
-          "plans | most on the lattice | give-ups | CPU s | peak memory |")
-    print("|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
-    grid = [(int(n), w, k) for n in a.sites.split(",") for w in a.windows.split(",")
+    if a.timings:
+        print("| sites N | re-plan window, s | seed | CPU s | peak memory |")
+        print("|---:|---:|---:|---:|---:|")
+    else:
+        print("| sites N | samples S | re-plan window, s | seed | complete | simulated s | "
+              "s per cube | plans | most on the lattice | give-ups | dead states | "
+              "invalid placements |")
+        print("|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+    grid = [(int(n), w, k) for n, w in (r.split(":") for r in a.runs.split(","))
             for k in range(1, a.seeds + 1)]
     for n, w, k in grid:
         run = out / f"n{n}-w{w}-s{k}"
@@ -59,11 +66,15 @@ def main():
                 sys.exit(f"sites_study.py: {' '.join(cmd)} exited {done.returncode}: "
                          f"{done.stderr.strip()}")
         s = json.loads(summary.read_text())
-        cpu, mib = time_v(timing)
-        print(f"| {n} | {10 * n} | {float(w):g} | {k} | {'yes' if s['complete'] else 'no'} | "
-              f"{s['total_time']:,.1f} | {s['total_time'] / max(1, s['placed']):.2f} | "
-              f"{s['plans']:,} | {s['max_robots_on_lattice']:,} | {s['give_ups']:,} | "
-              f"{cpu:.0f} | {mib:.0f} MiB |", flush=True)
+        if a.timings:
+            cpu, mib = time_v(timing)
+            print(f"| {n} | {float(w):g} | {k} | {cpu:.0f} | {mib:.0f} MiB |", flush=True)
+        else:
+            print(f"| {n} | {10 * n} | {float(w):g} | {k} | {'yes' if s['complete'] else 'no'} | "
+                  f"{s['total_time']:,.1f} | {s['total_time'] / max(1, s['placed']):.2f} | "
+                  f"{s['plans']:,} | {s['max_robots_on_lattice']:,} | {s['give_ups']:,} | "
+                  f"{s['dead_states']} | {s['invalid_placements']} |",
+                  flush=True)
 
 
 if __name__ == "__main__":
