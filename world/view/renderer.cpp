@@ -42,9 +42,12 @@ const Renderer* load() {
   };
   if (handle == nullptr) throw fail(dlerror());
   const auto entry = reinterpret_cast<RendererEntry>(dlsym(handle, kRendererEntry));
-  if (entry == nullptr) throw fail(fmt::format("no {} in it", kRendererEntry));
-  const Renderer* r = entry(kRendererInterface);
-  if (r == nullptr) throw fail("it was built from another version of swarmbuild");
+  const Renderer* r = entry != nullptr ? entry(kRendererInterface) : nullptr;
+  if (r == nullptr) {
+    dlclose(handle);  // not our plugin, or not of this build: let it go
+    throw fail(entry == nullptr ? fmt::format("no {} in it", kRendererEntry)
+                                : std::string("it was built from another version of swarmbuild"));
+  }
   return r;
 }
 
