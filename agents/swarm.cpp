@@ -131,16 +131,18 @@ void Swarm::finish() {
   run_.depots = static_cast<int>(depots_.size());
   for (const Cell& door : depots_) {
     const bool held = std::any_of(robots_.begin(), robots_.end(), [&](const Robot& r) {
-      return !population_.alive(r.id) && r.onLattice && r.cell == door;
+      return deadOnLattice(r) && r.cell == door;
     });
     if (held) ++run_.depotDoorsHeld;
   }
 }
 
+bool Swarm::deadOnLattice(const Robot& r) const { return !population_.alive(r.id) && r.onLattice; }
+
 int Swarm::stalledInTarget() const {
   int n = 0;
   for (const Robot& r : robots_) {
-    if (!population_.alive(r.id) && r.onLattice && world_.physical().target().contains(r.cell) &&
+    if (deadOnLattice(r) && world_.physical().target().contains(r.cell) &&
         !world_.physical().isAssembled(r.cell)) {
       ++n;
     }

@@ -96,6 +96,8 @@ class Swarm final : public TransportModel {
  private:
   // --- swarm.cpp: the run, the messages, the robots' lives. ---
 
+  // A failed robot still standing in its cell (stalled, not yet carried off).
+  bool deadOnLattice(const Robot& r) const;
   // Stalled robots standing in unfilled target cells: those cells can never be filled.
   int stalledInTarget() const;
   // Messages between the structure and the planner (over LCM, delayed and lossy).

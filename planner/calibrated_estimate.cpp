@@ -100,6 +100,8 @@ class SiteCounter {
   }
   /// Target cells not built yet.
   int remaining() const { return remaining_; }
+  /// 1 for the cells a cube or the ground fills, else 0.
+  const std::vector<uint8_t>& occupied() const { return occupied_; }
   /// Whether target cell i is not built yet.
   bool isEmpty(int32_t i) const { return empty_[static_cast<std::size_t>(i)] != 0; }
   /// k of cell i if it is a site now, else 0 (built, not a target cell, or not a site).
@@ -359,13 +361,12 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
   {
     const std::vector<CellState>& s = state.states();
     ws.rank.assign(s.size(), -1);
-    ws.occupied.assign(s.size(), 0);
     int32_t n = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (s[i] == CellState::kRemaining) ws.rank[i] = n++;
-      ws.occupied[i] = (s[i] == CellState::kGround || s[i] == CellState::kFixed) ? 1 : 0;
     }
   }
+  ws.occupied = ws.counter.occupied();  // the counter was reset to the state above
   const std::size_t remainingCount = state.remainingCount();
   ws.orders.resize(kOrdersPerPath);
 
