@@ -109,6 +109,7 @@ Json transportRunSummary(std::string_view command, const RunStart& start, const 
   summary["time_per_cube"] = placed > 0 ? total / static_cast<double>(placed) : 0.0;
   summary["wall_seconds"] = wallSeconds;
   summary["speedup"] = wallSeconds > 0 ? total / wallSeconds : 0.0;
+  addProcessUsage(summary);
   summary["dead_states"] = run.deadStates;
   summary["dead_at_step"] = run.deadAt ? Json(*run.deadAt) : Json(nullptr);
   summary["dead_witness"] = run.deadWitness;

@@ -5,6 +5,7 @@
 #include "maps/error.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -155,8 +156,28 @@ Json summaryJson(const RunDescription& d, const AssemblyRun& run) {
   summary["changes"] = changesJson;
   summary["final_target"] = run.finalTarget;
   summary["wall_seconds"] = d.wallSeconds ? Json(*d.wallSeconds) : Json(nullptr);
+  if (d.wallSeconds) {
+    addProcessUsage(summary);
+  } else {
+    summary["cpu_seconds"] = nullptr;  // rebuilt from a log: not this run's process
+    summary["peak_rss_mib"] = nullptr;
+  }
   summary["outputs"] = d.outputs;
   return summary;
+}
+
+void addProcessUsage(Json& summary) {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) {
+    summary["cpu_seconds"] = nullptr;
+    summary["peak_rss_mib"] = nullptr;
+    return;
+  }
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  summary["cpu_seconds"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+  summary["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
 void createOutputDirectory(const std::string& dir) {

@@ -43,6 +43,10 @@ Json ratesJson(const AttachmentRates& r);
 Json estimateJson(const TimeEstimate& e);
 /// count, mean, median, p95 and max of `values` (null when empty): timings in summaries.
 Json distributionJson(std::vector<double> values);
+/// What this process has used so far, as summaries report it beside `wall_seconds` (measurements
+/// only, like the wall clock; never an input to a run): `cpu_seconds` (user and system) and
+/// `peak_rss_mib` (the maximum resident set size, MiB), from getrusage.
+void addProcessUsage(Json& summary);
 /// Adds the planner's parameters (samples, sites, heuristic, site safety, rates, seed).
 void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
                           uint64_t seed);

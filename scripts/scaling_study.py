@@ -7,7 +7,8 @@ OUT:
   scaling.csv         one row per run;
   scaling.md          per (robots, controller): runs complete, mean completion time with its
                       95 % confidence interval (Student's t over the seeds; scipy.stats), the
-                      most robots on the lattice at once, depot waits and wall time; then, per
+                      most robots on the lattice at once, depot waits, wall and CPU time and
+                      the largest peak memory (summary.json's measurements); then, per
                       controller, the best robot count and how much longer the runs with more
                       robots than that took (the "no collapse" criterion: at most 25 % more,
                       and every run complete);
@@ -49,6 +50,9 @@ def run_one(a, controller, n, seed, out):
         "verify_problems": len(problems), "max_robots_on_lattice": s["max_robots_on_lattice"],
         "depot_waits": s.get("depot_waits", 0), "motion_plans": s["motion_plans"],
         "wall_seconds": round(s["wall_seconds"], 2),
+        # The process's own measurements (a build from before these keys gives none).
+        "cpu_seconds": round(s["cpu_seconds"], 2) if "cpu_seconds" in s else None,
+        "peak_rss_mib": round(s["peak_rss_mib"], 1) if "peak_rss_mib" in s else None,
     }
     print(f"{controller:8s} robots {n:5d} seed {seed:2d}: {s['stop_reason']}, {s['placed']} cubes "
           f"in {s['total_time']:.0f} s ({s['wall_seconds']:.1f} s wall)", flush=True)
@@ -78,9 +82,13 @@ def main():
         return [r for r in rows if r["controller"] == controller and r["robots"] == n]
 
     lines = ["| robots | controller | runs complete | mean completion time (s), 95 % CI | "
-             "most on the lattice (mean) | depot waits (mean) | wall s (mean) | "
-             "dead states | verify problems |",
-             "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "most on the lattice (mean) | depot waits (mean) | wall s (mean) | CPU s (mean) | "
+             "peak memory, MiB (largest) | dead states | verify problems |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+
+    def measured(sel, key, summarise, spec):
+        values = [r[key] for r in sel if r[key] is not None]
+        return format(summarise(values), spec) if len(values) == len(sel) else "n/a"
     means = {}
     for n in robots:
         for controller in controllers:
@@ -96,6 +104,8 @@ def main():
                 f"{statistics.mean(r['max_robots_on_lattice'] for r in sel):,.0f} | "
                 f"{statistics.mean(r['depot_waits'] for r in sel):,.0f} | "
                 f"{statistics.mean(r['wall_seconds'] for r in sel):,.1f} | "
+                f"{measured(sel, 'cpu_seconds', statistics.mean, ',.1f')} | "
+                f"{measured(sel, 'peak_rss_mib', max, ',.0f')} | "
                 f"{sum(r['dead_states'] for r in sel)} | "
                 f"{sum(r['verify_problems'] for r in sel)} |")
     lines += ["", f"No collapse (beyond the best count, at most {ALLOWED_SLOWDOWN - 1:.0%} more "

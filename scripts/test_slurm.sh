@@ -135,7 +135,8 @@ check "each run's events.lcm and placements.csv equal the local run's" [ $same -
 check "runs.csv equals the local one, less wall-clock columns" [ "$("$py" -c "
 import pandas
 a = pandas.read_csv('$tmp/slurm-run/runs.csv'); b = pandas.read_csv('$tmp/local-run/runs.csv')
-clock = [c for c in a.columns if 'wall' in c or 'speedup' in c or '_ms.' in c]
+clock = [c for c in a.columns if 'wall' in c or 'speedup' in c or '_ms.' in c
+         or c in ('cpu_seconds', 'peak_rss_mib')]
 print(a.drop(columns=clock).equals(b.drop(columns=clock)))")" = True ]
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

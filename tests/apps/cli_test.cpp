@@ -41,6 +41,9 @@ TEST_F(CliTest, AssembleWritesItsOutputsAndRepeatsForASeed) {
   EXPECT_EQ(summary["cubes"], 32);
   EXPECT_EQ(summary["complete"], true);
   EXPECT_EQ(summary["seed"], 4);
+  // The process's own usage, measured: some CPU time and at least a MiB of memory.
+  EXPECT_GT(summary["cpu_seconds"].get<double>(), 0.0);
+  EXPECT_GT(summary["peak_rss_mib"].get<double>(), 1.0);
   EXPECT_EQ(summary["samples"], 40);
   EXPECT_EQ(summary["heuristic"], "quickest");
   const Result rc = run("assemble --shape wall --seed 5 --out " + (dir_ / "c").string());
@@ -77,7 +80,7 @@ TEST_F(CliTest, ReplayCheckReproducesAnAssembleRun) {
   EXPECT_EQ(slurp(fs::path(a) / "stages.csv"), slurp(fs::path(r) / "stages.csv"));
   auto liveSummary = nlohmann::json::parse(slurp(fs::path(a) / "summary.json"));
   auto replaySummary = nlohmann::json::parse(slurp(fs::path(r) / "summary.json"));
-  for (const char* key : {"command", "wall_seconds", "outputs"}) {
+  for (const char* key : {"command", "wall_seconds", "cpu_seconds", "peak_rss_mib", "outputs"}) {
     liveSummary.erase(key);
     replaySummary.erase(key);
   }
@@ -305,6 +308,8 @@ TEST_F(CliTest, SwarmWritesItsOutputsAndTheyCheckOut) {
   EXPECT_EQ(summary["complete"], true);
   EXPECT_EQ(summary["dead_states"], 0);
   EXPECT_GT(summary["messages_lost"].get<int64_t>(), 0);
+  EXPECT_GT(summary["cpu_seconds"].get<double>(), 0.0);
+  EXPECT_GT(summary["peak_rss_mib"].get<double>(), 1.0);
   EXPECT_TRUE(fs::exists(out / "target.xyz"));
   // The log replays with every site set reproduced.
   const Result replay = run("replay --check " + (out / "events.lcm").string());
