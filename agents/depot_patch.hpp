@@ -26,6 +26,10 @@ class DepotPatch {
   DepotPatch(Cell door, int depots, SimTime markLife);
 
   Cell door() const { return door_; }
+  /// The depot opens a new door on the rim, its old one held for good by a failed robot. The
+  /// patch is the depot's own substrate along its stretch of rim: it moves with the door, and
+  /// keeps its marks and notes.
+  void moveDoor(Cell door) { door_ = door; }
   /// The ground cell under the door, whose cache the robot reads.
   Cell substrate() const { return {door_.x, door_.y, -1}; }
 

@@ -239,6 +239,7 @@ void Swarm::onFailure(int id) {
     stalls_.stalled(fmt::format("robot-{}", r.id), r.cell,
                     r.carrying ? "stall on the lattice, its cube lost" : "stall on the lattice",
                     [this, id] { carryOff(id); });
+    if (!stalls_.rescues()) reopenDoor(r.cell);
     return;
   }
   if (log_) {

@@ -216,8 +216,11 @@ struct SwarmRun : TransportRun {
   int robotsRescued = 0;  ///< Stalled robots carried off the lattice (rescueAfterSeconds).
   int depots = 0;         ///< Depots laid out on the rim.
   /// Depots whose door a failed robot stands on when the run ends: no robot leaves or enters
-  /// them any more. With every door held (and no rescue) the build can only stop.
+  /// them any more. A robot stalled for good on a door moves that door (depotDoorsMoved), so
+  /// one stays held only while no free rim cell is left for it.
   int depotDoorsHeld = 0;
+  /// New doors opened because a robot stalled for good on a depot's door.
+  int depotDoorsMoved = 0;
   /// Every robot's cell just after the 1st, 2nd, 4th, 8th, ... deposit: a check of the
   /// positions rebuilt from the log (RobotTraffic).
   std::vector<RobotPositionCheck> positionChecks;

@@ -39,6 +39,23 @@ void Swarm::layOutDepots() {
   }
 }
 
+void Swarm::reopenDoor(Cell cell) {
+  const auto held = std::find(depots_.begin(), depots_.end(), cell);
+  if (held == depots_.end()) return;
+  const std::vector<Cell> rim = area_.rimGroundCells();
+  const Cell* best = nullptr;
+  for (const Cell& c : rim) {
+    if (!space_.isFree(c) || std::find(depots_.begin(), depots_.end(), c) != depots_.end()) {
+      continue;
+    }
+    if (best == nullptr || manhattan(c, cell) < manhattan(*best, cell)) best = &c;
+  }
+  if (best == nullptr) return;
+  *held = *best;
+  patches_[static_cast<std::size_t>(held - depots_.begin())].moveDoor(*best);
+  ++run_.depotDoorsMoved;
+}
+
 void Swarm::enter(int id) {
   Robot& r = robot(id);
   DepotPatch& patch = patches_[static_cast<std::size_t>(r.depot)];

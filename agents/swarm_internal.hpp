@@ -167,6 +167,10 @@ class Swarm final : public TransportModel {
   void goHome(int id);
   // Back in its depot: the patch learns of it, and it waits to leave again.
   void arrivedHome(int id);
+  // A robot stalled for good on `cell`: a depot whose door that is opens a new one, in the
+  // nearest free rim cell that is no depot's door (its patch, the substrate under the door,
+  // heard the fault). Without one free, the door stays held.
+  void reopenDoor(Cell cell);
 
   SwarmConfig config_;
   uint64_t seed_;

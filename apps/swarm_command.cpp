@@ -86,6 +86,7 @@ int runSwarmCommand(const SwarmOptions& options) {
   summary["robots_rescued"] = run.robotsRescued;
   summary["depots"] = run.depots;
   summary["depot_doors_held"] = run.depotDoorsHeld;
+  summary["depot_doors_moved"] = run.depotDoorsMoved;
   summary["unbuildable_cells"] = Json::array();
   for (const Cell& c : run.unbuildableCells) {
     summary["unbuildable_cells"].push_back(Json::array({c.x, c.y, c.z}));

@@ -10,7 +10,7 @@ independently (scripts/verify_run.py on placements.csv). Writes OUT/failures.csv
 run) and OUT/failures.md: per setting, the runs complete (every target cell built), the cubes
 built and the completion time, means with 95 % t intervals over the seeds, and the runs that
 ended with a failed robot standing on every depot's door (summary.json's `depots` and
-`depot_doors_held`). docs/swarm.md's failure table is this script's output with the defaults.
+`depot_doors_held`; a robot stalled for good on a door moves that door, `depot_doors_moved`). docs/swarm.md's failure table is this script's output with the defaults.
 """
 import csv
 import json
@@ -75,6 +75,7 @@ def main():
             "robots_failed": s["robots_failed"], "robots_rescued": s["robots_rescued"],
             "dead_states": s["dead_states"], "verify_problems": len(problems),
             "depots": s["depots"], "doors_held": s["depot_doors_held"],
+            "doors_moved": s["depot_doors_moved"],
         }
         print(f"rate {rate:4s} {mode:11s} seed {seed:2d}: {s['stop_reason']}, {built} of "
               f"{s['cubes']} cubes in {s['total_time']:.0f} s", flush=True)
@@ -102,9 +103,9 @@ def main():
         return f"{fmt.format(mean)} ± {fmt.format(half)}"
 
     lines = ["| failures per robot-hour | mode | every cell built | the rest built | "
-             "cubes built | time (s) | unbuildable cells | every door held | dead states | "
-             "verify problems |",
-             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "cubes built | time (s) | unbuildable cells | doors moved | every door held | "
+             "dead states | verify problems |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for rate in rates:
         for mode in modes:
             sel = [r for r in rows if r["failure_rate"] == float(rate) and r["mode"] == mode]
@@ -114,7 +115,8 @@ def main():
             lines.append(
                 f"| {rate} | {mode} | {complete} of {len(sel)} | {rest} of {len(sel)} | "
                 f"{cell([r['built'] for r in sel])} | {cell([r['total_time'] for r in sel])} | "
-                f"{cell([r['unbuildable'] for r in sel], '{:.1f}')} | {shut} of {len(sel)} | "
+                f"{cell([r['unbuildable'] for r in sel], '{:.1f}')} | "
+                f"{cell([r['doors_moved'] for r in sel], '{:.1f}')} | {shut} of {len(sel)} | "
                 f"{sum(r['dead_states'] for r in sel)} | "
                 f"{sum(r['verify_problems'] for r in sel)} |")
     table = "\n".join(lines)

@@ -118,20 +118,22 @@ def failure_study(out, _):
     low = [r for r in runs if float(r["failure_rate"]) == 0.5 and r["mode"] == "stall-stays"]
     print(f"unbuildable=everything but {sum(int(r['unbuildable']) for r in low) / len(low):.1f} cells")
     rest = [r for r in stays if r["stop_reason"] == "complete"]
-    print(f"rest=only {len(rest)} of {len(stays)} do")
+    print(f"rest={len(rest)} of {len(stays)} do")
+    moved = sum(int(r["doors_moved"]) for r in stays) / len(stays)
+    print(f"moved={moved:.1f} times per run")
     print(f"other=the other {len(stays) - len(rest)} stop")
 
     def shut(r):
         return int(r["depots"]) > 0 and int(r["doors_held"]) == int(r["depots"])
     held = [r for r in runs if shut(r)]
-    print(f"each=Each of the {len(held)} ends")
-    print(f"depots=every one of the {'/'.join(sorted({r['depots'] for r in held}))} depots")
+    print(f"held={len(held)} of them stop with no progress")
+    if held and all(r["stop_reason"] == "no progress" for r in held):
+        print(f"depots=every one of the {'/'.join(sorted({r['depots'] for r in held}))} depots")
+    blocked = [r for r in stays if r["stop_reason"] == "blocked by stalled robots"]
+    print(f"blocked={len(blocked)} ends `blocked by stalled robots`")
     others = [r for r in runs if r not in held]
     print(f"others=Among the {len(others)} other runs, "
           f"{'none' if not any(map(shut, others)) else 'some'} ends")
-    counts = sorted({int(r["doors_held"]) for r in rest})
-    print(f"complete=the {len(rest)} that complete")
-    print("held=" + " or ".join(map(str, counts)) + " held")
 
 
 STUDIES = {"site-safety-price": site_safety_price, "site-safety-stress": site_safety_stress,

@@ -276,30 +276,41 @@ TEST(StallSwarmTest, WithoutRescueItReportsExactlyTheCellsUnderDeadRobotsAndBuil
 
 // The depots' doors held at the end, against the log: the doors (where robots pick up), and
 // the cells where a robot stays for good.
-TEST(StallSwarmTest, TheDoorsHeldByDeadRobotsAreCountedAsTheLogShowsThem) {
+TEST(StallSwarmTest, ARobotStalledForGoodOnADoorMovesTheDoorAndNoRobotLeavesByTheOldOne) {
+  // Robots that die within a minute, never carried off, two depots on the wall's rim: some die
+  // on a door. That depot opens a new door in a free rim cell; no robot picks up a cube at the
+  // old one after the fault, and no door is held when the run ends. (With seed 4 the dead fill
+  // the whole rim, and a door then stays held: the seeds here leave the rim free cells.)
   const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
-  int held = 0;
-  for (uint64_t seed = 1; seed <= 4; ++seed) {
+  int moved = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
     SwarmConfig c = failingSwarm(-1);
     c.depots = 2;
     const LoggedSwarm r = runWithLog(shape, c, seed);
-    std::set<Cell> doors, dead;
+    std::set<Cell> doors;   // cells where a robot has picked up a cube so far
+    std::set<Cell> closed;  // doors a robot died on for good
+    int pickupsAtClosedDoors = 0;
     for (const LoggedEvent& e : r.events) {
       const Message m = decodeMessage(e.channel, e.data);
       if (const auto* f = std::get_if<FaultEvent>(&m)) {
-        if (f->kind == FaultKind::kRobotAbandoned) dead.insert(f->cell);
+        if (f->kind == FaultKind::kRobotAbandoned && doors.count(f->cell) > 0) {
+          closed.insert(f->cell);
+        }
       } else if (const auto* s = std::get_if<RobotState>(&m)) {
-        if (s->mode == RobotMode::kPickingUp) doors.insert(s->position);
+        if (s->mode != RobotMode::kPickingUp) continue;
+        doors.insert(s->position);
+        pickupsAtClosedDoors += closed.count(s->position) > 0 ? 1 : 0;
       }
     }
     EXPECT_EQ(r.run.depots, 2);
-    EXPECT_EQ(doors.size(), 2u) << "seed " << seed;
-    int expected = 0;
-    for (const Cell& d : doors) expected += static_cast<int>(dead.count(d));
-    EXPECT_EQ(r.run.depotDoorsHeld, expected) << "seed " << seed;
-    held += r.run.depotDoorsHeld;
+    EXPECT_EQ(pickupsAtClosedDoors, 0) << "seed " << seed;
+    EXPECT_EQ(r.run.depotDoorsHeld, 0) << "seed " << seed;
+    EXPECT_EQ(static_cast<int>(closed.size()), r.run.depotDoorsMoved) << "seed " << seed;
+    EXPECT_LE(doors.size(), 2u + static_cast<std::size_t>(r.run.depotDoorsMoved));
+    expectLegal(shape, r.run);
+    moved += r.run.depotDoorsMoved;
   }
-  EXPECT_GT(held, 0) << "no door was held in any run: the test shows nothing";
+  EXPECT_GT(moved, 0) << "no robot died on a door in any run: the test shows nothing";
 }
 
 TEST(StallSwarmTest, SameSeedSameLogWithStallsAndRescues) {
