@@ -428,6 +428,13 @@ bool isReachableFromOutside(const GridLayout& layout, const CellState* s, int32_
   // The planar world moves in the plane alone: the first four faces (+x, -x, +y, -y).
   const std::size_t moves = world == LatticeWorld::kPlanar ? 4 : 6;
   const std::array<int32_t, 6>& faces = layout.faceStrides();
+  // A straight line of free cells to the exterior is a path: on a structure's surface the way
+  // up is almost always one, found in O(box side) instead of a search of the space around.
+  for (std::size_t f = 0; f < moves; ++f) {
+    for (int32_t n = i + faces[f]; free(s[n]); n += faces[f]) {
+      if (layout.isExterior(n)) return true;
+    }
+  }
   std::unordered_set<int32_t> seen = {i};
   std::deque<int32_t> queue = {i};
   while (!queue.empty()) {

@@ -158,7 +158,7 @@ def robot_log():
 
 def sponge_sites():
     rows = {(int(r["sites N"]), float(r["re-plan window, s"])): r
-            for r in table("docs/swarm.md", "| sites N | samples S | re-plan window, s |")}
+            for r in table("docs/swarm.md", "| robots | sites N | samples S | re-plan window, s |")}
 
     def number(n, w, column):
         return float(rows[n, w][column].replace(",", ""))

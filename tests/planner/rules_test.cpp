@@ -106,6 +106,18 @@ TEST(RulesTest, ReachabilitySeesEnclosedCavities) {
   EXPECT_FALSE(isReachableFromOutside(dut.layout, dut.states.data(), dut.at({1, 1, 1})));
   EXPECT_TRUE(isReachableFromOutside(dut.layout, dut.states.data(), dut.at({1, 1, 1}),
                                      /*remainingIsEmpty=*/true));
+
+  // A cavity of two cells: a straight line of free cells from one crosses the other and ends
+  // at a wall, not outside.
+  std::vector<Cell> box;
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z < 3; ++z)
+        if (!(y == 1 && z == 1 && (x == 1 || x == 2))) box.push_back({x, y, z});
+  const Grid hollow(box);
+  for (const Cell c : {Cell{1, 1, 1}, Cell{2, 1, 1}}) {
+    EXPECT_FALSE(isReachableFromOutside(hollow.layout, hollow.states.data(), hollow.at(c)));
+  }
 }
 
 // Every rule of the grid code agrees with the oracle, on every cube of random shapes.
@@ -136,6 +148,9 @@ TEST(RulesTest, AgreesWithReferenceOnRandomShapes) {
       bool touchesReachable = false;
       for (int32_t d : dut.layout.faceStrides()) touchesReachable |= reach[i + d] != 0;
       EXPECT_EQ(touchesReachable, reference::reachable(rest, c, map.bounds()));
+      // The single-cell search (its straight lines first, then the search) says the same.
+      EXPECT_EQ(isReachableFromOutside(dut.layout, dut.states.data(), i),
+                reference::reachable(rest, c, map.bounds()));
     }
   }
   EXPECT_GT(globalSearches, 50) << "the random shapes must exercise the global search";
