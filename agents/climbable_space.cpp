@@ -75,14 +75,25 @@ void ClimbableSpace::setRobot(Cell c, bool present) {
 }
 
 std::vector<Cell> ClimbableSpace::freeCells(std::optional<Cell> self) const {
-  std::vector<Cell> cells;
-  const Cell lo = area_.min(), hi = area_.max();
-  for (int32_t x = lo.x; x <= hi.x; ++x) {
-    for (int32_t y = lo.y; y <= hi.y; ++y) {
-      for (int32_t z = lo.z; z <= hi.z; ++z) {
-        if (isFree({x, y, z}, self)) cells.push_back({x, y, z});
+  if (climbableVersion_ != structureVersion_) {
+    climbable_.clear();
+    const Cell lo = area_.min(), hi = area_.max();
+    for (int32_t x = lo.x; x <= hi.x; ++x) {
+      for (int32_t y = lo.y; y <= hi.y; ++y) {
+        for (int32_t z = lo.z; z <= hi.z; ++z) {
+          const int32_t i = index({x, y, z});
+          if ((state_[i] & (kInside | kCube)) == kInside && support_[i] != 0) {
+            climbable_.push_back({x, y, z});
+          }
+        }
       }
     }
+    climbableVersion_ = structureVersion_;
+  }
+  std::vector<Cell> cells;
+  cells.reserve(climbable_.size());
+  for (const Cell& c : climbable_) {
+    if ((state_[index(c)] & kRobot) == 0 || (self && *self == c)) cells.push_back(c);
   }
   return cells;
 }

@@ -66,7 +66,9 @@ class ClimbableSpace {
   uint64_t structureVersion() const { return structureVersion_; }
   /// Number of robots standing in the work area.
   int robotCount() const { return robotCount_; }
-  /// Every free cell (for `self` as in isFree), in canonical cell order. O(work area).
+  /// Every free cell (for `self` as in isFree), in canonical cell order. O(climbable cells):
+  /// the climbable cells are listed again only after a cube changed (O(work area)). Not thread
+  /// safe (it keeps that list).
   std::vector<Cell> freeCells(std::optional<Cell> self = std::nullopt) const;
 
  private:
@@ -85,6 +87,9 @@ class ClimbableSpace {
   std::vector<uint8_t> state_;    // kCube | kRobot | kInside bits per cell
   std::vector<uint8_t> support_;  // occupied 26-neighbours (cubes and ground), 0..26
   uint64_t structureVersion_ = 0;
+  // The climbable cells (robots or not), in canonical order, as of climbableVersion_.
+  mutable std::vector<Cell> climbable_;
+  mutable uint64_t climbableVersion_ = ~uint64_t{0};
   int robotCount_ = 0;
 };
 

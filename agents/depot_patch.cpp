@@ -40,9 +40,11 @@ DepotReading DepotPatch::read(const StructureCaches& caches, SimTime now) const 
   reading.depots = depots_;
   reading.door = door_;
   reading.noteWrites = noteWrites_;
-  for (const auto& [site, leaseEnd] : notes_) {
-    if (leaseEnd > now) reading.notes.push_back({site, leaseEnd});
-  }
+  // The notes by lease end, latest first: those still running are a prefix.
+  const auto live = std::partition_point(byLease_.begin(), byLease_.end(),
+                                         [now](const SiteSighting& s) { return s.leaseEnd > now; });
+  reading.notes = std::span<const SiteSighting>(byLease_.data(),
+                                                static_cast<std::size_t>(live - byLease_.begin()));
   return reading;
 }
 
@@ -53,6 +55,11 @@ void DepotPatch::writeNotes(std::span<const SiteSighting> sites, SimTime now) {
     if (!added) it->second = std::max(it->second, s.leaseEnd);
   }
   std::erase_if(notes_, [now](const auto& note) { return note.second <= now; });
+  byLease_.clear();
+  for (const auto& [site, leaseEnd] : notes_) byLease_.push_back({site, leaseEnd});
+  std::stable_sort(
+      byLease_.begin(), byLease_.end(),
+      [](const SiteSighting& a, const SiteSighting& b) { return a.leaseEnd > b.leaseEnd; });
 }
 
 void DepotPatch::fade(SimTime now) {

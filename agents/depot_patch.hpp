@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <span>
+#include <vector>
 
 namespace swarmbuild {
 
@@ -60,10 +61,11 @@ class DepotPatch {
   Cell door_;
   int depots_;
   SimTime markLife_;
-  std::deque<SimTime> toSite_;     // when each mark was made, oldest first
-  std::deque<SimTime> exploring_;  // the same for robots that went to look for a site
-  std::map<Cell, SimTime> notes_;  // site -> lease end
-  uint64_t noteWrites_ = 0;        // calls of writeNotes
+  std::deque<SimTime> toSite_;         // when each mark was made, oldest first
+  std::deque<SimTime> exploring_;      // the same for robots that went to look for a site
+  std::map<Cell, SimTime> notes_;      // site -> lease end
+  std::vector<SiteSighting> byLease_;  // the notes, latest lease end first (what read() shows)
+  uint64_t noteWrites_ = 0;            // calls of writeNotes
 };
 
 }  // namespace swarmbuild

@@ -41,8 +41,9 @@ struct DepotReading {
   /// earlier reading with the same count, less those whose lease has ended since.
   uint64_t noteWrites = 0;
   /// Sites that robots back from their trips wrote into the patch, with their lease ends (only
-  /// those whose lease still runs).
-  std::vector<SiteSighting> notes;
+  /// those whose lease still runs), latest lease end first. A view into the patch: valid until
+  /// robots write notes into it again.
+  std::span<const SiteSighting> notes;
 };
 
 /// What a carrying robot decides to do next.

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <utility>
@@ -97,13 +98,19 @@ class SiteMemoryController : public RobotController {
   // Forgets the sites whose lease has ended by `now`: no reading brings them back (a later
   // lease is a new sighting), and every choice passes over them.
   void forgetEnded(SimTime now) {
+    if (now < nextLeaseEnd_) return;  // nothing has ended yet
     std::erase_if(known_, [now](const auto& entry) { return entry.second.leaseEnd <= now; });
+    nextLeaseEnd_ = std::numeric_limits<SimTime>::max();
+    for (const auto& [cell, known] : known_) {
+      nextLeaseEnd_ = std::min(nextLeaseEnd_, known.leaseEnd);
+    }
   }
   // Remembers `sightings` read at `now` (a later lease end renews a site known already).
   void learn(std::span<const SiteSighting> sightings, SimTime now) {
     for (const SiteSighting& s : sightings) {
       auto [it, added] = known_.try_emplace(s.site, Known{s.leaseEnd, now});
       if (!added) it->second.leaseEnd = std::max(it->second.leaseEnd, s.leaseEnd);
+      nextLeaseEnd_ = std::min(nextLeaseEnd_, s.leaseEnd);  // a bound: renewals only raise it
     }
   }
 
@@ -115,6 +122,8 @@ class SiteMemoryController : public RobotController {
 
   ControllerConfig config_;
   std::map<Cell, Known> known_;
+  // No lease in known_ ends before this (a lower bound, exact after forgetEnded).
+  SimTime nextLeaseEnd_ = std::numeric_limits<SimTime>::max();
   std::map<Cell, SimTime> avoid_;  // sites given up on, until when
 };
 

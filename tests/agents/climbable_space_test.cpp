@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -142,6 +143,36 @@ TEST(ClimbableSpaceTest, RobotsBlockCellsButNotTheirOwn) {
   dut.setRobot({1, 1, 0}, false);
   EXPECT_TRUE(dut.isFree({1, 1, 0}));
   EXPECT_EQ(dut.robotCount(), 0);
+}
+
+// freeCells keeps the climbable cells between cube changes: after random cubes and robots come
+// and go, it is still every cell isFree says, in canonical (x, then y, then z) order.
+TEST(ClimbableSpaceTest, FreeCellsFollowCubesAndRobots) {
+  ClimbableSpace dut(kArea);
+  Rng rng(7);
+  std::set<Cell> robots;
+  for (int step = 0; step < 400; ++step) {
+    const Cell c{static_cast<int32_t>(rng.uniformBelow(7)) - 3,
+                 static_cast<int32_t>(rng.uniformBelow(7)) - 3,
+                 static_cast<int32_t>(rng.uniformBelow(3))};
+    if (robots.count(c) > 0) {
+      dut.setRobot(c, false);
+      robots.erase(c);
+    } else if (step % 3 == 0) {
+      dut.setCube(c, !dut.hasCube(c));
+    } else if (!dut.hasCube(c)) {
+      dut.setRobot(c, true);
+      robots.insert(c);
+    }
+    const std::optional<Cell> self =
+        robots.empty() ? std::nullopt : std::optional<Cell>(*robots.begin());
+    std::vector<Cell> expected;
+    for (int32_t x = -3; x <= 3; ++x)
+      for (int32_t y = -3; y <= 3; ++y)
+        for (int32_t z = 0; z <= 4; ++z)
+          if (dut.isFree({x, y, z}, self)) expected.push_back({x, y, z});
+    ASSERT_EQ(dut.freeCells(self), expected) << "step " << step;
+  }
 }
 
 TEST(ClimbableSpaceDeathTest, TwoRobotsNeverShareACell) {
