@@ -177,7 +177,18 @@ void addProcessUsage(Json& summary) {
     return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
   };
   summary["cpu_seconds"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
-  summary["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+  // The high-water mark of this program's own memory. getrusage's ru_maxrss would not do: Linux
+  // carries it over exec, so a program started by a large process (a Python study script)
+  // reports that process's size.
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      summary["peak_rss_mib"] = std::stod(line.substr(6)) / 1024.0;  // kB
+      return;
+    }
+  }
+  summary["peak_rss_mib"] = nullptr;  // no /proc: not measured
 }
 
 void createOutputDirectory(const std::string& dir) {

@@ -45,7 +45,8 @@ Json estimateJson(const TimeEstimate& e);
 Json distributionJson(std::vector<double> values);
 /// What this process has used so far, as summaries report it beside `wall_seconds` (measurements
 /// only, like the wall clock; never an input to a run): `cpu_seconds` (user and system) and
-/// `peak_rss_mib` (the maximum resident set size, MiB), from getrusage.
+/// `peak_rss_mib` (the maximum resident set size, MiB: VmHWM of /proc/self/status; null where
+/// there is none), from getrusage and /proc.
 void addProcessUsage(Json& summary);
 /// Adds the planner's parameters (samples, sites, heuristic, site safety, rates, seed).
 void addPlannerParameters(Json& summary, const PlannerConfig& planner, const AttachmentRates& rates,
