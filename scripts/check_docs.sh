@@ -13,8 +13,8 @@
 # The block is the fenced block right after the comment, or, if no fence follows, the lines up to
 # the next blank line (a Markdown table). Its lines must equal the command's output lines, in
 # order, after masking wall-clock figures (a number next to "wall" or "ms", "<n> s wall" forms,
-# and the cells of a table column whose header names "wall") on both sides; blank lines are not
-# compared. `check-slow:` marks a block whose command takes minutes: it is rerun only with --all.
+# and the cells of a table column whose header names "wall", "CPU" or "memory") on both sides;
+# blank lines are not compared. `check-slow:` marks a block whose command takes minutes: it is rerun only with --all.
 #
 # A page that a script writes whole (docs/paper-results.md, docs/swarm-results.md) carries a
 # file marker instead, anywhere in it (the script writes it into the page):
@@ -64,6 +64,7 @@ WALL = [
     (re.compile(r"\d+(\.\d+)?(e[-+]?\d+)?\s*(s|ms|min)\s+(of\s+)?wall"), "<wall>"),
     (re.compile(r"wall(\s+time)?[:=]?\s*\d+(\.\d+)?(e[-+]?\d+)?\s*(s|ms|min)?"), "<wall>"),
     (re.compile(r'"wall_seconds":\s*[0-9.e+-]+'), '"wall_seconds": <wall>'),
+    (re.compile(r'"(cpu_seconds|peak_rss_mib)":\s*[0-9.e+-]+'), r'"\1": <measured>'),
     (re.compile(r"\d+(\.\d+)?\s*ms\b"), "<ms>"),
     (re.compile(r"\d+(\.\d+)?x simulated time"), "<speed>x simulated time"),
 ]
@@ -77,14 +78,16 @@ def mask(line):
 
 
 def mask_tables(lines):
-    """Lines with the cells of every table column whose header names "wall" masked."""
+    """Lines with the cells of every table column whose header names "wall", "CPU" or "memory"
+    (measurements, never the same twice) masked."""
     out, wall_columns = [], None
     for line in lines:
         row = line.strip()
         if not row.startswith("|"):
             wall_columns = None
         elif wall_columns is None:  # a table's header
-            wall_columns = {i for i, c in enumerate(row.strip("|").split("|")) if "wall" in c.lower()}
+            wall_columns = {i for i, c in enumerate(row.strip("|").split("|"))
+                            if any(w in c.lower() for w in ("wall", "cpu", "memory"))}
         elif wall_columns:
             cells = row.strip("|").split("|")
             line = "|" + "|".join("<wall>" if i in wall_columns else c
