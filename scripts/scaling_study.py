@@ -51,8 +51,8 @@ def run_one(a, controller, n, seed, out):
         "depot_waits": s.get("depot_waits", 0), "motion_plans": s["motion_plans"],
         "wall_seconds": round(s["wall_seconds"], 2),
         # The process's own measurements (a build from before these keys gives none).
-        "cpu_seconds": round(s["cpu_seconds"], 2) if "cpu_seconds" in s else None,
-        "peak_rss_mib": round(s["peak_rss_mib"], 1) if "peak_rss_mib" in s else None,
+        "cpu_seconds": round(s["cpu_seconds"], 2) if s.get("cpu_seconds") is not None else None,
+        "peak_rss_mib": round(s["peak_rss_mib"], 1) if s.get("peak_rss_mib") is not None else None,
     }
     print(f"{controller:8s} robots {n:5d} seed {seed:2d}: {s['stop_reason']}, {s['placed']} cubes "
           f"in {s['total_time']:.0f} s ({s['wall_seconds']:.1f} s wall)", flush=True)
@@ -66,17 +66,28 @@ def main():
     p.add_argument("--max-time", type=float, default=20000, help="simulated seconds per run")
     p.add_argument("--jobs", type=int, default=1, help="runs at the same time")
     p.add_argument("--extra", default="", help="more flags for swarmbuild swarm")
+    p.add_argument("--report-only", action="store_true",
+                   help="no runs: the tables and the plot from OUT/scaling.csv")
     a = p.parse_args()
     out, robots, controllers, seeds = study_common.swarm_grid(a)
 
-    jobs = [(c, n, k) for n in robots for c in controllers for k in seeds]
-    with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        rows = list(pool.map(lambda j: run_one(a, j[0], j[1], j[2], out), jobs))
-
-    with open(out / "scaling.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
+    if a.report_only:
+        with open(out / "scaling.csv", newline="") as f:
+            rows = [{k: (v == "True" if k == "complete" else
+                         None if v == "" else
+                         v if k in ("shape", "controller", "stop_reason") else
+                         float(v) if k in ("total_time", "wall_seconds", "cpu_seconds",
+                                           "peak_rss_mib") else int(v))
+                     for k, v in r.items()} for r in csv.DictReader(f)]
+        rows = [r for r in rows if r["controller"] in controllers and r["robots"] in robots]
+    else:
+        jobs = [(c, n, k) for n in robots for c in controllers for k in seeds]
+        with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            rows = list(pool.map(lambda j: run_one(a, j[0], j[1], j[2], out), jobs))
+        with open(out / "scaling.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+            w.writeheader()
+            w.writerows(rows)
 
     def select(controller, n):
         return [r for r in rows if r["controller"] == controller and r["robots"] == n]
