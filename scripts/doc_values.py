@@ -11,16 +11,20 @@ makes it, so a table re-made from a new run makes the prose stale here. FIGURES:
   swarm-scaling        docs/swarm.md, Figures, "Scaling on the hand" (its table)
   robot-log            docs/viewing.md, the bytes of a route (the log-size table)
   sponge-sites         docs/swarm.md, "More sites for 1,000 robots on the sponge" (its table)
+  pyramid-sites        docs/swarm.md, "More sites on pyramid:79" (its table)
 """
 import sys
 from pathlib import Path
 
 
-def table(page, header):
-    """The rows (dicts by header cell) of the first table in page whose header starts so."""
+def table(page, header, nth=0):
+    """The rows (dicts by header cell) of the first (or the nth, from 0) table in page whose
+    header starts so."""
     lines = Path(page).read_text().splitlines()
     for i, line in enumerate(lines):
-        if line.startswith(header):
+        if line.startswith(header) and nth > 0:
+            nth -= 1
+        elif line.startswith(header):
             names = [c.strip() for c in line.strip().strip("|").split("|")]
             rows = []
             for row in lines[i + 2:]:
@@ -156,6 +160,25 @@ def robot_log():
     print(f"route=about {round(size / count, -2):.0f} bytes")
 
 
+def joined(items):
+    """a, b and c."""
+    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else items[0]
+
+
+def pyramid_sites():
+    rows = table("docs/swarm.md", "| robots | sites N | samples S | re-plan window, s |", nth=1)
+    counts = sorted({r["robots"] for r in rows}, key=lambda r: int(r.replace(",", "")))
+    for robots in counts:
+        mine = sorted((r for r in rows if r["robots"] == robots), key=lambda r: int(r["sites N"]))
+        key = robots.replace(",", "")
+        print(f"cubes_{key}={robots} robots build {joined([r['cubes'] for r in mine])} cubes")
+        best = min(mine, key=lambda r: float(r["s per cube"]))
+        print(f"best_{key}=fastest with {best['sites N']} sites ({best['s per cube']} s per cube)")
+    print(f"sites={joined(sorted({r['sites N'] for r in rows}, key=int))}")
+    dead = sum(int(r["dead states"]) + int(r["invalid placements"]) for r in rows)
+    print(f"clean={dead} dead states or invalid placements")
+
+
 def sponge_sites():
     rows = {(int(r["sites N"]), float(r["re-plan window, s"])): r
             for r in table("docs/swarm.md", "| robots | sites N | samples S | re-plan window, s |")}
@@ -181,7 +204,8 @@ def sponge_sites():
 
 
 FIGURES = {"estimator-coverage": estimator_coverage, "fluidic-study": fluidic_study,
-           "swarm-scaling": swarm_scaling, "robot-log": robot_log, "sponge-sites": sponge_sites}
+           "swarm-scaling": swarm_scaling, "robot-log": robot_log, "sponge-sites": sponge_sites,
+           "pyramid-sites": pyramid_sites}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in FIGURES:
