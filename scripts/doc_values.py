@@ -17,14 +17,17 @@ import sys
 from pathlib import Path
 
 
-def table(page, header, nth=0):
-    """The rows (dicts by header cell) of the first (or the nth, from 0) table in page whose
-    header starts so."""
+def table(page, header, after=None):
+    """The rows (dicts by header cell) of the first table in page whose header starts so (the
+    first after the first line holding `after`, if given)."""
     lines = Path(page).read_text().splitlines()
+    start = 0
+    if after is not None:
+        start = next((i for i, line in enumerate(lines) if after in line), len(lines))
     for i, line in enumerate(lines):
-        if line.startswith(header) and nth > 0:
-            nth -= 1
-        elif line.startswith(header):
+        if i < start:
+            continue
+        if line.startswith(header):
             names = [c.strip() for c in line.strip().strip("|").split("|")]
             rows = []
             for row in lines[i + 2:]:
@@ -166,7 +169,8 @@ def joined(items):
 
 
 def pyramid_sites():
-    rows = table("docs/swarm.md", "| robots | sites N | samples S | re-plan window, s |", nth=1)
+    rows = table("docs/swarm.md", "| robots | sites N | samples S | re-plan window, s |",
+                 after="**More sites on `pyramid:79`**")
     counts = sorted({r["robots"] for r in rows}, key=lambda r: int(r.replace(",", "")))
     for robots in counts:
         mine = sorted((r for r in rows if r["robots"] == robots), key=lambda r: int(r["sites N"]))
