@@ -167,28 +167,25 @@ Json summaryJson(const RunDescription& d, const AssemblyRun& run) {
 }
 
 void addProcessUsage(Json& summary) {
+  summary["cpu_seconds"] = nullptr;  // each stays null where it cannot be measured
+  summary["peak_rss_mib"] = nullptr;
   rusage usage{};
-  if (getrusage(RUSAGE_SELF, &usage) != 0) {
-    summary["cpu_seconds"] = nullptr;
-    summary["peak_rss_mib"] = nullptr;
-    return;
+  if (getrusage(RUSAGE_SELF, &usage) == 0) {
+    const auto seconds = [](const timeval& t) {
+      return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    };
+    summary["cpu_seconds"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   }
-  const auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-  };
-  summary["cpu_seconds"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   // The high-water mark of this program's own memory. getrusage's ru_maxrss would not do: Linux
   // carries it over exec, so a program started by a large process (a Python study script)
   // reports that process's size.
   std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
+  for (std::string line; std::getline(status, line);) {
     if (line.rfind("VmHWM:", 0) == 0) {
       summary["peak_rss_mib"] = std::stod(line.substr(6)) / 1024.0;  // kB
-      return;
+      break;
     }
   }
-  summary["peak_rss_mib"] = nullptr;  // no /proc: not measured
 }
 
 void createOutputDirectory(const std::string& dir) {
