@@ -177,6 +177,14 @@ struct SampledOrder {
 // (docs/estimator.md), and each costs one sample of the planner's sampler per path and stage.
 constexpr std::size_t kOrdersPerPath = 4;
 
+// A path draws its orders again from its own state each time it has built this share of what
+// was left when it last drew them (and after every cube once fewer than 1 / 0.03 are left):
+// the planner draws fresh samples at every stage, and orders drawn long ago score the
+// candidates by a past the path no longer has. Drawn once per path, the mimic built the arch
+// with case 2 more slowly than the planner does (docs/estimator.md); redrawn at 3 % the walk of
+// the arch draws its orders about a hundred times, and a run takes about three times as long.
+constexpr double kRedrawShare = 0.03;
+
 // One stage of the simulated process: the summed rate of the promoted sites and the cell the
 // arrival fills (-1 if no site exists).
 struct SimulatedStage {
@@ -313,6 +321,7 @@ struct CalibratedEstimator::Workspace {
   std::vector<std::pair<double, int32_t>> candidates;  // scratch of a simulated stage
   std::vector<int32_t> rank;                           // of each remaining target cell, else -1
   std::vector<uint8_t> occupied;                       // the state's cubes and ground
+  std::vector<Cell> built;                             // a path's placements
   double places = 0;      // min(N, sites offered), summed over the stages seen
   double promotions = 0;  // sites promoted, summed
   SiteCounter counter;
@@ -351,12 +360,7 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
   ws.promotions += static_cast<double>(sites.size());
   const double keep = std::min(1.0, (ws.promotions + 1) / (ws.places + 1));
 
-  const StageSnapshot snapshot(state);
-  if (!ws.generator) {
-    ws.generator = std::make_unique<SequenceGenerator>(snapshot);
-  } else {
-    ws.generator->reset(snapshot);
-  }
+  if (!ws.generator) ws.generator = std::make_unique<SequenceGenerator>(StageSnapshot(state));
   const GridLayout& layout = state.layout();
   {
     const std::vector<CellState>& s = state.states();
@@ -366,12 +370,10 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       if (s[i] == CellState::kRemaining) ws.rank[i] = n++;
     }
   }
-  ws.occupied = ws.counter.occupied();  // the counter was reset to the state above
   const std::size_t remainingCount = state.remainingCount();
   ws.orders.resize(kOrdersPerPath);
 
   std::vector<double> shape, scale;
-  double meanSum = 0;
   for (int j = 0; j < config_.paths; ++j) {
     Rng rng(deriveSeed(seed, static_cast<uint64_t>(j)));
     ws.counter.reset(state);
@@ -386,34 +388,61 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       ++first;
     }
     // The path's orders: samples of the planner's sampler, from the path's own streams, with
-    // the E[k] each cell has in each.
+    // the E[k] each cell has in each. They are drawn again from the path's state each time a
+    // share of what was left when they were drawn has been built.
     const uint64_t orderSeed = deriveSeed(deriveSeed(seed, "orders"), static_cast<uint64_t>(j));
-    for (std::size_t o = 0; o < ws.orders.size(); ++o) {
-      SampledOrder& order = ws.orders[o];
-      Rng orderRng(deriveSeed(orderSeed, static_cast<uint64_t>(o)));
-      const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
+    std::vector<Cell>& built = ws.built;
+    built.clear();
+    int draws = 0;
+    const auto drawOrders = [&](const AssemblyState& from) {
+      const StageSnapshot fromSnapshot(from);
+      ws.generator->reset(fromSnapshot);
+      ws.occupied = ws.counter.occupied();
+      for (std::size_t o = 0; o < ws.orders.size(); ++o) {
+        SampledOrder& order = ws.orders[o];
+        Rng orderRng(deriveSeed(deriveSeed(orderSeed, static_cast<uint64_t>(o)),
+                                static_cast<uint64_t>(draws)));
+        const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
+        if (sample.status != PlanStatus::kOk) continue;  // keep the order drawn before
+        order.cells.clear();
+        order.costOfRank.assign(remainingCount, 0);
+        order.head = 0;
+        order.remaining = 0;
+        for (const Cell& cell : sample.order) {
+          const int32_t c = layout.index(cell);
+          int k = 0;
+          for (int d = 0; d < 6; ++d)
+            k += ws.occupied[static_cast<std::size_t>(c + layout.faceStride(d))];
+          const double cost = rates.expectedTime(std::clamp(k, 1, 3));
+          order.cells.push_back(c);
+          order.costOfRank[static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)])] = cost;
+          order.remaining += cost;
+          ws.occupied[static_cast<std::size_t>(c)] = 1;
+        }
+        for (int32_t c : order.cells) ws.occupied[static_cast<std::size_t>(c)] = 0;
+      }
+      ++draws;
+    };
+    for (SampledOrder& order : ws.orders) {
       order.cells.clear();
       order.costOfRank.assign(remainingCount, 0);
       order.head = 0;
       order.remaining = 0;
-      if (sample.status != PlanStatus::kOk) continue;
-      for (const Cell& cell : sample.order) {
-        const int32_t c = layout.index(cell);
-        int k = 0;
-        for (int d = 0; d < 6; ++d)
-          k += ws.occupied[static_cast<std::size_t>(c + layout.faceStride(d))];
-        const double cost = rates.expectedTime(std::clamp(k, 1, 3));
-        order.cells.push_back(c);
-        order.costOfRank[static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)])] = cost;
-        order.remaining += cost;
-        ws.occupied[static_cast<std::size_t>(c)] = 1;
-      }
-      for (int32_t c : order.cells) ws.occupied[static_cast<std::size_t>(c)] = 0;
     }
+    drawOrders(state);
+    std::size_t builtAtDraw = 0;
     const auto place = [&](int32_t c) {
       ws.counter.place(c);
+      built.push_back(layout.cell(c));
       const auto r = static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)]);
       for (SampledOrder& order : ws.orders) order.remaining -= order.costOfRank[r];
+      const auto left = static_cast<std::size_t>(ws.counter.remaining());
+      if (left > 1 &&
+          static_cast<double>(built.size() - builtAtDraw) >=
+              std::max(1.0, kRedrawShare * static_cast<double>(remainingCount - builtAtDraw))) {
+        builtAtDraw = built.size();
+        drawOrders(state.withFilled(built));
+      }
     };
     place(layout.index(sites[first].cell));
     while (ws.counter.remaining() > 0) {
@@ -444,12 +473,11 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       variance += 1.0 / (stage.rate * stage.rate);
       place(stage.filled);
     }
-    meanSum += mean;
     shape.push_back(mean * mean / variance);
     scale.push_back(variance / mean);
   }
   if (shape.empty()) return e;
-  e.expected = meanSum / static_cast<double>(shape.size());
+  e.expected = mixtureQuantile(shape, scale, 0.5);
   e.low = mixtureQuantile(shape, scale, 0.025);
   e.high = mixtureQuantile(shape, scale, 0.975);
   e.valid = true;

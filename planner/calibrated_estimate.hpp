@@ -17,8 +17,8 @@ namespace swarmbuild {
 
 /// Parameters of the calibrated estimate. Defaults are what docs/estimator.md measured.
 struct CalibratedEstimateConfig {
-  /// Off (the default: it costs about twenty times the planner's own work): stages.csv leaves
-  /// the calibrated columns empty.
+  /// Off (the default: on the hand it costs over a hundred times the planner's own work,
+  /// docs/estimator.md): stages.csv leaves the calibrated columns empty.
   bool enabled = false;
   int paths = 16;  ///< Simulated paths of the rest of the assembly per stage, >= 1.
 
@@ -30,7 +30,7 @@ struct CalibratedEstimateConfig {
   static void visitFields(Self& self, Visitor& v) {
     v.field("calibrated-estimate", self.enabled,
             "Write the calibrated time estimate (stages.csv calibrated_*) beside the paper's "
-            "(about twenty times the CPU time of a run)");
+            "(on the hand over a hundred times the CPU time of a run)");
     v.field("calibrated-paths", self.paths,
             "Simulated paths of the rest of the assembly the calibrated estimate takes per stage",
             checks::between(1, 1024, "1 to 1024 paths"));
@@ -39,7 +39,7 @@ struct CalibratedEstimateConfig {
 
 /// The calibrated estimate of one stage, seconds.
 struct CalibratedEstimate {
-  double expected = 0;  ///< Mean time left to the last arrival.
+  double expected = 0;  ///< Median of the time left to the last arrival.
   double low = 0;       ///< 2.5 % and 97.5 % quantiles of the time left.
   double high = 0;
   bool valid = false;  ///< False when nothing is promoted or nothing remains.
@@ -61,7 +61,8 @@ class CalibratedEstimator {
   /// as published) out of `candidateCount` candidates that sampling found, for a planner with
   /// `planner`'s site count and heuristic and `rates` as the arrival rates. The first stage's
   /// rate is that of `sites`; over config().paths simulated paths drawn from `seed`, each
-  /// following four assembly orders sampled by the planner's own sampler, each later stage
+  /// following four assembly orders sampled by the planner's own sampler (drawn again from
+  /// the path's state each time it has built 3 % of what was left), each later stage
   /// promotes the N sites (or fewer, if fewer exist) that the heuristic would choose among the
   /// orders' next sites, and an arrival fills one in proportion to its rate
   /// (docs/estimator.md). Invalid if `sites` is empty or `state` is complete.

@@ -63,12 +63,13 @@ def estimator_coverage():
     for rates in ("experimental", "case1", "case2", "case3"):
         r = pooled[rates]
         print(f"{rates}_calibrated={pct(r['calibrated in 95 %'])}")
-        print(f"{rates}_mre={r['calibrated MRE']}")
-        print(f"{rates}_paper_mre={r['paper MRE']}")
-    print(f"case3_paper={pct(pooled['case3']['paper in 95 %'])} for the paper's")
-    print(f"case3_arch=on the arch ({pct(shape['case3', 'arch']['calibrated in 95 %'])})")
-    print(f"experimental_vault=the vault, {pct(shape['experimental', 'vault']['calibrated in 95 %'])}")
-    print(f"case2_arch=on the arch ({pct(shape['case2', 'arch']['calibrated in 95 %'])})")
+        print(f"{rates}_error={r['calibrated MRE']} against {r['paper MRE']}")
+    for rates in ("case1", "case3"):
+        print(f"{rates}_paper={pct(pooled[rates]['paper in 95 %'])}")
+    for rates in ("experimental", "case2"):
+        print(f"{rates}_runs={pooled[rates]['calibrated runs cov.']}")
+    print(f"experimental_vault=({pct(shape['experimental', 'vault']['calibrated in 95 %'])})")
+    print(f"case2_arch=({pct(shape['case2', 'arch']['calibrated in 95 %'])})")
 
 
 WORDS = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}

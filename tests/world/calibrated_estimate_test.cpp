@@ -73,7 +73,7 @@ std::pair<int, int> band(int n) {
 TEST(CalibratedEstimateTest, IntervalHoldsTheTruthNinetyFivePercentOfTheTime) {
   const ShapeMap wall = builtin("wall");
   for (const AttachmentRates& rates :
-       {AttachmentRates::experimental(), AttachmentRates::testCase(1),
+       {AttachmentRates::experimental(), AttachmentRates::testCase(1), AttachmentRates::testCase(2),
         AttachmentRates::testCase(3)}) {
     const Hits h = coverage(wall, rates, 100);
     const auto [lo, hi] = band(h.trials);
@@ -126,7 +126,7 @@ TEST(CalibratedEstimateTest, LastStageIsOneExponentialWait) {
       dut.estimate(state, std::span(&site, 1), 1, PlannerConfig{}, rates, 1);
   ASSERT_TRUE(e.valid);
   const double mean = rates.expectedTime(site.configuration);
-  EXPECT_NEAR(e.expected, mean, 1e-9 * mean);
+  EXPECT_NEAR(e.expected, std::log(2.0) * mean, 1e-6 * mean);  // the median
   EXPECT_NEAR(e.low, -std::log(0.975) * mean, 1e-6 * mean);
   EXPECT_NEAR(e.high, -std::log(0.025) * mean, 1e-6 * mean);
   EXPECT_FALSE(dut.estimate(state, {}, 0, PlannerConfig{}, rates, 1).valid);
