@@ -100,6 +100,26 @@ seeds: 0' \
     >"$tmp/dry.out"
   check "--dry-run lists the 4 runs" [ "$(grep -c '^would run ' "$tmp/dry.out")" -eq 4 ]
   check "--dry-run runs nothing" [ ! -e "$tmp/dry/runs" ]
+
+  # The time left: each run left as long as the finished runs of its condition (a: 1 s, b: 10 s;
+  # c, none finished: their mean, 5.5 s), at this call's pace (22 s of wall for 11 s of runs):
+  # (3 x 1 + 1 x 10 + 1 x 5.5) x 2 = 37 s, where one mean per run would say 55 s.
+  check "the time left weighs each run left by its condition" [ "$("$py" - "$root" "$tmp/eta" <<'PY'
+import json, sys, time
+from pathlib import Path
+sys.path.insert(0, sys.argv[1] + "/scripts/sweep")
+import sweep
+out = Path(sys.argv[2])
+ids = [f"{c}/seed-{s}" for c, n in (("a", 4), ("b", 2), ("c", 1)) for s in range(1, n + 1)]
+progress = sweep.Progress(out, ids)
+for run, wall in (("a/seed-1", 1.0), ("b/seed-1", 10.0)):
+    (out / "runs" / run).parent.mkdir(parents=True, exist_ok=True)
+    (out / "runs" / f"{run}.status.json").write_text(
+        json.dumps({"status": "ok", "wall_seconds": wall}))
+progress.start_time = time.time() - 22
+print(progress.line()[1])
+PY
+)" = "sweep: 2 done, 0 failed, 5 left of 7; time left: about 37 s" ]
 }
 
 tiny() {

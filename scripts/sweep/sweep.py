@@ -53,27 +53,59 @@ def duration(seconds):
     return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
 
 
+def finished_walls(out, run_ids):
+    """{run id: its wall_seconds} of the runs finished (ok or failed) that recorded one."""
+    walls = {}
+    for r in run_ids:
+        try:
+            wall = json.loads((out / "runs" / f"{r}.status.json").read_text())["wall_seconds"]
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        if isinstance(wall, (int, float)):
+            walls[r] = float(wall)
+    return walls
+
+
 class Progress(threading.Thread):
     """Prints "done, failed, left" and an estimate of the time left whenever a run finishes.
-    The estimate: the wall time per run finished so far in this call, times the runs left."""
+    The estimate: each run left takes as long as the finished runs of its condition (of all
+    finished runs, if none of its condition has finished; a run's time, wall_seconds, holds its
+    checks), at the pace this call has kept: its wall time per second of the runs it finished,
+    which counts the parallel jobs and the engine's overhead."""
 
     def __init__(self, out, run_ids, interval=2.0):
         super().__init__(daemon=True)
         self.out, self.run_ids, self.interval = out, run_ids, interval
         self.stop = threading.Event()
-        self.start_done = sum(counts(out, run_ids))
+        self.start_done = set(finished_walls(out, run_ids))
         self.start_time = time.time()
         self.last = None
+
+    def eta(self, left):
+        walls = finished_walls(self.out, self.run_ids)
+        now = sum(w for r, w in walls.items() if r not in self.start_done)
+        if now <= 0:
+            return None
+        by_condition = {}
+        for r, w in walls.items():
+            by_condition.setdefault(r.split("/")[0], []).append(w)
+        overall = sum(walls.values()) / len(walls)
+        work = 0.0
+        for r in left:
+            same = by_condition.get(r.split("/")[0])
+            work += sum(same) / len(same) if same else overall
+        return work * (time.time() - self.start_time) / now
 
     def line(self):
         done, failed = counts(self.out, self.run_ids)
         left = len(self.run_ids) - done - failed
-        finished_now = done + failed - self.start_done
         eta = "unknown"
         if left == 0:
             eta = "0 s"
-        elif finished_now > 0:
-            eta = "about " + duration((time.time() - self.start_time) / finished_now * left)
+        else:
+            seconds = self.eta([r for r in self.run_ids if status_of(self.out, r) is None])
+            if seconds is not None:
+                eta = "about " + duration(seconds)
         return (done, failed, left), (f"sweep: {done} done, {failed} failed, {left} left "
                                       f"of {len(self.run_ids)}; time left: {eta}")
 
