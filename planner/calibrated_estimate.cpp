@@ -171,6 +171,14 @@ struct SampledOrder {
   std::size_t head = 0;            // cells before it are built
   std::size_t cursor = 0;          // where a simulated stage looks for its next site
   double remaining = 0;            // the summed E[k] of the cells not built yet
+
+  // Empty, for a state with `remainingCount` target cells left.
+  void clear(std::size_t remainingCount) {
+    cells.clear();
+    costOfRank.assign(remainingCount, 0);
+    head = 0;
+    remaining = 0;
+  }
 };
 
 // Sampled assembly orders per simulated path: the coverage barely changes from 4 to 16
@@ -404,10 +412,7 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
                                 static_cast<uint64_t>(draws)));
         const SequenceSample sample = ws.generator->sample(orderRng, rates, /*recordOrder=*/true);
         if (sample.status != PlanStatus::kOk) continue;  // keep the order drawn before
-        order.cells.clear();
-        order.costOfRank.assign(remainingCount, 0);
-        order.head = 0;
-        order.remaining = 0;
+        order.clear(remainingCount);
         for (const Cell& cell : sample.order) {
           const int32_t c = layout.index(cell);
           int k = 0;
@@ -423,12 +428,7 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       }
       ++draws;
     };
-    for (SampledOrder& order : ws.orders) {
-      order.cells.clear();
-      order.costOfRank.assign(remainingCount, 0);
-      order.head = 0;
-      order.remaining = 0;
-    }
+    for (SampledOrder& order : ws.orders) order.clear(remainingCount);
     drawOrders(state);
     std::size_t builtAtDraw = 0;
     const auto place = [&](int32_t c) {

@@ -24,9 +24,7 @@ def table(page, header, after=None):
     start = 0
     if after is not None:
         start = next((i for i, line in enumerate(lines) if after in line), len(lines))
-    for i, line in enumerate(lines):
-        if i < start:
-            continue
+    for i, line in enumerate(lines[start:], start):
         if line.startswith(header):
             names = [c.strip() for c in line.strip().strip("|").split("|")]
             rows = []

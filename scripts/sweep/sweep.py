@@ -26,13 +26,20 @@ sys.path.insert(0, str(HERE.parent))
 import experiment  # noqa: E402
 
 
-def status_of(out, run_id):
-    """"ok", "failed" or None (not run, or not finished)."""
+def read_status(out, run_id):
+    """The run's status file as a dict, or None (not run, or not finished)."""
     path = out / "runs" / f"{run_id}.status.json"
     try:
-        return json.loads(path.read_text())["status"]
-    except (OSError, ValueError, KeyError):
+        status = json.loads(path.read_text())
+    except (OSError, ValueError):
         return None
+    return status if isinstance(status, dict) and "status" in status else None
+
+
+def status_of(out, run_id):
+    """"ok", "failed" or None (not run, or not finished)."""
+    status = read_status(out, run_id)
+    return status["status"] if status else None
 
 
 def counts(out, run_ids):
@@ -53,17 +60,10 @@ def duration(seconds):
     return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
 
 
-def finished_walls(out, run_ids):
-    """{run id: its wall_seconds} of the runs finished (ok or failed) that recorded one."""
-    walls = {}
-    for r in run_ids:
-        try:
-            wall = json.loads((out / "runs" / f"{r}.status.json").read_text())["wall_seconds"]
-        except (OSError, ValueError, KeyError, TypeError):
-            continue
-        if isinstance(wall, (int, float)):
-            walls[r] = float(wall)
-    return walls
+def wall_of(status):
+    """A finished run's wall_seconds, or None where its status file has none."""
+    wall = status.get("wall_seconds") if status else None
+    return float(wall) if isinstance(wall, (int, float)) else None
 
 
 class Progress(threading.Thread):
@@ -77,12 +77,13 @@ class Progress(threading.Thread):
         super().__init__(daemon=True)
         self.out, self.run_ids, self.interval = out, run_ids, interval
         self.stop = threading.Event()
-        self.start_done = set(finished_walls(out, run_ids))
+        self.start_done = {r for r in run_ids if read_status(out, r)}
         self.start_time = time.time()
         self.last = None
 
-    def eta(self, left):
-        walls = finished_walls(self.out, self.run_ids)
+    def eta(self, statuses):
+        """Seconds left, from {run id: status dict or None}; None before this call finished one."""
+        walls = {r: w for r, s in statuses.items() if (w := wall_of(s)) is not None}
         now = sum(w for r, w in walls.items() if r not in self.start_done)
         if now <= 0:
             return None
@@ -91,19 +92,22 @@ class Progress(threading.Thread):
             by_condition.setdefault(r.split("/")[0], []).append(w)
         overall = sum(walls.values()) / len(walls)
         work = 0.0
-        for r in left:
+        for r in (r for r, s in statuses.items() if s is None):
             same = by_condition.get(r.split("/")[0])
             work += sum(same) / len(same) if same else overall
         return work * (time.time() - self.start_time) / now
 
     def line(self):
-        done, failed = counts(self.out, self.run_ids)
+        # Each status file read once per line.
+        statuses = {r: read_status(self.out, r) for r in self.run_ids}
+        done = sum(1 for s in statuses.values() if s and s["status"] == "ok")
+        failed = sum(1 for s in statuses.values() if s and s["status"] == "failed")
         left = len(self.run_ids) - done - failed
         eta = "unknown"
         if left == 0:
             eta = "0 s"
         else:
-            seconds = self.eta([r for r in self.run_ids if status_of(self.out, r) is None])
+            seconds = self.eta(statuses)
             if seconds is not None:
                 eta = "about " + duration(seconds)
         return (done, failed, left), (f"sweep: {done} done, {failed} failed, {left} left "
