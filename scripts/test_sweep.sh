@@ -101,6 +101,30 @@ seeds: 0' \
   check "--dry-run lists the 4 runs" [ "$(grep -c '^would run ' "$tmp/dry.out")" -eq 4 ]
   check "--dry-run runs nothing" [ ! -e "$tmp/dry/runs" ]
 
+  # A folder another sweep is using: exit 2, one line naming the folder, no plan written there;
+  # once the other has ended, the same call runs.
+  mkdir -p "$tmp/busy"
+  flock -o "$tmp/busy/sweep.lock" sleep 60 & # -o: the lock is flock's own, not sleep's
+  local holder=$! code=0 i
+  for ((i = 0; i < 100; i++)); do
+    flock -n "$tmp/busy/sweep.lock" true || break
+    sleep 0.05
+  done
+  "${sweep[@]}" "$root/experiments/ci-tiny.yaml" --out "$tmp/busy" --binary "$binary" \
+    --dry-run >"$tmp/busy.out" 2>"$tmp/busy.err" || code=$?
+  pkill -P "$holder" sleep 2>/dev/null || true # flock then ends, and lets the lock go
+  wait "$holder" 2>/dev/null || true
+  local expected="sweep: error: $tmp/busy: another sweep is using this folder (another process); wait for it to end, or give another --out"
+  if [ "$code" -eq 2 ] && [ ! -e "$tmp/busy/plan.json" ] && [ "$(cat "$tmp/busy.err")" = "$expected" ]; then
+    ok "a folder another sweep is using: exit 2, one line naming it, no plan written"
+  else
+    bad "a folder another sweep is using: exit $code, stderr: $(cat "$tmp/busy.err")"
+  fi
+  code=0
+  "${sweep[@]}" "$root/experiments/ci-tiny.yaml" --out "$tmp/busy" --binary "$binary" \
+    --dry-run >"$tmp/busy.out" 2>&1 || code=$?
+  check "the same folder once the other sweep has ended: runs" [ "$code" -eq 0 ]
+
   # The time left: each run left as long as the finished runs of its condition (a: 1 s, b: 10 s;
   # c, none finished: their mean, 5.5 s), at this call's pace (22 s of wall for 11 s of runs):
   # (3 x 1 + 1 x 10 + 1 x 5.5) x 2 = 37 s, where one mean per run would say 55 s.

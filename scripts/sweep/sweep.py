@@ -11,9 +11,11 @@ run is done and passed its checks, 1 when some failed, 2 for a bad file or flags
 docs/experiments.md.
 """
 import argparse
+import fcntl
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
 import threading
@@ -154,6 +156,30 @@ def write_plan(out, exp, binary, threads):
     return plan
 
 
+def hold_folder(out):
+    """Takes DIR/sweep.lock for this call and returns its open file; raises ExperimentError if
+    another sweep holds it. Two sweeps on one folder would run the same runs at once and write
+    each other's results. The lock is the kernel's (flock), so it goes with the process, even one
+    killed with SIGKILL, and leaves nothing stale behind."""
+    out.mkdir(parents=True, exist_ok=True)
+    f = open(out / "sweep.lock", "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read().strip() or "another process"
+        f.close()
+        raise experiment.ExperimentError(
+            f"{out}: another sweep is using this folder ({holder}); wait for it to end, "
+            "or give another --out") from None
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()} on {socket.gethostname()} since "
+            f"{time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n")
+    f.flush()
+    return f
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -183,6 +209,11 @@ def main():
         return 2
 
     out = Path(a.out or f"out/sweeps/{exp['name']}").resolve()
+    try:
+        lock = hold_folder(out)  # noqa: F841  (held until the process ends)
+    except experiment.ExperimentError as e:
+        print(f"sweep: error: {e}", file=sys.stderr)
+        return 2
     plan = write_plan(out, exp, binary, a.threads)
     run_ids = list(plan["runs"])
     # A failed run is run again: its status goes, so Snakemake sees its output missing.
