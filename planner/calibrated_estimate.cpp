@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -97,6 +98,34 @@ class SiteCounter {
       }
       if (insertable && k > 0) out.emplace_back(i, k);
     }
+  }
+  /// Whether site c may be promoted beside the sites of `set`: each stays insertable with the
+  /// others filled, and no line holds only empty target cells between two of them, or
+  /// between one of them and a cube (the planner's joint safety, JointSiteSet, less its
+  /// reachability and completion tests).
+  bool compatible(int32_t c, std::span<const int32_t> set) const {
+    const auto filled = [&](int32_t i) {
+      return occupied_[static_cast<std::size_t>(i)] != 0 ||
+             std::find(set.begin(), set.end(), i) != set.end();
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+      const int32_t step = layout_->faceStride(2 * axis);
+      const int32_t back = layout_->faceStride(2 * axis + 1);
+      if (filled(c + step) && filled(c + back)) return false;
+      for (int32_t w : set) {
+        if ((w == c + step && filled(c + 2 * step)) || (w == c + back && filled(c + 2 * back))) {
+          return false;  // c would wedge w
+        }
+      }
+    }
+    for (int d = 0; d < 6; ++d) {
+      const int32_t step = layout_->faceStride(d);
+      int32_t j = c + step;
+      if (filled(j) || empty_[static_cast<std::size_t>(j)] == 0) continue;
+      while (empty_[static_cast<std::size_t>(j)] != 0 && !filled(j)) j += step;
+      if (filled(j)) return false;
+    }
+    return true;
   }
   /// Target cells not built yet.
   int remaining() const { return remaining_; }
@@ -186,12 +215,33 @@ struct SampledOrder {
 constexpr std::size_t kOrdersPerPath = 4;
 
 // A path draws its orders again from its own state each time it has built this share of what
-// was left when it last drew them (and after every cube once fewer than 1 / 0.03 are left):
-// the planner draws fresh samples at every stage, and orders drawn long ago score the
-// candidates by a past the path no longer has. Drawn once per path, the mimic built the arch
-// with case 2 more slowly than the planner does (docs/estimator.md); redrawn at 3 % the walk of
-// the arch draws its orders about a hundred times, and a run takes about three times as long.
-constexpr double kRedrawShare = 0.03;
+// was left when it last drew them (after every cube once fewer than 1 / 0.015 are left, until
+// the sampled stages below take over): the planner draws fresh samples at every stage, and
+// orders drawn long ago score the candidates by a past the path no longer has. Drawn once per
+// path, the mimic built the arch with case 2 more slowly than the planner does
+// (docs/estimator.md). At 1.5 % instead of 3 %, the arch with case 2 (seeds 1-40) had 91.1 %
+// of its stages inside the interval instead of 89.2 %, and took 1.4 times as long.
+constexpr double kRedrawShare = 0.015;
+
+// Once fewer cubes than this are left, a path's stages are the planner's own: S samples of its
+// sampler from the path's state, their first cells the candidates. Late in an assembly the site
+// rule of SiteCounter counts cells that are no sample's first cell (on the vault with 10-15
+// cubes left, 7.1 against the 5.6 candidates the planner finds), and with fewer than N sites
+// those decide the rate. The samples are then small. Twice as many sampled stages made the arch
+// with case 2 take 1.75 times as long, for 1.6 points more of its stages inside the interval.
+constexpr int kSampledStages = 34;
+
+// The number of places a stage fills: min(N, sites offered), each kept with probability `keep`
+// (at least one).
+int keptPlaces(int sites, int offered, double keep, Rng& rng) {
+  int places = std::min(sites, offered);
+  if (keep < 1) {
+    int kept = 0;
+    for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
+    places = std::max(std::min(places, 1), kept);
+  }
+  return places;
+}
 
 // One stage of the simulated process: the summed rate of the promoted sites and the cell the
 // arrival fills (-1 if no site exists).
@@ -199,6 +249,33 @@ struct SimulatedStage {
   double rate = 0;
   int32_t filled = -1;
 };
+
+// Promotes the first `places` of the ranked `candidates` that stay jointly safe with those
+// before them (SiteCounter::compatible), and the arrival fills one in proportion to its rate.
+SimulatedStage promoteAndArrive(const SiteCounter& sites,
+                                const std::vector<std::pair<double, int32_t>>& candidates,
+                                int places, const AttachmentRates& rates,
+                                std::vector<int32_t>& promoted, Rng& rng) {
+  SimulatedStage out;
+  promoted.clear();
+  for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
+       ++a) {
+    const int32_t c = candidates[a].second;
+    if (sites.siteConfigurationOf(c) != 0 && sites.compatible(c, promoted)) promoted.push_back(c);
+  }
+  for (int32_t c : promoted) out.rate += rates.rate(sites.siteConfigurationOf(c));
+  if (out.rate <= 0) return out;
+  double u = rng.uniform01() * out.rate;
+  out.filled = promoted.back();
+  for (int32_t c : promoted) {
+    u -= rates.rate(sites.siteConfigurationOf(c));
+    if (u < 0) {
+      out.filled = c;
+      break;
+    }
+  }
+  return out;
+}
 
 // The planner's stage, mimicked on a path's sampled orders. The planner's candidates are the
 // first cells of its samples, and the quickest heuristic promotes those whose samples cost
@@ -217,13 +294,7 @@ SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>
                              const PlannerConfig& planner, const AttachmentRates& rates,
                              std::vector<int32_t>& promoted, Rng& rng) {
   const int total = sites.count(1) + sites.count(2) + sites.count(3);
-  SimulatedStage out;
-  int places = std::min(planner.sites, total);
-  if (keep < 1) {
-    int kept = 0;
-    for (int a = 0; a < places; ++a) kept += rng.uniform01() < keep ? 1 : 0;
-    places = std::max(std::min(places, 1), kept);
-  }
+  const int places = keptPlaces(planner.sites, total, keep, rng);
   ranking.resize(orders.size());
   for (std::size_t o = 0; o < orders.size(); ++o) {
     SampledOrder& order = orders[o];
@@ -276,23 +347,50 @@ SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>
       std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
     }
   }
-  promoted.clear();
-  for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
-       ++a) {
-    promoted.push_back(candidates[a].second);
-  }
-  for (int32_t c : promoted) out.rate += rates.rate(sites.siteConfigurationOf(c));
-  if (out.rate <= 0) return out;
-  double u = rng.uniform01() * out.rate;
-  out.filled = promoted.back();
-  for (int32_t c : promoted) {
-    u -= rates.rate(sites.siteConfigurationOf(c));
-    if (u < 0) {
-      out.filled = c;
-      break;
+  return promoteAndArrive(sites, candidates, places, rates, promoted, rng);
+}
+
+// A stage of the last kSampledStages: S samples of the sampler `generator` (reset to the
+// path's state) drawn from `seed`, their first cells the candidates, ranked as the planner
+// ranks them (the least mean cost first for the quickest heuristic, else at random), and
+// min(N, candidates) places filled. No place is dropped at the share `keep` of the other
+// stages: the shortfall that share stands for is joint safety, which promoteAndArrive checks,
+// and counted twice it made the interval of the wall with the experimental rates hold the truth
+// at 90.4 % of stages instead of 95.4 %.
+SimulatedStage simulateSampledStage(const SiteCounter& sites, SequenceGenerator& generator,
+                                    const GridLayout& layout, uint64_t seed,
+                                    std::vector<std::pair<double, int32_t>>& candidates,
+                                    std::vector<int>& counts, const PlannerConfig& planner,
+                                    const AttachmentRates& rates, std::vector<int32_t>& promoted,
+                                    Rng& rng) {
+  candidates.clear();
+  counts.clear();
+  for (int j = 0; j < planner.samples; ++j) {
+    Rng sampleRng(deriveSeed(seed, static_cast<uint64_t>(j)));
+    const SequenceSample sample = generator.sample(sampleRng, rates);
+    if (sample.status != PlanStatus::kOk) continue;
+    const int32_t c = layout.index(sample.first);
+    const auto at = std::find_if(candidates.begin(), candidates.end(),
+                                 [&](const auto& x) { return x.second == c; });
+    if (at == candidates.end()) {
+      candidates.emplace_back(sample.cost, c);
+      counts.push_back(1);
+    } else {
+      at->first += sample.cost;
+      ++counts[static_cast<std::size_t>(at - candidates.begin())];
     }
   }
-  return out;
+  for (std::size_t a = 0; a < candidates.size(); ++a) candidates[a].first /= counts[a];
+  if (planner.heuristic == SiteHeuristic::kQuickest) {
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+  } else {
+    for (std::size_t a = 0; a < candidates.size(); ++a) {
+      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
+    }
+  }
+  const int places = std::min(planner.sites, static_cast<int>(candidates.size()));
+  return promoteAndArrive(sites, candidates, places, rates, promoted, rng);
 }
 
 // P(T <= t) for the equal mixture of the gamma laws with these shapes and scales.
@@ -330,6 +428,9 @@ struct CalibratedEstimator::Workspace {
   std::vector<int32_t> rank;                           // of each remaining target cell, else -1
   std::vector<uint8_t> occupied;                       // the state's cubes and ground
   std::vector<Cell> built;                             // a path's placements
+  std::vector<int> counts;                             // samples per candidate, sampled stage
+  std::optional<AssemblyState> walk;                   // a path's state, in the sampled stages
+  std::optional<StageSnapshot> walkSnapshot;           // the generator's start, from walk
   double places = 0;      // min(N, sites offered), summed over the stages seen
   double promotions = 0;  // sites promoted, summed
   SiteCounter counter;
@@ -429,7 +530,7 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       ++draws;
     };
     for (SampledOrder& order : ws.orders) order.clear(remainingCount);
-    drawOrders(state);
+    if (remainingCount > static_cast<std::size_t>(kSampledStages)) drawOrders(state);
     std::size_t builtAtDraw = 0;
     const auto place = [&](int32_t c) {
       ws.counter.place(c);
@@ -437,18 +538,29 @@ CalibratedEstimate CalibratedEstimator::estimate(const AssemblyState& state,
       const auto r = static_cast<std::size_t>(ws.rank[static_cast<std::size_t>(c)]);
       for (SampledOrder& order : ws.orders) order.remaining -= order.costOfRank[r];
       const auto left = static_cast<std::size_t>(ws.counter.remaining());
-      if (left > 1 &&
-          static_cast<double>(built.size() - builtAtDraw) >=
-              std::max(1.0, kRedrawShare * static_cast<double>(remainingCount - builtAtDraw))) {
+      if (left > 0 && left < static_cast<std::size_t>(kSampledStages)) {
+        // A sampled stage comes next: the generator starts from the path's state.
+        ws.walkSnapshot.reset();
+        ws.walk.emplace(state.withFilled(built));
+        ws.walkSnapshot.emplace(*ws.walk);
+        ws.generator->reset(*ws.walkSnapshot);
+      } else if (left > 1 && static_cast<double>(built.size() - builtAtDraw) >=
+                                 std::max(1.0, kRedrawShare * static_cast<double>(remainingCount -
+                                                                                  builtAtDraw))) {
         builtAtDraw = built.size();
         drawOrders(state.withFilled(built));
       }
     };
     place(layout.index(sites[first].cell));
+    const uint64_t stageSeed = deriveSeed(deriveSeed(seed, "stages"), static_cast<uint64_t>(j));
     while (ws.counter.remaining() > 0) {
       const SimulatedStage stage =
-          simulateStage(ws.counter, ws.orders, ws.ranking, candidateCount, ws.rank, ws.candidates,
-                        keep, planner, rates, ws.promoted, rng);
+          ws.counter.remaining() < kSampledStages
+              ? simulateSampledStage(ws.counter, *ws.generator, layout,
+                                     deriveSeed(stageSeed, static_cast<uint64_t>(built.size())),
+                                     ws.candidates, ws.counts, planner, rates, ws.promoted, rng)
+              : simulateStage(ws.counter, ws.orders, ws.ranking, candidateCount, ws.rank,
+                              ws.candidates, keep, planner, rates, ws.promoted, rng);
       if (stage.filled < 0) {
         // Every cell left would close a run (the orders led the walk where the planner's would
         // not go): take the legal cells, the first N of a random order.

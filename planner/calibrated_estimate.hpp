@@ -62,10 +62,11 @@ class CalibratedEstimator {
   /// `planner`'s site count and heuristic and `rates` as the arrival rates. The first stage's
   /// rate is that of `sites`; over config().paths simulated paths drawn from `seed`, each
   /// following four assembly orders sampled by the planner's own sampler (drawn again from
-  /// the path's state each time it has built 3 % of what was left), each later stage
-  /// promotes the N sites (or fewer, if fewer exist) that the heuristic would choose among the
-  /// orders' next sites, and an arrival fills one in proportion to its rate
-  /// (docs/estimator.md). Invalid if `sites` is empty or `state` is complete.
+  /// the path's state each time it has built 1.5 % of what was left), each later stage
+  /// promotes the N sites (or fewer, if fewer exist or are jointly safe) that the heuristic
+  /// would choose among the orders' next sites; the last 33 stages take the planner's own S
+  /// samples from the path's state instead. An arrival fills one promoted site in proportion
+  /// to its rate (docs/estimator.md). Invalid if `sites` is empty or `state` is complete.
   CalibratedEstimate estimate(const AssemblyState& state, std::span<const Candidate> sites,
                               int candidateCount, const PlannerConfig& planner,
                               const AttachmentRates& rates, uint64_t seed);
