@@ -250,12 +250,22 @@ struct SimulatedStage {
   int32_t filled = -1;
 };
 
-// Promotes the first `places` of the ranked `candidates` that stay jointly safe with those
-// before them (SiteCounter::compatible), and the arrival fills one in proportion to its rate.
-SimulatedStage promoteAndArrive(const SiteCounter& sites,
-                                const std::vector<std::pair<double, int32_t>>& candidates,
-                                int places, const AttachmentRates& rates,
-                                std::vector<int32_t>& promoted, Rng& rng) {
+// Ranks the (score, cell) `candidates` as the heuristic does (the least score first for the
+// quickest; the others do not look at the cost, so the places go to candidates at random),
+// promotes the first `places` that stay jointly safe with those before them
+// (SiteCounter::compatible), and the arrival fills one in proportion to its rate.
+SimulatedStage rankPromoteAndArrive(const SiteCounter& sites,
+                                    std::vector<std::pair<double, int32_t>>& candidates, int places,
+                                    SiteHeuristic heuristic, const AttachmentRates& rates,
+                                    std::vector<int32_t>& promoted, Rng& rng) {
+  if (heuristic == SiteHeuristic::kQuickest) {
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+  } else {
+    for (std::size_t a = 0; a < candidates.size(); ++a) {
+      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
+    }
+  }
   SimulatedStage out;
   promoted.clear();
   for (std::size_t a = 0; a < candidates.size() && static_cast<int>(promoted.size()) < places;
@@ -338,25 +348,16 @@ SimulatedStage simulateStage(const SiteCounter& sites, std::vector<SampledOrder>
       }
     }
   }
-  if (planner.heuristic == SiteHeuristic::kQuickest) {
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-  } else {
-    // The other heuristics do not look at the cost: the places go to candidates at random.
-    for (std::size_t a = 0; a < candidates.size(); ++a) {
-      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
-    }
-  }
-  return promoteAndArrive(sites, candidates, places, rates, promoted, rng);
+  return rankPromoteAndArrive(sites, candidates, places, planner.heuristic, rates, promoted, rng);
 }
 
 // A stage of the last kSampledStages: S samples of the sampler `generator` (reset to the
 // path's state) drawn from `seed`, their first cells the candidates, ranked as the planner
 // ranks them (the least mean cost first for the quickest heuristic, else at random), and
 // min(N, candidates) places filled. No place is dropped at the share `keep` of the other
-// stages: the shortfall that share stands for is joint safety, which promoteAndArrive checks,
-// and counted twice it made the interval of the wall with the experimental rates hold the truth
-// at 90.4 % of stages instead of 95.4 %.
+// stages: the shortfall that share stands for is joint safety, which rankPromoteAndArrive
+// checks, and counted twice it made the interval of the wall with the experimental rates hold
+// the truth at 90.4 % of stages instead of 95.4 %.
 SimulatedStage simulateSampledStage(const SiteCounter& sites, SequenceGenerator& generator,
                                     const GridLayout& layout, uint64_t seed,
                                     std::vector<std::pair<double, int32_t>>& candidates,
@@ -381,16 +382,8 @@ SimulatedStage simulateSampledStage(const SiteCounter& sites, SequenceGenerator&
     }
   }
   for (std::size_t a = 0; a < candidates.size(); ++a) candidates[a].first /= counts[a];
-  if (planner.heuristic == SiteHeuristic::kQuickest) {
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-  } else {
-    for (std::size_t a = 0; a < candidates.size(); ++a) {
-      std::swap(candidates[a], candidates[a + rng.uniformBelow(candidates.size() - a)]);
-    }
-  }
   const int places = std::min(planner.sites, static_cast<int>(candidates.size()));
-  return promoteAndArrive(sites, candidates, places, rates, promoted, rng);
+  return rankPromoteAndArrive(sites, candidates, places, planner.heuristic, rates, promoted, rng);
 }
 
 // P(T <= t) for the equal mixture of the gamma laws with these shapes and scales.

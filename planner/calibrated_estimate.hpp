@@ -17,7 +17,7 @@ namespace swarmbuild {
 
 /// Parameters of the calibrated estimate. Defaults are what docs/estimator.md measured.
 struct CalibratedEstimateConfig {
-  /// Off (the default: on the hand it costs over a hundred times the planner's own work,
+  /// Off (the default: on the hand it costs some two hundred times the planner's own work,
   /// docs/estimator.md): stages.csv leaves the calibrated columns empty.
   bool enabled = false;
   int paths = 16;  ///< Simulated paths of the rest of the assembly per stage, >= 1.
@@ -30,7 +30,7 @@ struct CalibratedEstimateConfig {
   static void visitFields(Self& self, Visitor& v) {
     v.field("calibrated-estimate", self.enabled,
             "Write the calibrated time estimate (stages.csv calibrated_*) beside the paper's "
-            "(on the hand over a hundred times the CPU time of a run)");
+            "(on the hand some two hundred times the CPU time of a run)");
     v.field("calibrated-paths", self.paths,
             "Simulated paths of the rest of the assembly the calibrated estimate takes per stage",
             checks::between(1, 1024, "1 to 1024 paths"));

@@ -57,17 +57,22 @@ def estimator_coverage():
 
     def pct(cell):
         return f"{float(cell) * 100:.1f} %"
+
+    def label(rates):
+        if rates == "experimental":
+            return "the experimental rates"
+        return rates.replace("case", "case ")
+    names = ("experimental", "case1", "case2", "case3")
     print(f"runs=Over {pooled['experimental']['runs']} runs per rate set")
-    for rates in ("experimental", "case1", "case2", "case3"):
+    for rates in names:
         r = pooled[rates]
-        print(f"{rates}_calibrated={pct(r['calibrated in 95 %'])}")
+        print(f"{rates}_calibrated={pct(r['calibrated in 95 %'])} of stages with {label(rates)}")
+        print(f"{rates}_paper={pct(r['paper in 95 %'])}")
+        print(f"{rates}_runs={r['calibrated runs cov.']}")
         print(f"{rates}_error={r['calibrated MRE']} against {r['paper MRE']}")
-    for rates in ("case1", "case3"):
-        print(f"{rates}_paper={pct(pooled[rates]['paper in 95 %'])}")
-    for rates in ("experimental", "case2"):
-        print(f"{rates}_runs={pooled[rates]['calibrated runs cov.']}")
-    print(f"experimental_vault=({pct(shape['experimental', 'vault']['calibrated in 95 %'])})")
-    print(f"case2_arch=({pct(shape['case2', 'arch']['calibrated in 95 %'])})")
+    weakest = min(shape, key=lambda k: float(shape[k]["calibrated in 95 %"]))
+    print(f"weakest=the {weakest[1]} with {label(weakest[0])} "
+          f"({pct(shape[weakest]['calibrated in 95 %'])})")
 
 
 WORDS = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}

@@ -156,9 +156,12 @@ def write_plan(out, exp, binary, threads):
     return plan
 
 
+HELD = []  # the open lock files: a lock lasts as long as its file stays open
+
+
 def hold_folder(out):
-    """Takes DIR/sweep.lock for this call and returns its open file; raises ExperimentError if
-    another sweep holds it. Two sweeps on one folder would run the same runs at once and write
+    """Takes DIR/sweep.lock until this process ends; raises ExperimentError if another sweep
+    holds it. Two sweeps on one folder would run the same runs at once and write
     each other's results. The lock is the kernel's (flock), so it goes with the process, even one
     killed with SIGKILL, and leaves nothing stale behind."""
     out.mkdir(parents=True, exist_ok=True)
@@ -177,7 +180,7 @@ def hold_folder(out):
     f.write(f"pid {os.getpid()} on {socket.gethostname()} since "
             f"{time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n")
     f.flush()
-    return f
+    HELD.append(f)
 
 
 def main():
@@ -210,7 +213,7 @@ def main():
 
     out = Path(a.out or f"out/sweeps/{exp['name']}").resolve()
     try:
-        lock = hold_folder(out)  # noqa: F841  (held until the process ends)
+        hold_folder(out)
     except experiment.ExperimentError as e:
         print(f"sweep: error: {e}", file=sys.stderr)
         return 2
