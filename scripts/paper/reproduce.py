@@ -478,7 +478,7 @@ def part_fig12(doc, res, cmdline, out, plots):
                     alpha=0.6, label="95 % sampling (normal)")
     ax.plot(one["t"], one["estimate"], color="tab:orange", lw=1, label="estimate")
     ax.plot(one["t"], one["truth"], color="k", lw=1.2, label="truth")
-    if "calibrated_estimate" in one.columns:
+    if "calibrated_estimate" in one.columns and one["calibrated_estimate"].notna().all():
         ax.plot(one["t"], one["calibrated_low"], "g--", lw=0.8, label="calibrated 95 %")
         ax.plot(one["t"], one["calibrated_high"], "g--", lw=0.8)
     ax.set_xlabel("simulated time, s")
@@ -496,7 +496,9 @@ def part_fig12(doc, res, cmdline, out, plots):
     rows = []
     intervals = [("sampling (normal)", "normal_low", "normal_high"),
                  ("with arrivals (gamma)", "gamma_low", "gamma_high")]
-    if {"calibrated_estimate", "calibrated_low", "calibrated_high"} <= set(st.columns):
+    # The calibrated columns are always there, empty unless the runs had --calibrated-estimate.
+    calibrated = ("calibrated_estimate", "calibrated_low", "calibrated_high")
+    if all(c in st.columns and st[c].notna().all() for c in calibrated):
         intervals.append(("calibrated", "calibrated_low", "calibrated_high"))
     one_in = {}
     for label, lo, hi in intervals:

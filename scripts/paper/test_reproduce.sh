@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ctest paper_tiny: scripts/reproduce_paper.sh --tiny (2 runs per condition, small shapes) into a
 # scratch directory; checks that the markdown has every claim's section, a verdict in each, the
-# plots, and that bad options exit 2 with one line.
+# plots, no calibrated row in Fig. 12 (its runs leave those columns empty), and that bad
+# options exit 2 with one line.
 #   scripts/paper/test_reproduce.sh [BINARY]
 # Exit 77 (ctest: skipped) when Snakemake or Debian's python3 packages are missing.
 set -euo pipefail
@@ -42,6 +43,10 @@ if [ -f "$md" ]; then
   grep -qF "reproduce_paper.sh --tiny" "$md" || bad "$md does not name its command"
   grep -qF "We found no statistical decrease" "$md" || bad "$md does not quote the paper"
   grep -qF "configuration mix" "$md" || bad "$md has no configuration mix"
+  # Fig. 12's runs leave the calibrated columns empty: its table has the paper's two intervals
+  # and no calibrated row (an empty column once gave "calibrated | 0.0 %").
+  grep -qF "| with arrivals (gamma) |" "$md" || bad "$md has no row for the gamma interval"
+  ! grep -qF "| calibrated |" "$md" || bad "$md has a calibrated row for runs without it"
   for f in paper-fig12.png paper-scaling.png; do
     [ -s "$tmp/paper/$f" ] || bad "no $f"
   done
