@@ -8,7 +8,6 @@ confidence interval (Student's t over the seeds; scipy.stats) and the difference
 controllers on the same seeds (a paired interval). docs/swarm.md's table is this script's
 output with the defaults.
 """
-import csv
 import json
 import subprocess
 import sys
@@ -52,17 +51,14 @@ def main():
                 print(f"{controller:8s} robots {n:4d} seed {seed}: {s['stop_reason']}, "
                       f"{s['placed']} cubes in {s['total_time']:.0f} s", flush=True)
 
-    with open(out / "controllers.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
+    study_common.write_rows(out / "controllers.csv", rows)
 
     def times(controller, n):
         return [r["total_time"] for r in rows
                 if r["controller"] == controller and r["robots"] == n and r["complete"]]
 
-    lines = [f"| robots | controller | runs complete | mean completion time (s), 95 % CI | "
-             f"dead states | verify problems |", "|---:|---|---:|---:|---:|---:|"]
+    lines = ["| robots | controller | runs complete | mean completion time (s), 95 % CI | "
+             "dead states | verify problems |", "|---:|---|---:|---:|---:|---:|"]
     for n in robots:
         for controller in controllers:
             sel = [r for r in rows if r["controller"] == controller and r["robots"] == n]

@@ -12,7 +12,6 @@ built and the completion time, means with 95 % t intervals over the seeds, and t
 ended with a failed robot standing on every depot's door (summary.json's `depots` and
 `depot_doors_held`; a robot stalled for good on a door moves that door, `depot_doors_moved`). docs/swarm.md's failure table is this script's output with the defaults.
 """
-import csv
 import json
 import subprocess
 import sys
@@ -82,19 +81,14 @@ def main():
         return row
 
     if a.report_only:
-        with open(out / "failures.csv", newline="") as f:
-            rows = [{k: (v == "True" if k == "complete" else
-                         float(v) if k in ("failure_rate", "total_time") else
-                         int(v) if k not in ("shape", "mode", "stop_reason") else v)
-                     for k, v in r.items()} for r in csv.DictReader(f)]
+        rows = study_common.read_rows(
+            out / "failures.csv", text=("shape", "mode", "stop_reason"),
+            floats=("failure_rate", "total_time"), flags=("complete",))
     else:
         settings = [(rate, mode, seed) for rate in rates for mode in modes for seed in seeds]
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
             rows = list(pool.map(one, settings))
-        with open(out / "failures.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            w.writeheader()
-            w.writerows(rows)
+        study_common.write_rows(out / "failures.csv", rows)
 
     def cell(values, fmt="{:,.0f}"):
         if not values:

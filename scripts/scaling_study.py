@@ -16,7 +16,6 @@ OUT:
 A run that stops without completing (the time limit, --max-time, 20,000 s by default) counts as
 incomplete: its time is left out of the means and the criterion fails.
 """
-import csv
 import json
 import statistics
 import subprocess
@@ -72,22 +71,16 @@ def main():
     out, robots, controllers, seeds = study_common.swarm_grid(a)
 
     if a.report_only:
-        with open(out / "scaling.csv", newline="") as f:
-            rows = [{k: (v == "True" if k == "complete" else
-                         None if v == "" else
-                         v if k in ("shape", "controller", "stop_reason") else
-                         float(v) if k in ("total_time", "wall_seconds", "cpu_seconds",
-                                           "peak_rss_mib") else int(v))
-                     for k, v in r.items()} for r in csv.DictReader(f)]
+        rows = study_common.read_rows(
+            out / "scaling.csv", text=("shape", "controller", "stop_reason"),
+            floats=("total_time", "wall_seconds", "cpu_seconds", "peak_rss_mib"),
+            flags=("complete",))
         rows = [r for r in rows if r["controller"] in controllers and r["robots"] in robots]
     else:
         jobs = [(c, n, k) for n in robots for c in controllers for k in seeds]
         with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
             rows = list(pool.map(lambda j: run_one(a, j[0], j[1], j[2], out), jobs))
-        with open(out / "scaling.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            w.writeheader()
-            w.writerows(rows)
+        study_common.write_rows(out / "scaling.csv", rows)
 
     def select(controller, n):
         return [r for r in rows if r["controller"] == controller and r["robots"] == n]

@@ -1,6 +1,7 @@
 """What the study scripts and the sweep share: the common flags, t intervals, and Markdown
 tables."""
 import argparse
+import csv
 import statistics
 from pathlib import Path
 
@@ -25,6 +26,32 @@ def swarm_grid(a):
     out.mkdir(parents=True, exist_ok=True)
     robots = [int(x) for x in a.robots.split(",")]
     return out, robots, a.controllers.split(","), range(1, a.seeds + 1)
+
+
+def write_rows(path, rows):
+    """Writes `rows` (dicts with the same keys, in the same order) to the CSV file `path`, with
+    a header of those keys."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def read_rows(path, text=(), floats=(), flags=()):
+    """The rows that write_rows wrote to `path`, typed again: the columns named in `text` stay
+    strings, those in `floats` are floats, those in `flags` booleans ("True"), every other
+    column an integer; an empty cell is None."""
+    def typed(key, value):
+        if value == "":
+            return None
+        if key in flags:
+            return value == "True"
+        if key in text:
+            return value
+        return float(value) if key in floats else int(value)
+
+    with open(path, newline="") as f:
+        return [{k: typed(k, v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def markdown_table(rows, columns):
