@@ -8,15 +8,12 @@ confidence interval (Student's t over the seeds; scipy.stats) and the difference
 controllers on the same seeds (a paired interval). docs/swarm.md's table is this script's
 output with the defaults.
 """
-import json
-import subprocess
 import sys
 from pathlib import Path
 
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402  (the study scripts' common flags)
-import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 
 
@@ -33,14 +30,9 @@ def main():
         for controller in controllers:
             for seed in seeds:
                 run_dir = out / "runs" / f"{a.shape}-{controller}-r{n}-s{seed}"
-                cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(n),
-                       "--controller", controller, "--seed", str(seed), "--out", str(run_dir),
-                       "--force", "--quiet"] + a.extra.split()
-                proc = subprocess.run(cmd, capture_output=True, text=True)
-                if proc.returncode not in (0, 3):
-                    sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
-                s = json.loads((run_dir / "summary.json").read_text())
-                problems, _, _, _ = verify_run.verify(run_dir)
+                s, problems = study_common.swarm_run(
+                    a.binary, run_dir, ["--shape", a.shape, "--robots", str(n), "--controller",
+                                        controller, "--seed", str(seed)] + a.extra.split())
                 rows.append({
                     "shape": a.shape, "controller": controller, "robots": n, "seed": seed,
                     "complete": s["complete"], "stop_reason": s["stop_reason"],

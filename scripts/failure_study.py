@@ -12,8 +12,6 @@ built and the completion time, means with 95 % t intervals over the seeds, and t
 ended with a failed robot standing on every depot's door (summary.json's `depots` and
 `depot_doors_held`; a robot stalled for good on a door moves that door, `depot_doors_moved`). docs/swarm.md's failure table is this script's output with the defaults.
 """
-import json
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -21,7 +19,6 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402  (the study scripts' common flags)
-import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 # Each mode's flags; None stands for the study's --rescue-after.
 MODES = {
@@ -56,15 +53,10 @@ def main():
     def one(setting):
         rate, mode, seed = setting
         run_dir = out / "runs" / f"{a.shape}-r{a.robots}-f{rate}-{mode}-s{seed}"
-        cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(a.robots),
-               "--robot-failure-rate", rate, "--replace-after", a.replace_after,
-               "--seed", str(seed), "--out", str(run_dir), "--force", "--quiet"]
-        cmd += [a.rescue_after if f is None else f for f in MODES[mode]] + a.extra.split()
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode not in (0, 3):
-            sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
-        s = json.loads((run_dir / "summary.json").read_text())
-        problems, _, _, _ = verify_run.verify(run_dir)
+        flags = ["--shape", a.shape, "--robots", str(a.robots), "--robot-failure-rate", rate,
+                 "--replace-after", a.replace_after, "--seed", str(seed)]
+        flags += [a.rescue_after if f is None else f for f in MODES[mode]] + a.extra.split()
+        s, problems = study_common.swarm_run(a.binary, run_dir, flags)
         built = s["initially_assembled"] + s["placed"]
         row = {
             "shape": a.shape, "robots": a.robots, "failure_rate": float(rate), "mode": mode,

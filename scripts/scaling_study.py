@@ -16,9 +16,7 @@ OUT:
 A run that stops without completing (the time limit, --max-time, 20,000 s by default) counts as
 incomplete: its time is left out of the means and the criterion fails.
 """
-import json
 import statistics
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -26,7 +24,6 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402  (the study scripts' common flags)
-import verify_run  # noqa: E402  (the independent rule check, next to this script)
 
 ALLOWED_SLOWDOWN = 1.25  # beyond the best count, more robots may cost at most 25 % more time
 
@@ -34,14 +31,9 @@ ALLOWED_SLOWDOWN = 1.25  # beyond the best count, more robots may cost at most 2
 
 def run_one(a, controller, n, seed, out):
     run_dir = out / "runs" / f"{a.shape}-{controller}-r{n}-s{seed}"
-    cmd = [a.binary, "swarm", "--shape", a.shape, "--robots", str(n), "--controller", controller,
-           "--seed", str(seed), "--max-time", str(a.max_time), "--out", str(run_dir),
-           "--force", "--quiet"] + a.extra.split()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode not in (0, 3):
-        sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
-    s = json.loads((run_dir / "summary.json").read_text())
-    problems, _, _, _ = verify_run.verify(run_dir)
+    s, problems = study_common.swarm_run(
+        a.binary, run_dir, ["--shape", a.shape, "--robots", str(n), "--controller", controller,
+                            "--seed", str(seed), "--max-time", str(a.max_time)] + a.extra.split())
     row = {
         "shape": a.shape, "controller": controller, "robots": n, "seed": seed,
         "complete": s["complete"], "stop_reason": s["stop_reason"], "placed": s["placed"],

@@ -1,11 +1,16 @@
-"""What the study scripts and the sweep share: the common flags, t intervals, and Markdown
-tables."""
+"""What the study scripts and the sweep share: the common flags, a checked swarm run, CSV rows,
+t intervals and Markdown tables."""
 import argparse
 import csv
+import json
 import statistics
+import subprocess
+import sys
 from pathlib import Path
 
 from scipy import stats
+
+import verify_run  # the independent rule check, next to this script
 
 
 def parser(doc, shape="hand", seeds=3, out="out/study"):
@@ -26,6 +31,20 @@ def swarm_grid(a):
     out.mkdir(parents=True, exist_ok=True)
     robots = [int(x) for x in a.robots.split(",")]
     return out, robots, a.controllers.split(","), range(1, a.seeds + 1)
+
+
+def swarm_run(binary, run_dir, flags):
+    """Runs `swarmbuild swarm FLAGS --out RUN_DIR --force --quiet` and checks the run
+    independently (scripts/verify_run.py). Returns its summary.json and the problems found;
+    exits the study, naming the command, when swarmbuild fails (a dead state, exit 3, is a
+    result, not a failure)."""
+    cmd = [binary, "swarm"] + flags + ["--out", str(run_dir), "--force", "--quiet"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode not in (0, 3):
+        sys.exit(f"failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
+    summary = json.loads((Path(run_dir) / "summary.json").read_text())
+    problems, _, _, _ = verify_run.verify(Path(run_dir))
+    return summary, problems
 
 
 def write_rows(path, rows):
