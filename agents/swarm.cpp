@@ -236,6 +236,8 @@ void Swarm::onFailure(int id) {
   if (r.onLattice && config_.failureMode == FailureMode::kStall) {
     // It stands where it died, an obstacle: its fault goes to the planner as a message.
     r.record.busySeconds += toSeconds(world_.now() - r.enteredAt);
+    robotLog_.stopped(id, world_.now(), r.cell, RobotRoute::Reason::kFailed);
+    logState(r, RobotMode::kFailed);
     stalls_.stalled(fmt::format("robot-{}", r.id), r.cell,
                     r.carrying ? "stall on the lattice, its cube lost" : "stall on the lattice",
                     [this, id] { carryOff(id); });
@@ -273,6 +275,7 @@ void Swarm::carryOff(int id) {
   Robot& r = robot(id);
   space_.setRobot(r.cell, false);
   r.onLattice = false;
+  logState(r, RobotMode::kGone);  // carried off the lattice
 }
 
 ControllerConfig Swarm::controllerConfig() const {

@@ -108,6 +108,7 @@ swarmbuild_test(wire_shape_test world/bus/wire_shape_test.cpp unit swarmbuild::b
 target_compile_definitions(wire_shape_test PRIVATE SWARMBUILD_PYTHON="${Python3_EXECUTABLE}")
 swarmbuild_test(planner_node_test world/bus/planner_node_test.cpp scenario swarmbuild::world)
 swarmbuild_test(log_replay_test world/bus/log_replay_test.cpp scenario swarmbuild::world)
+swarmbuild_test(robot_traffic_test world/bus/robot_traffic_test.cpp unit swarmbuild::bus)
 # Planner node and reporter as processes over udpm://, inside a network namespace of its own.
 swarmbuild_test(planner_process_test apps/planner_process_test.cpp scenario
                 nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include "world/bus/event_log.hpp"
 #include "world/bus/message_codec.hpp"
 #include "world/bus/planner_node.hpp"
+#include "world/bus/robot_traffic.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,6 +21,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace swarmbuild {
@@ -311,6 +313,53 @@ TEST(StallSwarmTest, ARobotStalledForGoodOnADoorMovesTheDoorAndNoRobotLeavesByTh
     moved += r.run.depotDoorsMoved;
   }
   EXPECT_GT(moved, 0) << "no robot died on a door in any run: the test shows nothing";
+}
+
+TEST(StallSwarmTest, TheLogHasAStalledRobotStandInItsCellUntilItIsCarriedOff) {
+  // The log once let a robot that stalled on the lattice walk on along its route: no route
+  // end, no failed state. Where readers of the log (replay, render, export) put it matters.
+  const ShapeMap shape = loadBuiltinShape(*findBuiltinShape("wall"));
+  int checked = 0, carried = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const LoggedSwarm r = runWithLog(shape, failingSwarm(60), seed);
+    RobotTraffic traffic;
+    std::map<std::string, Cell> stalled;
+    const auto modeOf = [&traffic](const std::string& robot, SimTime t) {
+      for (const RobotState& s : traffic.at(t)) {
+        if (s.robot == robot) return s.mode;
+      }
+      return RobotMode::kIdle;
+    };
+    for (const LoggedEvent& e : r.events) {
+      const Message m = decodeMessage(e.channel, e.data);
+      if (std::holds_alternative<RobotState>(m) || std::holds_alternative<RobotRoute>(m)) {
+        traffic.take(m);
+      }
+      // Failed where it stalled, until it is gone (carried off, just before its recovery).
+      for (const auto& [robot, cell] : stalled) {
+        const RobotMode mode = modeOf(robot, e.timestamp);
+        if (mode == RobotMode::kGone) continue;
+        EXPECT_EQ(mode, RobotMode::kFailed) << robot << " at " << e.timestamp;
+        EXPECT_EQ(traffic.position(robot, e.timestamp), cell) << robot << " at " << e.timestamp;
+        ++checked;
+      }
+      const auto* f = std::get_if<FaultEvent>(&m);
+      if (f == nullptr) continue;
+      if (f->kind == FaultKind::kRobotStalled) {
+        EXPECT_EQ(modeOf(f->source, f->utime), RobotMode::kFailed) << f->source;
+        EXPECT_EQ(traffic.position(f->source, f->utime), f->cell) << f->source;
+        stalled[f->source] = f->cell;
+      } else if (f->kind == FaultKind::kRobotRecovered) {
+        EXPECT_EQ(stalled.erase(f->source), 1u) << f->source;
+        EXPECT_EQ(modeOf(f->source, f->utime), RobotMode::kGone) << f->source;
+        ++carried;
+      }
+    }
+    traffic.finish(r.events.back().timestamp);
+    EXPECT_TRUE(traffic.problems().empty()) << traffic.problems().front();
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(carried, 0);
 }
 
 TEST(StallSwarmTest, SameSeedSameLogWithStallsAndRescues) {

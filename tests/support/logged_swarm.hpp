@@ -40,13 +40,16 @@ inline LoggedSwarm runSwarmLogged(const AssemblyState& start, SamplingPlanner pl
   return out;
 }
 
-/// Expects `replay --check` of the log to reproduce every site set, and to check at least one.
+/// Expects `replay --check` of the log to reproduce every site set, and to check at least one,
+/// and to find the robots' traffic consistent.
 inline void expectReplaysExactly(const LoggedSwarm& logged) {
   ReplayOptions options;
   options.check = true;
   const LogReplay replay = replayLog(logged.events, "events.lcm", options);
   EXPECT_TRUE(replay.mismatches.empty()) << replay.mismatches.front();
   EXPECT_GT(replay.checkedSiteSets, 0u);
+  // The robots' traffic holds together: routes, states and no two robots in one cell.
+  EXPECT_TRUE(replay.robots.problems().empty()) << replay.robots.problems().front();
 }
 
 }  // namespace swarmbuild::support

@@ -347,6 +347,12 @@ LogReplay replayLog(const std::vector<LoggedEvent>& events, const std::string& l
                                          pendingStatus->second, pendingStatus->first.epoch));
   }
   while (stop < options.stops.size()) options.onStop(options.stops[stop++], node);
+  // The robots' cells are checked to the log's end (or --until), past their last messages.
+  if (out.stoppedAtUntil) {
+    out.robots.finish(*options.until);
+  } else if (!events.empty()) {
+    out.robots.finish(events.back().timestamp);
+  }
   out.events = static_cast<int64_t>(i);
   out.end = node.now();
   return out;

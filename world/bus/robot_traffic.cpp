@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 
 namespace swarmbuild {
 
@@ -37,7 +38,8 @@ void RobotTraffic::problem(const std::string& where, const std::string& what) {
 void RobotTraffic::take(const Message& message, const std::string& where) {
   if (const auto* s = std::get_if<RobotState>(&message)) {
     ++states_;
-    Track& t = robots_[s->robot];
+    settleBefore(s->utime);
+    Track& t = track(s->robot);
     if (s->utime < t.last) {
       problem(where,
               fmt::format("{}: state at {} after a message at {}", s->robot, s->utime, t.last));
@@ -53,12 +55,16 @@ void RobotTraffic::take(const Message& message, const std::string& where) {
     if (!onLattice(s->mode) && s->mode != RobotMode::kGone && s->mode != RobotMode::kReplaced) {
       ++depots_[s->position];
     }
+    // Onto the lattice from a depot: it stands where its state says until its next route.
+    if (onLattice(s->mode) && !(t.state && onLattice(t.state->mode))) t.route.reset();
     t.state = *s;
+    mayMove(s->utime, t.index);
     return;
   }
   const auto* r = std::get_if<RobotRoute>(&message);
   if (r == nullptr) return;
-  Track& t = robots_[r->robot];
+  settleBefore(r->utime);
+  Track& t = track(r->robot);
   const std::string who = fmt::format("{}: route at {}", r->robot, r->utime);
   if (r->utime < t.last) problem(where, fmt::format("{} after a message at {}", who, t.last));
   t.last = std::max(t.last, r->utime);
@@ -98,6 +104,111 @@ void RobotTraffic::take(const Message& message, const std::string& where) {
                                cellText(r->cells.front()), cellText(*was)));
   }
   t.route = *r;
+  mayMove(r->utime, t.index);
+  for (const SimTime enter : r->enterAt) {
+    if (enter > r->utime) mayMove(enter, t.index);
+  }
+}
+
+RobotTraffic::Track& RobotTraffic::track(const std::string& name) {
+  const auto [it, fresh] = robots_.try_emplace(name);
+  if (fresh) {
+    it->second.name = name;
+    it->second.index = static_cast<int>(byIndex_.size());
+    byIndex_.push_back(&it->second);
+  }
+  return it->second;
+}
+
+std::optional<Cell> RobotTraffic::latticeCell(const Track& track, SimTime t) {
+  if (track.state && !onLattice(track.state->mode)) return std::nullopt;
+  if (track.route) return cellAt(*track.route, t);
+  if (track.state) return track.state->position;
+  return std::nullopt;
+}
+
+void RobotTraffic::mayMove(SimTime t, int index) {
+  // A message from before a moment already checked (reported above) counts just after it.
+  if (settled_ && t <= *settled_) t = *settled_ + 1;
+  moves_.emplace(t, index);
+}
+
+void RobotTraffic::settleBefore(SimTime t) {
+  std::vector<int> moving;
+  while (!moves_.empty() && moves_.top().first < t) {
+    const SimTime at = moves_.top().first;
+    moving.clear();
+    while (!moves_.empty() && moves_.top().first == at) {
+      moving.push_back(moves_.top().second);
+      moves_.pop();
+    }
+    settle(at, moving);
+  }
+}
+
+void RobotTraffic::finish(SimTime end) {
+  settleBefore(end == std::numeric_limits<SimTime>::max() ? end : end + 1);
+}
+
+void RobotTraffic::settle(SimTime t, std::vector<int>& moving) {
+  settled_ = t;
+  std::sort(moving.begin(), moving.end());
+  moving.erase(std::unique(moving.begin(), moving.end()), moving.end());
+  struct Move {
+    Track* who;
+    std::optional<Cell> from, to;
+  };
+  std::vector<Move> moves;
+  for (const int index : moving) {
+    Track* who = byIndex_[static_cast<std::size_t>(index)];
+    const std::optional<Cell> to = latticeCell(*who, t);
+    if (to != who->held) moves.push_back({who, who->held, to});
+  }
+  if (moves.empty()) return;
+  // All leave, then all enter: one may enter a cell another left at this moment.
+  for (const Move& m : moves) {
+    if (!m.from) continue;
+    const auto it = holder_.find(*m.from);
+    if (it != holder_.end() && it->second == m.who->index) holder_.erase(it);
+  }
+  const auto when = [t] { return fmt::format("at {:.6f} s", toSeconds(t)); };
+  for (Move& m : moves) {
+    m.who->held = m.to;
+    if (!m.to) continue;
+    const auto [it, fresh] = holder_.try_emplace(*m.to, m.who->index);
+    if (!fresh && it->second != m.who->index) {
+      problem({}, fmt::format("{} and {} both in {} {}",
+                              byIndex_[static_cast<std::size_t>(it->second)]->name, m.who->name,
+                              cellText(*m.to), when()));
+    }
+  }
+  // Robots that step one at a time into free cells never trade cells, nor move round a ring:
+  // whoever stepped first found its cell taken.
+  if (moves.size() < 2) return;
+  std::unordered_map<Cell, std::size_t, CellHash> leftBy;
+  for (std::size_t m = 0; m < moves.size(); ++m) {
+    if (moves[m].from) leftBy[*moves[m].from] = m;
+  }
+  std::vector<bool> seen(moves.size(), false);
+  for (std::size_t m = 0; m < moves.size(); ++m) {
+    std::vector<std::size_t> chain{m};
+    bool ring = false;
+    while (!seen[m] && !ring && chain.size() <= moves.size()) {
+      const Move& last = moves[chain.back()];
+      const auto next = last.to ? leftBy.find(*last.to) : leftBy.end();
+      if (next == leftBy.end()) break;  // it entered a cell no mover left: a chain's head
+      ring = next->second == m;
+      if (!ring) chain.push_back(next->second);
+    }
+    if (!ring) continue;
+    std::string who;
+    for (const std::size_t c : chain) {
+      seen[c] = true;
+      who += fmt::format("{}{} {} to {}", who.empty() ? "" : ", ", moves[c].who->name,
+                         cellText(*moves[c].from), cellText(*moves[c].to));
+    }
+    problem({}, fmt::format("{} robots trade cells {}: {}", chain.size(), when(), who));
+  }
 }
 
 std::optional<Cell> RobotTraffic::position(const std::string& name, SimTime t) const {
@@ -105,9 +216,7 @@ std::optional<Cell> RobotTraffic::position(const std::string& name, SimTime t) c
   if (it == robots_.end()) return std::nullopt;
   const Track& track = it->second;
   if (track.state && !onLattice(track.state->mode)) return track.state->position;
-  if (track.route) return cellAt(*track.route, t);
-  if (track.state) return track.state->position;
-  return std::nullopt;
+  return latticeCell(track, t);
 }
 
 std::vector<RobotState> RobotTraffic::at(SimTime t) const {
