@@ -20,6 +20,7 @@ import shlex
 import subprocess
 import sys
 import time
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -156,6 +157,24 @@ def run_sweep(path, out, a):
     return runs, sweep_dir
 
 
+def run_seconds(sweep_dirs):
+    """The runs of the sweeps; their wall times summed (each run's end less its start, from its
+    manifest.json); and the time from the first run's start to the last run's end."""
+    count, seconds, first, last = 0, 0.0, None, None
+    for sweep_dir in sweep_dirs:
+        for manifest in sweep_dir.glob("runs/*/seed-*/manifest.json"):
+            m = json.loads(manifest.read_text())
+            if m.get("start") and m.get("end"):
+                start, end = (datetime.fromisoformat(m[k].replace("Z", "+00:00"))
+                              for k in ("start", "end"))
+                seconds += (end - start).total_seconds()
+                count += 1
+                first = start if first is None else min(first, start)
+                last = end if last is None else max(last, end)
+    span = (last - first).total_seconds() if count else 0.0
+    return count, seconds, span
+
+
 def run_tank(out, a):
     trials = 3 if a.tiny else 50
     tank_dir = out / f"tank-{trials}"
@@ -252,6 +271,12 @@ def heuristic_table(doc, runs, where=None):
     doc.table(["heuristic", "runs", "time per cube, s: mean [95 % t interval]"], rows)
 
 
+def expected_seconds(runs):
+    """E1, E2, E3 of the runs' rates (summary.json's rates.E1-E3), or None without a run."""
+    ok = runs[runs["status"] == "ok"]
+    return None if ok.empty else [float(ok[f"rates.E{k}"].iloc[0]) for k in (1, 2, 3)]
+
+
 def part_fig9b(doc, res, cmdline):
     doc("## Fig. 9(b): the heuristics with the experimental rates", "",
         f"> {QUOTES['fig9b']}", "")
@@ -267,10 +292,22 @@ def part_fig9b(doc, res, cmdline):
         heuristic_table(doc, runs)
         r = ok_values(runs, heuristic="random")
         ps = {h: welch(ok_values(runs, heuristic=h), r, "less") for h in ("quickest", "most")}
-        agree = all(not p < ALPHA for p in ps.values() if not math.isnan(p))
+        faster = [h for h, p in ps.items() if p < ALPHA]
+        finding = (f"A significant decrease at 5 % ({' and '.join(faster)})" if faster else
+                   "No significant decrease at 5 %")
         doc(f"Welch's t test, one-sided (heuristic faster than random): quickest p = "
-            f"{fmt_p(ps['quickest'])}, most p = {fmt_p(ps['most'])}. No significant decrease "
-            f"at 5 %: {verdict(agree)} with the paper.", "")
+            f"{fmt_p(ps['quickest'])}, most p = {fmt_p(ps['most'])}. {finding}: "
+            f"{verdict(not faster)} with the paper.", "")
+        if name == "fig9b-tank":
+            tank, placeholders = expected_seconds(runs), expected_seconds(res["fig9b"][0])
+            if tank and placeholders:
+                doc(f"Expected seconds per configuration (E1, E2, E3): the tank's "
+                    f"{tank[0]:.2f}, {tank[1]:.2f}, {tank[2]:.2f} (the dearest "
+                    f"{max(tank) / min(tank):.2f} times the quickest), the placeholders' "
+                    f"{placeholders[0]:.2f}, {placeholders[1]:.2f}, {placeholders[2]:.2f} "
+                    f"({max(placeholders) / min(placeholders):.2f} times). The more unequal "
+                    "they are, the more the choice of sites can save (Fig. 9(c) makes one 100 "
+                    "times dearer).", "")
 
 
 def part_fig9c(doc, res, cmdline):
@@ -640,6 +677,7 @@ def main():
     start = time.time()
 
     res = {}
+    sweep_dirs = []
     tank_rates, trials = None, None
     if "fig9b" in parts:
         tank_rates, trials = run_tank(out, a)
@@ -653,6 +691,7 @@ def main():
             path = prepare(name, a, out, tank_rates)
             if path is not None:
                 res[name] = run_sweep(path, out, a)
+                sweep_dirs.append(res[name][1])
 
     doc = Doc()
     invocation = "scripts/reproduce_paper.sh " + " ".join(shlex.quote(s) for s in argv_without_doc())
@@ -664,9 +703,9 @@ def main():
         f"<!-- check-file-slow: {invocation.strip()} --doc {{out}} -->", "",
         f"from the experiment files in `experiments/paper/`, run by `scripts/sweep.sh` into "
         f"`{a.out}/sweeps/` (each sweep's runs.csv, summary.csv and report.md are there). "
-        f"Runs per condition: the paper's counts (150, 150, 50, 120) times "
-        f"`--runs-scale {a.runs_scale}`{' (the tiny test version)' if a.tiny else ''}; each "
-        "section gives its own.", "",
+        "Runs per condition: the paper's counts (150, 150, 50, 120)"
+        + ("" if a.runs_scale == "1" else f" times `--runs-scale {a.runs_scale}`")
+        + f"{' (the tiny test version)' if a.tiny else ''}; each section gives its own.", "",
         "**Rates.** Unless a section says otherwise the figures use the paper's experimental "
         "rates as the named placeholders `experimental` (our copy of the paper lacks the numbers "
         "of its Fig. 8(d); `swarmbuild assemble --help` shows them) or the test cases "
@@ -678,9 +717,8 @@ def main():
         "differ on every shape in site safety, and on shapes with enclosed space in "
         "reachability; Fig. 9(b) is given with both.", "",
         "**Running it.** `scripts/reproduce_paper.sh` with no options runs the paper's counts "
-        "(6,420 runs; a run of the hand and its replay check take about 1 s of one core, so "
-        "hours on this 2-core machine, minutes on a cluster through the sweep's Slurm "
-        "profile). "
+        "(6,420 runs; the last line of this page says how long they took here, and the "
+        "sweep's Slurm profile spreads them over a cluster's nodes). "
         "`--runs-scale F` (or `F,PART=G,...`) shrinks the counts, `--only PARTS` runs some "
         "parts, and a second call resumes: runs already done are kept.", "")
     if "fig9b" in parts:
@@ -697,8 +735,13 @@ def main():
         part_fig12(doc, res, invocation, out, plots)
     if "scaling" in parts:
         part_scaling(doc, a, out, plots)
-    doc(f"The whole reproduction took {(time.time() - start) / 60:.1f} min of wall time on this "
-        "project's shared 2-core machine.")
+    runs_total, runs_seconds, span = run_seconds(sweep_dirs)
+    doc(f"On this project's shared 2-core machine, {a.jobs} at a time, the {runs_total:,} runs "
+        f"took {runs_seconds / 60:.1f} min of wall time in all (each from its start to its end, "
+        f"as its manifest.json has them), the sweeps {span / 60:.1f} min of wall time from the "
+        "first run's start to the last one's end (with the checks of each run and any pause "
+        f"between calls), and this call of the script {(time.time() - start) / 60:.1f} min of "
+        "wall time (a call that resumes keeps the runs already done).")
     doc_path.parent.mkdir(parents=True, exist_ok=True)
     doc_path.write_text("\n".join(doc.lines) + "\n")
     print(f"reproduce: wrote {doc_path}")
