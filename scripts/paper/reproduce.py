@@ -241,9 +241,19 @@ def reduction_ci(q, r, seed=1, resamples=2000):
 class Doc:
     def __init__(self):
         self.lines = []
+        self.section = ""
+        self.verdicts = []  # (section, claim, agrees), for the summary at the top
 
     def __call__(self, *lines):
         self.lines.extend(lines)
+        for line in lines:
+            if line.startswith("## "):
+                self.section = line[3:]
+
+    def verdict(self, ok, claim):
+        """verdict(ok), and the claim kept for the page's summary under this section."""
+        self.verdicts.append((self.section, claim, bool(ok)))
+        return verdict(ok)
 
     def table(self, header, rows):
         self("| " + " | ".join(header) + " |", "|" + "---|" * len(header))
@@ -297,7 +307,8 @@ def part_fig9b(doc, res, cmdline):
                    "No significant decrease at 5 %")
         doc(f"Welch's t test, one-sided (heuristic faster than random): quickest p = "
             f"{fmt_p(ps['quickest'])}, most p = {fmt_p(ps['most'])}. {finding}: "
-            f"{verdict(not faster)} with the paper.", "")
+            f"{doc.verdict(not faster, 'no decrease against random: ' + label)} with the "
+            "paper.", "")
         if name == "fig9b-tank":
             tank, placeholders = expected_seconds(runs), expected_seconds(res["fig9b"][0])
             if tank and placeholders:
@@ -335,8 +346,9 @@ def part_fig9c(doc, res, cmdline):
                "most slower than random"], rows)
     doc("Time per cube in seconds, mean [95 % t interval]; Welch's t tests, one-sided, 5 %.", "",
         f"Quickest fastest or tied in {fastest_ok} of 3 cases (paper: 3): "
-        f"{verdict(fastest_ok == 3)}. Most slower than random in {most_slower} of 3 (paper: 2): "
-        f"{verdict(most_slower == 2)}.", "")
+        f"{doc.verdict(fastest_ok == 3, 'quickest fastest or tied in all three cases')}. Most "
+        f"slower than random in {most_slower} of 3 (paper: 2): "
+        f"{doc.verdict(most_slower == 2, 'most slower than random in two cases')}.", "")
     doc("**The configuration mix** (summary.json's `configuration_counts`, as a share of the "
         "cubes placed, mean over the runs): which configurations each heuristic fills.", "")
     rows = []
@@ -392,7 +404,10 @@ def part_fig10(doc, res, cmdline):
                     [fmt_ci(x[h]) for h in HEURISTICS] +
                     [f"{fmt_p(pq_m)} / {fmt_p(pq_r)}",
                      f"{fmt_p(pm_r)} ({'longer' if longer else 'not longer'})",
-                     verdict(quick_ok and most_ok)])
+                     doc.verdict(quick_ok and most_ok,
+                                 f"{s}: quickest shortest, most "
+                                 + ("no different from random" if s == "eiffel" else
+                                    "longer than random"))])
     doc.table(["shape", "cubes", "quickest", "most", "random",
                "p: quickest < most / < random", "p: most vs random", "verdict"], rows)
     doc("Welch's t tests (quickest: one-sided; most against random: two-sided), 5 %. The paper "
@@ -426,14 +441,17 @@ def part_fig11a(doc, res, cmdline):
             ok = ok and not p_beyond < ALPHA
             line += f"; S = {mid} slower than S = {hi}: p = {fmt_p(p_beyond)}"
         all_ok &= ok
-        lines.append(line + f" ({verdict(ok)}).")
+        claim = f"case2, {h}: S = {lo} slower than S = {mid}" + (
+            f", S = {mid} not slower than S = {hi}" if hi != mid else "")
+        lines.append(line + f" ({doc.verdict(ok, claim)}).")
         xe = [ok_values(runs, heuristic=h, rates="experimental", samples=s) for s in samples]
         xe = [v for v in xe if len(v) >= 2]
         p_anova = float(stats.f_oneway(*xe).pvalue) if len(xe) >= 2 else float("nan")
         exp_ok = not p_anova < ALPHA
         all_ok &= exp_ok
         lines.append(f"- experimental, {h}: one-way ANOVA over S: p = {fmt_p(p_anova)} "
-                     f"({'no change' if exp_ok else 'a change'}: {verdict(exp_ok)}).")
+                     f"({'no change' if exp_ok else 'a change'}: "
+                     f"{doc.verdict(exp_ok, f'experimental, {h}: no change with S')}).")
     doc("Welch's t tests one-sided, ANOVA (SciPy's f_oneway), 5 %:", "", *lines, "",
         f"All: {verdict(all_ok)}.", "")
 
@@ -465,7 +483,8 @@ def part_fig11bc(doc, res, cmdline):
                          f"first drop {drops[0]:.3f} s, last {drops[-1]:.3f} s "
                          f"({'diminishing' if dim else 'not diminishing'})." if drops else
                          f"- {rates}, {h}: one N only.")
-    doc("Fig. 11(b), means:", "", *lines, "", f"Falls with diminishing returns: {verdict(b_ok)}.",
+    doc("Fig. 11(b), means:", "", *lines, "", f"Falls with diminishing returns: "
+        f"{doc.verdict(b_ok, 'time per cube falls with N, with diminishing returns')}.",
         "")
     rows = []
     red = []
@@ -480,7 +499,8 @@ def part_fig11bc(doc, res, cmdline):
     doc.table(["N", "reduction"], rows)
     c_ok = len(red) >= 2 and red[0] > red[-1]
     doc(f"Falls from N = {sites[0]} to N = {sites[-1]} ({100 * red[0]:.1f} % to "
-        f"{100 * red[-1]:.1f} %; paper: about 20 % to 5-7 %): {verdict(c_ok)} in direction; "
+        f"{100 * red[-1]:.1f} %; paper: about 20 % to 5-7 %): "
+        f"{doc.verdict(c_ok, 'quickest saves less against random as N grows')} in direction; "
         "the sizes are compared in the table.", "")
 
 
@@ -548,9 +568,10 @@ def part_fig12(doc, res, cmdline, out, plots):
                      f"{100 * mean_ci(per_run)[0]:.1f} % [{100 * mean_ci(per_run)[1]:.1f}, "
                      f"{100 * mean_ci(per_run)[2]:.1f}]",
                      f"{int(f_in.sum())} of {len(f_in)}"])
+    majority = "the truth inside the gamma interval for the majority of the run plotted"
     doc(f"In the run plotted, the truth lies inside the gamma interval at "
         f"{100 * one_in['with arrivals (gamma)']:.0f} % of its stages (paper: \"the majority\"): "
-        f"{verdict(one_in['with arrivals (gamma)'] > 0.5)}.", "")
+        f"{doc.verdict(one_in['with arrivals (gamma)'] > 0.5, majority)}.", "")
     doc(f"Over the {len(ok)} runs ({len(st)} stages with something left):", "")
     doc.table(["95 % interval", "stages with the truth inside", "per run: mean [95 % t]",
                "runs whose total lies in the first stage's interval"], rows)
@@ -599,8 +620,7 @@ def part_scaling(doc, a, out, plots):
         "million removals, so that the sampling outweighs the process's start); the sampling "
         "time of a stage of 40 samples is the large S's excess over S = 1, scaled to 40 "
         "samples (the start and the shape's load cancel). Measured on this project's shared "
-        "2-core machine with other work running (its process start alone takes about a "
-        "second).", "")
+        "2-core machine with other work running.", "")
     doc("<!-- wall-clock -->")  # timings of this machine: scripts/check_docs.sh skips them
     doc.table(["shape", "cubes", "plan S = 40, s", "plan S = 1, s", "large S", "plan large S, s",
                "40 samples, ms", "ns per cube removed"], rows)
@@ -721,6 +741,7 @@ def main():
         "sweep's Slurm profile spreads them over a cluster's nodes). "
         "`--runs-scale F` (or `F,PART=G,...`) shrinks the counts, `--only PARTS` runs some "
         "parts, and a second call resumes: runs already done are kept.", "")
+    summary_at = len(doc.lines)
     if "fig9b" in parts:
         part_fig9b(doc, res, invocation)
     if "fig9c" in parts:
@@ -735,6 +756,15 @@ def main():
         part_fig12(doc, res, invocation, out, plots)
     if "scaling" in parts:
         part_scaling(doc, a, out, plots)
+    if doc.verdicts:
+        agree = sum(ok for _, _, ok in doc.verdicts)
+        summary = Doc()
+        summary("## Summary", "",
+                f"{agree} of the {len(doc.verdicts)} claims tested agree with the paper; each "
+                "section below gives the figures and the test.", "")
+        summary.table(["section", "claim", "verdict"],
+                      [[section, claim, verdict(ok)] for section, claim, ok in doc.verdicts])
+        doc.lines[summary_at:summary_at] = summary.lines
     runs_total, runs_seconds, span = run_seconds(sweep_dirs)
     doc(f"On this project's shared 2-core machine, {a.jobs} at a time, the {runs_total:,} runs "
         f"took {runs_seconds / 60:.1f} min of wall time in all (each from its start to its end, "

@@ -40,6 +40,15 @@ if [ -f "$md" ]; then
   done
   verdicts=$(grep -c -E '\*\*(agrees|differs)\*\*' "$md" || true)
   [ "$verdicts" -ge 10 ] || bad "only $verdicts verdicts in $md"
+  # The summary at the top lists every claim tested below it, and counts those that agree.
+  line=$(grep -E '^[0-9]+ of the [0-9]+ claims tested agree' "$md" || true)
+  claims=$(sed -E 's/^[0-9]+ of the ([0-9]+) claims.*/\1/' <<<"$line")
+  agreeing=$(sed -E 's/^([0-9]+) of the.*/\1/' <<<"$line")
+  summary=$(sed -n '/^## Summary/,/^## Fig/p' "$md")
+  rows=$(grep -c -E '^\| .* \| \*\*(agrees|differs)\*\* \|$' <<<"$summary" || true)
+  agree_rows=$(grep -c -E '\*\*agrees\*\* \|$' <<<"$summary" || true)
+  [ -n "$line" ] && [ "$rows" = "$claims" ] && [ "$agree_rows" = "$agreeing" ] ||
+    bad "summary: '$line', $rows rows, $agree_rows agreeing"
   grep -qF "reproduce_paper.sh --tiny" "$md" || bad "$md does not name its command"
   grep -qF "We found no statistical decrease" "$md" || bad "$md does not quote the paper"
   grep -qF "configuration mix" "$md" || bad "$md has no configuration mix"
