@@ -19,6 +19,7 @@ SWEEPS = {
     "swarm-robots-pyramid": "experiments/swarm-robots-pyramid.yaml",
     "swarm-loss": "experiments/swarm-loss.yaml",
     "swarm-delay": "experiments/swarm-delay.yaml",
+    "swarm-failures": "experiments/swarm-failures.yaml",
 }
 
 
@@ -72,20 +73,25 @@ def robots_section(summary, shape):
     return lines
 
 
+def value(x):
+    """A grid value as the page writes it: numbers short (`0.5`), words as they are."""
+    return f"{x:g}" if isinstance(x, (int, float)) else str(x)
+
+
 def grid_section(summary, keys, results):
     header = "| " + " | ".join(keys) + " | runs | complete | " + " | ".join(
         label for label, _, _ in results) + " |"
     lines = [header, "|" + "---:|" * (len(keys) + 2 + len(results))]
     for _, r in summary.sort_values(keys).iterrows():
-        values = " | ".join(f"{r[k]:g}" for k in keys)
+        values = " | ".join(value(r[k]) for k in keys)
         res = " | ".join(cell(r, key, digits) for _, key, digits in results)
         lines.append(f"| {values} | {int(r['n'])} | {r['completion_rate']:.0%} | {res} |")
     base = summary.sort_values(keys).iloc[0]
     worst = summary.loc[summary["total_time_mean"].idxmax()]
     lines += ["", (
-        f"Against the first row ({', '.join(f'{k} {base[k]:g}' for k in keys)}: "
+        f"Against the first row ({', '.join(f'{k} {value(base[k])}' for k in keys)}: "
         f"{base['total_time_mean']:,.0f} s), the slowest condition "
-        f"({', '.join(f'{k} {worst[k]:g}' for k in keys)}) takes "
+        f"({', '.join(f'{k} {value(worst[k])}' for k in keys)}) takes "
         f"{worst['total_time_mean'] / base['total_time_mean']:.2f} times as long."), ""]
     return lines
 
@@ -99,18 +105,20 @@ def main():
     pyramid = load(a.sweeps, "swarm-robots-pyramid")
     loss = load(a.sweeps, "swarm-loss")
     delay = load(a.sweeps, "swarm-delay")
+    failures = load(a.sweeps, "swarm-failures")
     seeds = int(robots["n"].max())
     lines = [
         "# Swarm results",
         "",
         "What a swarm researcher asks first: how the build time changes with the number of",
-        "robots, with lost messages and with late ones. Each figure is the mean over the seeds of",
-        "its condition, with its 95 % Student-t interval in brackets, from the experiment files",
-        "named in each section, run through the sweep workflow (`docs/experiments.md`). The page",
-        "is written by a script, from the sweeps' `summary.csv`:",
+        "robots, with lost messages, with late ones and with robots that fail. Each figure is",
+        "the mean over the seeds of its condition, with its 95 % Student-t interval in brackets,",
+        "from the experiment files named in each section, run through the sweep workflow",
+        "(`docs/experiments.md`). The page is written by a script, from the sweeps'",
+        "`summary.csv`:",
         "",
         "```sh",
-        "scripts/swarm_results.sh      # runs the four sweeps (only what is missing), then writes this page",
+        "scripts/swarm_results.sh      # runs the five sweeps (only what is missing), then writes this page",
         "```",
         "<!-- check-file-slow: scripts/swarm_results.sh --doc {out} -->",
         "",
@@ -148,11 +156,20 @@ def main():
                           [("total time, s", "total_time", 0),
                            ("time per cube, s", "time_per_cube", 2)])
     lines += [
-        "## Robot failures",
+        "## Robot failures (100 robots on the hand)",
         "",
-        "Failures (stall and vanish) are studied in `docs/swarm.md`, with their own script.",
+        "`experiments/swarm-failures.yaml`: each robot fails at `robot-failure-rate` failures",
+        "per robot-hour; one that fails either vanishes (`vanish`) or stays where it stood, an",
+        "obstacle, until it is carried off 120 s later (`stall`, `--rescue-after 120`). A failed",
+        "robot is replaced from a depot 120 s later (`--replace-after 120`). `docs/swarm.md`",
+        "adds stalls never rescued and what failed robots on a depot's door do.",
         "",
     ]
+    lines += grid_section(failures, ["robot-failure-rate", "failure-mode"],
+                          [("total time, s", "total_time", 0),
+                           ("time per cube, s", "time_per_cube", 2),
+                           ("robots failed", "robots_failed", 0),
+                           ("carried off", "robots_rescued", 0)])
     a.out.write_text("\n".join(lines))
     print(f"swarm_results: wrote {a.out}")
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The swarm studies of docs/swarm-results.md: runs the four experiment files through the sweep
+# The swarm studies of docs/swarm-results.md: runs the five experiment files through the sweep
 # workflow (a second call runs only what is missing or failed) and writes the page from their
-# summary.csv. About an hour of wall time with --jobs 2 on this project's 2-core machine.
+# summary.csv. About ten minutes of wall time with --jobs 2 on this project's 2-core machine.
 #   scripts/swarm_results.sh [--jobs J] [--doc FILE]
 # --doc writes the page to FILE instead (scripts/check_docs.sh --all compares it with the page);
 # the other flags go to scripts/sweep.sh.
@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
       ;;
   esac
 done
-for e in swarm-robots swarm-robots-pyramid swarm-loss swarm-delay; do
+for e in swarm-robots swarm-robots-pyramid swarm-loss swarm-delay swarm-failures; do
   scripts/sweep.sh "experiments/$e.yaml" --threads 1 ${sweep_flags[@]+"${sweep_flags[@]}"}
 done
 py=/usr/bin/python3
