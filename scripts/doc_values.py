@@ -73,6 +73,17 @@ def estimator_coverage():
     weakest = min(shape, key=lambda k: float(shape[k]["calibrated in 95 %"]))
     print(f"weakest=the {weakest[1]} with {label(weakest[0])} "
           f"({pct(shape[weakest]['calibrated in 95 %'])})")
+    # The shapes on which the calibrated error is above the paper's, by rate set.
+    worse = []
+    for rates in names:
+        over = [(s, r) for (rt, s), r in shape.items()
+                if rt == rates and float(r["calibrated MRE"]) > float(r["paper MRE"])]
+        if over:
+            worse.append(
+                "on " + " and ".join(f"the {s}" for s, _ in over) + f" with {label(rates)} ("
+                + " and ".join(r["calibrated MRE"] for _, r in over) + " against "
+                + " and ".join(r["paper MRE"] for _, r in over) + ")")
+    print(f"worse={'; '.join(worse) if worse else 'on no shape'}")
 
 
 WORDS = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}
