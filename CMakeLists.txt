@@ -16,6 +16,16 @@ option(SWARMBUILD_BUILD_BENCHMARKS "Build the Google Benchmark targets (bench/)"
 option(SWARMBUILD_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(SWARMBUILD_WERROR "Treat compiler warnings as errors" OFF)
 
+# ccache, where it is installed and no launcher was given: a rebuild, or a fresh checkout's
+# build on a machine that built this code before, compiles only what changed. Paths are taken
+# relative to the checkout and the build folder is left out of the hash, so checkouts in other
+# folders share the cache.
+find_program(SWARMBUILD_CCACHE ccache)
+if(SWARMBUILD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+                                  CCACHE_NOHASHDIR=1 ${SWARMBUILD_CCACHE})
+endif()
+
 # --- The five packages swarmbuild stands on (DESIGN.md section 4 says what each is for) ---
 # Eigen: lattice and geometry maths.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

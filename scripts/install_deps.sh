@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # toolchain
   g++ cmake make pkg-config clang-format clang-tidy
+  # compiler cache: rebuilds, and fresh checkouts on a machine that built before (CMakeLists.txt)
+  ccache
   # the five packages swarmbuild stands on
   libeigen3-dev libbox2d-dev libompl-dev libmrpt-poses-dev libmrpt-opengl-dev libmrpt-img-dev
   liblcm-dev liblcm-bin libglib2.0-dev
